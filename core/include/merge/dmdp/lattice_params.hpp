@@ -1,0 +1,58 @@
+#pragma once
+// The parameters of the DMDP lattice and of its computation (model page, sections 1 and 3).
+#include <cstddef>
+#include <cstdint>
+
+#include "merge/dmdp/status.hpp"
+
+namespace merge::dmdp {
+
+inline constexpr int kMaxHorizonSteps = 100000;  // a sanity bound; memory is checked separately
+inline constexpr int kMaxThreads = 256;
+
+/// Position thinning (model page, section 3). Acceleration and speed always stay exact; positions
+/// are stored on cells of `factor` position quanta. factor 1 is the exact lattice.
+/// If cell_m > 0 it takes precedence: factor = max(1, round(cell_m / ql)).
+struct Thinning {
+  int factor = 1;       // [position quanta per cell], >= 1
+  double cell_m = 0.0;  // [m], 0 = use factor; otherwise the wanted cell size
+};
+
+/// Where the lattice origin sits.
+enum class Origin {
+  kAnchored,  // at the exact initial state (default; keeps closed-loop re-planning exact)
+  kGlobal,    // at a = v = l = 0: the initial state is rounded to the nearest lattice point.
+              // Provided for comparison and tests; it freezes the acceleration in closed loop.
+};
+
+struct LatticeParams {
+  double dt_s = 0.5;         // [s] time step, > 0
+  double dj_mps3 = 0.5;      // [m/s^3] jerk step, > 0
+  double j_max_mps3 = 2.0;   // [m/s^3] largest |jerk|, >= dj; n_j = floor(j_max/dj)
+  double a_max_mps2 = 2.0;   // [m/s^2] largest |acceleration|, >= dj*dt; n_g = floor(a_max/qa)
+  double v_cap_mps = 35.0;   // [m/s] largest speed, > 0 (speeds are also >= 0)
+  int horizon_steps = 20;    // [steps] n_t, 1 .. kMaxHorizonSteps (horizon = n_t * dt)
+  double gamma = 0.95;       // [-] decay, 0 < gamma < 1
+  Thinning thinning{};       // position thinning; factor 1 = exact lattice
+  int threads = 1;           // worker threads of the sweep, 1 = serial, 1 .. kMaxThreads
+  std::size_t memory_budget_bytes = std::size_t{2} << 30;  // [bytes] refuse larger lattices
+  Origin origin = Origin::kAnchored;
+};
+
+/// Quantities derived from the parameters (model page, section 1).
+struct Quanta {
+  double qa_mps2 = 0;  // acceleration quantum dj*dt
+  double qv_mps = 0;   // speed quantum dj*dt^2/2
+  double ql_m = 0;     // position quantum dj*dt^3/6
+  int n_j = 0;         // actions are i_j*dj for i_j in [-n_j, n_j]
+  int n_g = 0;         // floor(a_max / qa): the acceleration normaliser of r_s is n_g*qa
+  int thinning = 1;    // position quanta per stored cell
+};
+
+/// Checks every parameter; the first violated rule is returned with its own code.
+Status validate(const LatticeParams& params);
+
+/// The quanta of valid parameters (call validate first).
+Quanta quanta_of(const LatticeParams& params);
+
+}  // namespace merge::dmdp

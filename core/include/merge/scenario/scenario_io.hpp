@@ -1,0 +1,51 @@
+#pragma once
+// Reading and writing scenario files (JSON, format in docs/scenario-format.md).
+// Loading validates everything and refuses unknown fields; a refusal names the file, the field
+// (as a JSON pointer) and the reason: "FILE: /vehicles/1/v_mps: must be >= 0, got -3".
+#include <filesystem>
+#include <optional>
+#include <stdexcept>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "merge/scenario/scenario.hpp"
+
+namespace merge::scenario {
+
+/// A refused scenario: the JSON pointer of the offending field and why.
+class ScenarioError : public std::runtime_error {
+ public:
+  ScenarioError(std::string file, std::string pointer, std::string reason);
+  const std::string& file() const { return file_; }
+  const std::string& pointer() const { return pointer_; }  // "" for the whole document
+  const std::string& reason() const { return reason_; }
+
+ private:
+  std::string file_, pointer_, reason_;
+};
+
+/// Parses and validates a scenario from JSON. `file` only names the source in errors.
+/// Throws ScenarioError.
+Scenario scenario_from_json(const nlohmann::json& j, const std::string& file = "<json>");
+
+/// The scenario as JSON (every field written; scenario_from_json(to_json(s)) == s).
+nlohmann::json scenario_to_json(const Scenario& s);
+
+/// Reads and validates a file. Throws ScenarioError (also for unreadable files and bad JSON).
+Scenario load_scenario(const std::filesystem::path& path);
+
+/// Validates a scenario built in code (the same rules as the loader). Throws ScenarioError.
+void validate_scenario(const Scenario& s, const std::string& file = "<scenario>");
+
+/// Writes `text` to `path` atomically (a temporary file in the same folder, then a rename).
+/// Throws std::runtime_error on failure, leaving no partial file.
+void write_file_atomically(const std::filesystem::path& path, const std::string& text);
+
+/// Saves the scenario as pretty JSON, atomically.
+void save_scenario(const Scenario& s, const std::filesystem::path& path);
+
+/// Deep equality of scenarios (every field, exact doubles).
+bool operator==(const Scenario& a, const Scenario& b);
+
+}  // namespace merge::scenario

@@ -1,0 +1,116 @@
+#pragma once
+// Internal data of one plan: the reachable rows of every time layer, their per-cell tables and
+// values. Shared by reachable_set.cpp (forward pass), value_sweep.cpp (backward pass) and
+// plan_extraction.cpp.
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+#include "merge/dmdp/lattice.hpp"
+#include "merge/dmdp/lattice_params.hpp"
+#include "merge/dmdp/problem.hpp"
+#include "merge/dmdp/result.hpp"
+#include "thread_pool.hpp"
+
+namespace merge::dmdp::detail {
+
+/// One (k, i_g, i_v) row: the cells [lo, hi] of its positions. Cell c is the position index
+/// c*stride + residue(k, i_g) (see PlanContext).
+struct RowSpan {
+  std::int64_t lo = std::numeric_limits<std::int64_t>::max();
+  std::int64_t hi = std::numeric_limits<std::int64_t>::min();
+  std::int64_t offset = 0;  // index of cell lo in the layer's value arrays
+  bool empty() const { return lo > hi; }
+  std::int64_t size() const { return empty() ? 0 : hi - lo + 1; }
+};
+
+struct WorkLayer {
+  int k = 0;
+  // The dense grid of rows: g in [g_min, g_max], v in [v_min, v_max].
+  int g_min = 0, g_max = -1;
+  std::int64_t v_min = 0, v_max = -1;
+  std::vector<RowSpan> grid;
+  std::vector<std::int64_t> rows;  // grid indices of the non-empty rows, in grid order
+  // Per-position tables of the layer: entry t is position index tab_min + t*tab_step
+  // (tab_step = 1 on the exact lattice, the thinning factor otherwise).
+  std::int64_t tab_min = 0;
+  std::int64_t tab_step = 1;
+  std::vector<double> vmax_mps;    // v_max(l) there
+  std::vector<double> att;         // min_i att(s, i) there (1 with no vehicles)
+  std::vector<std::uint8_t> zone;  // 1 if inside some prohibited zone
+  // Values of the stored states, row after row.
+  std::vector<double> V;  // V(s)
+  std::vector<double> W;  // V(s) > 0 ? att * r_s(s) : 0, the reward factor of entering s
+  std::int64_t states = 0;
+
+  std::int64_t grid_index(int g, std::int64_t v) const {
+    if (g < g_min || g > g_max || v < v_min || v > v_max) return -1;
+    return static_cast<std::int64_t>(g - g_min) * (v_max - v_min + 1) + (v - v_min);
+  }
+  const RowSpan* row(int g, std::int64_t v) const {
+    const std::int64_t i = grid_index(g, v);
+    return i < 0 ? nullptr : &grid[static_cast<std::size_t>(i)];
+  }
+  int row_g(std::int64_t grid_i) const {
+    return g_min + static_cast<int>(grid_i / (v_max - v_min + 1));
+  }
+  std::int64_t row_v(std::int64_t grid_i) const { return v_min + grid_i % (v_max - v_min + 1); }
+};
+
+/// Everything one plan needs, prepared once.
+struct PlanContext {
+  const Problem* problem = nullptr;
+  LatticeParams params;
+  Quanta quanta;
+  LatticeFrame frame;
+  IndexRange accel;               // allowed i_g
+  std::vector<IndexRange> speed;  // allowed i_v per layer
+  std::vector<double> action_reward;  // r_a(i_j*dj) for i_j = -n_j..n_j
+  double accel_norm = 0;          // n_g*qa
+  double jerk_norm = 0;           // n_j*dj
+  // Cell layout. On the exact lattice (thinning 1) the positions reachable in a row (k, g, v)
+  // are one residue class modulo 6: l - l0 = g - g0 (mod 3), and
+  // l - l0 = k*(v0 + g0) + g - g0 (mod 2) (from l' - l = 3v + 3g + j and v - v0 = g - g0 mod 2).
+  // So rows store every 6th position (stride 6, residue(k, g)): the exact lattice, 6 times
+  // smaller. With thinning m > 1, cells are m quanta wide, residue 0, successors rounded.
+  bool exact = true;
+  std::int64_t stride = 6;
+
+  std::int64_t residue(int k, int g) const;
+  /// The cell shift of action ij from row (k, g, v): successor cell = cell + shift.
+  std::int64_t shift(int k, int g, std::int64_t v, int ij) const;
+  /// The cell holding position index l in a row of (k, g) (nearest cell when thinned).
+  std::int64_t cell_of(int k, int g, std::int64_t l) const;
+  std::int64_t position_index(int k, int g, std::int64_t cell) const {
+    return cell * stride + residue(k, g);
+  }
+};
+
+PlanContext make_context(const Problem& problem, const LatticeParams& params);
+
+/// Prohibited-zone and attenuation data of one position at layer k.
+struct CellInfo {
+  double vmax_mps;
+  double att;
+  bool zone;
+};
+CellInfo cell_info(const PlanContext& ctx, int k, double l_m);
+
+/// Upper bound of the bytes of the row grids, computed without allocating anything.
+double grid_bytes_bound(const PlanContext& ctx);
+
+/// Forward pass: the rows reachable from the initial state (hulls of positions per row), with
+/// prohibited cells trimmed at both ends of a row and fully prohibited rows dropped. Fills
+/// layers[0..n_t] without allocating V/W. Returns the total states.
+std::int64_t reachable_set(const PlanContext& ctx, std::vector<WorkLayer>& layers);
+
+/// [bytes] memory of the value arrays and tables for the layers of reachable_set.
+std::size_t plan_bytes(const std::vector<WorkLayer>& layers);
+
+/// Backward pass: V and W of every layer from k = n_t down to 0. Returns state-action pairs.
+std::int64_t value_sweep(const PlanContext& ctx, std::vector<WorkLayer>& layers, ThreadPool& pool);
+
+/// The greedy plan from the initial state (tie rule of the model page).
+void extract_plan(const PlanContext& ctx, const std::vector<WorkLayer>& layers, PlanResult& out);
+
+}  // namespace merge::dmdp::detail

@@ -1,0 +1,79 @@
+#include "merge/dmdp/problem.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace merge::dmdp {
+
+double SpeedLimit::at(double l_m) const {
+  if (points.empty()) return 0.0;
+  if (l_m <= points.front().l_m) return points.front().v_mps;
+  if (l_m >= points.back().l_m) return points.back().v_mps;
+  const auto it = std::upper_bound(points.begin(), points.end(), l_m,
+                                   [](double l, const SpeedLimitPoint& p) { return l < p.l_m; });
+  const SpeedLimitPoint& b = *it;
+  const SpeedLimitPoint& a = *(it - 1);
+  const double s = (l_m - a.l_m) / (b.l_m - a.l_m);
+  return a.v_mps + s * (b.v_mps - a.v_mps);
+}
+
+Obstacle predict_constant_speed(double position_m, double speed_mps, const ZoneOffsets& offsets,
+                                double dt_s, int horizon_steps) {
+  Obstacle o;
+  o.at_step.resize(static_cast<std::size_t>(std::max(horizon_steps, 0)) + 1);
+  for (int k = 0; k <= horizon_steps; ++k) {
+    const double p = position_m + speed_mps * (k * dt_s);
+    o.at_step[static_cast<std::size_t>(k)] = {p + offsets.cr_m, p + offsets.pr_m, p + offsets.pf_m,
+                                              p + offsets.cf_m};
+  }
+  return o;
+}
+
+Status validate(const Problem& problem, int horizon_steps, double v_cap_mps) {
+  using E = ErrorCode;
+  auto err = [](E code, auto&&... parts) {
+    std::ostringstream os;
+    os.precision(17);
+    (os << ... << parts);
+    return Status::Error(code, os.str());
+  };
+  const EgoState& e = problem.ego;
+  if (!std::isfinite(e.a_mps2)) return err(E::kInvalidInitialState, "ego.a_mps2 = ", e.a_mps2, ": must be finite");
+  if (!std::isfinite(e.v_mps) || e.v_mps < 0 || e.v_mps > v_cap_mps)
+    return err(E::kInvalidInitialState, "ego.v_mps = ", e.v_mps, ": must be in [0, v_cap_mps = ", v_cap_mps, "]");
+  if (!std::isfinite(e.l_m)) return err(E::kInvalidInitialState, "ego.l_m = ", e.l_m, ": must be finite");
+
+  const auto& pts = problem.speed_limit.points;
+  if (pts.empty()) return err(E::kInvalidSpeedLimit, "speed_limit.points: at least one point is needed");
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    if (!std::isfinite(pts[i].l_m))
+      return err(E::kInvalidSpeedLimit, "speed_limit.points[", i, "].l_m = ", pts[i].l_m, ": must be finite");
+    if (!std::isfinite(pts[i].v_mps) || pts[i].v_mps < 0)
+      return err(E::kInvalidSpeedLimit, "speed_limit.points[", i, "].v_mps = ", pts[i].v_mps,
+                 ": must be finite and >= 0");
+    if (i > 0 && !(pts[i].l_m > pts[i - 1].l_m))
+      return err(E::kInvalidSpeedLimit, "speed_limit.points[", i, "].l_m = ", pts[i].l_m,
+                 ": positions must be strictly increasing (previous ", pts[i - 1].l_m, ")");
+  }
+  if (std::isnan(problem.zones_from_m) || problem.zones_from_m == std::numeric_limits<double>::infinity())
+    return err(E::kInvalidObstacle, "zones_from_m = ", problem.zones_from_m, ": must be a number or -infinity");
+
+  for (std::size_t i = 0; i < problem.obstacles.size(); ++i) {
+    const auto& steps = problem.obstacles[i].at_step;
+    if (steps.size() < static_cast<std::size_t>(horizon_steps) + 1)
+      return err(E::kInvalidObstacle, "obstacles[", i, "].at_step has ", steps.size(),
+                 " entries: needs horizon_steps + 1 = ", horizon_steps + 1);
+    for (std::size_t k = 0; k <= static_cast<std::size_t>(horizon_steps); ++k) {
+      const ZoneBounds& z = steps[k];
+      if (!std::isfinite(z.cr_m) || !std::isfinite(z.pr_m) || !std::isfinite(z.pf_m) || !std::isfinite(z.cf_m))
+        return err(E::kInvalidObstacle, "obstacles[", i, "].at_step[", k, "]: bounds must be finite");
+      if (!(z.cr_m <= z.pr_m && z.pr_m <= z.pf_m && z.pf_m <= z.cf_m))
+        return err(E::kInvalidObstacle, "obstacles[", i, "].at_step[", k, "]: bounds must satisfy cr <= pr <= pf <= cf (got ",
+                   z.cr_m, ", ", z.pr_m, ", ", z.pf_m, ", ", z.cf_m, ")");
+    }
+  }
+  return Status::Ok();
+}
+
+}  // namespace merge::dmdp

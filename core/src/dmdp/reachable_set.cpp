@@ -1,0 +1,231 @@
+// The forward pass (model page, section 3: "only states reachable from the initial state need
+// values"): for every time layer, the (i_g, i_v) rows reachable from the initial state and, per
+// row, the hull [lo, hi] of reachable position cells. Prohibited cells at the two ends of a row
+// are trimmed (they are terminal, value 0, and have no successors); a fully prohibited row is
+// dropped. Prohibited cells inside a row stay (value 0).
+#include <algorithm>
+#include <cmath>
+
+#include "engine.hpp"
+#include "merge/dmdp/rewards.hpp"
+
+namespace merge::dmdp::detail {
+
+PlanContext make_context(const Problem& problem, const LatticeParams& params) {
+  PlanContext ctx;
+  ctx.problem = &problem;
+  ctx.params = params;
+  ctx.quanta = quanta_of(params);
+  ctx.frame = LatticeFrame::make(params, problem.ego);
+  ctx.accel = accel_range(ctx.frame, params.a_max_mps2);
+  ctx.speed.resize(static_cast<std::size_t>(params.horizon_steps) + 1);
+  for (int k = 0; k <= params.horizon_steps; ++k)
+    ctx.speed[static_cast<std::size_t>(k)] = speed_range(ctx.frame, k, params.v_cap_mps);
+  ctx.jerk_norm = ctx.quanta.n_j * params.dj_mps3;
+  ctx.accel_norm = ctx.quanta.n_g * ctx.quanta.qa_mps2;
+  for (int ij = -ctx.quanta.n_j; ij <= ctx.quanta.n_j; ++ij)
+    ctx.action_reward.push_back(action_reward(ij * params.dj_mps3, ctx.jerk_norm));
+  ctx.exact = ctx.quanta.thinning == 1;
+  ctx.stride = ctx.exact ? 6 : ctx.quanta.thinning;
+  return ctx;
+}
+
+namespace {
+std::int64_t mod(std::int64_t a, std::int64_t b) {
+  const std::int64_t r = a % b;
+  return r < 0 ? r + b : r;
+}
+}  // namespace
+
+std::int64_t PlanContext::residue(int k, int g) const {
+  if (!exact) return 0;
+  const LatticeIndex& s0 = frame.initial;
+  const std::int64_t r3 = mod(s0.l + (g - s0.g), 3);
+  const std::int64_t r2 = mod(s0.l + mod(k, 2) * mod(s0.v + s0.g, 2) + (g - s0.g), 2);
+  return (r3 % 2 == r2) ? r3 : r3 + 3;
+}
+
+std::int64_t PlanContext::shift(int k, int g, std::int64_t v, int ij) const {
+  const std::int64_t d = 3 * v + 3 * std::int64_t{g} + ij;
+  if (!exact) return nearest_cell(d, stride);
+  // residue(k, g) + d - residue(k+1, g+ij) is a multiple of 6 (see above).
+  return (residue(k, g) + d - residue(k + 1, g + ij)) / 6;
+}
+
+std::int64_t PlanContext::cell_of(int k, int g, std::int64_t l) const {
+  if (!exact) return nearest_cell(l, stride);
+  const std::int64_t d = l - residue(k, g);
+  return d >= 0 ? d / 6 : -((-d + 5) / 6);  // floor; exact for reachable positions
+}
+
+CellInfo cell_info(const PlanContext& ctx, int k, double l_m) {
+  const Problem& p = *ctx.problem;
+  CellInfo info{p.speed_limit.at(l_m), 1.0, false};
+  if (l_m >= p.zones_from_m) {
+    for (const Obstacle& o : p.obstacles) {
+      const ZoneBounds& z = o.at_step[static_cast<std::size_t>(k)];
+      if (in_prohibited_zone(z, l_m)) info.zone = true;
+      info.att = std::min(info.att, attenuation(z, l_m));
+    }
+  }
+  return info;
+}
+
+double grid_bytes_bound(const PlanContext& ctx) {
+  const double ng = static_cast<double>(ctx.accel.hi - ctx.accel.lo + 1);
+  const double g_abs = std::max(std::abs(static_cast<double>(ctx.accel.lo)),
+                                std::abs(static_cast<double>(ctx.accel.hi)));
+  double bytes = 0;
+  for (int k = 0; k <= ctx.params.horizon_steps; ++k) {
+    const IndexRange& s = ctx.speed[static_cast<std::size_t>(k)];
+    const double speeds = static_cast<double>(s.hi - s.lo + 1);
+    const double reach = 2.0 * k * (2.0 * g_abs + ctx.quanta.n_j) + 1.0;
+    bytes += std::max(1.0, ng) * std::max(1.0, std::min(speeds, reach)) *
+             static_cast<double>(sizeof(RowSpan));
+  }
+  return bytes;
+}
+
+namespace {
+
+bool prohibited_cell(const WorkLayer& L, double speed_mps, std::int64_t position_index) {
+  const auto i = static_cast<std::size_t>((position_index - L.tab_min) / L.tab_step);
+  return L.zone[i] != 0 || speed_mps > L.vmax_mps[i];
+}
+
+// Computes the per-cell tables, trims prohibited ends, lists non-empty rows and their offsets.
+void finalize_layer(const PlanContext& ctx, WorkLayer& L) {
+  L.rows.clear();
+  std::int64_t p_min = std::numeric_limits<std::int64_t>::max();
+  std::int64_t p_max = std::numeric_limits<std::int64_t>::min();
+  for (std::size_t gi = 0; gi < L.grid.size(); ++gi) {
+    const RowSpan& r = L.grid[gi];
+    if (r.empty()) continue;
+    const int g = L.row_g(static_cast<std::int64_t>(gi));
+    p_min = std::min(p_min, ctx.position_index(L.k, g, r.lo));
+    p_max = std::max(p_max, ctx.position_index(L.k, g, r.hi));
+  }
+  L.states = 0;
+  L.tab_step = ctx.exact ? 1 : ctx.stride;
+  if (p_min > p_max) {
+    L.tab_min = 0;
+    L.vmax_mps.clear();
+    L.att.clear();
+    L.zone.clear();
+    return;
+  }
+  L.tab_min = p_min;
+  const auto entries = static_cast<std::size_t>((p_max - p_min) / L.tab_step + 1);
+  L.vmax_mps.resize(entries);
+  L.att.resize(entries);
+  L.zone.resize(entries);
+  for (std::size_t i = 0; i < entries; ++i) {
+    const std::int64_t l = p_min + static_cast<std::int64_t>(i) * L.tab_step;
+    const CellInfo info = cell_info(ctx, L.k, ctx.frame.position(L.k, l));
+    L.vmax_mps[i] = info.vmax_mps;
+    L.att[i] = info.att;
+    L.zone[i] = info.zone ? 1 : 0;
+  }
+  for (std::size_t gi = 0; gi < L.grid.size(); ++gi) {
+    RowSpan& r = L.grid[gi];
+    if (r.empty()) continue;
+    const int g = L.row_g(static_cast<std::int64_t>(gi));
+    const double speed = ctx.frame.speed(L.k, L.row_v(static_cast<std::int64_t>(gi)));
+    while (r.lo <= r.hi && prohibited_cell(L, speed, ctx.position_index(L.k, g, r.lo))) ++r.lo;
+    while (r.lo <= r.hi && prohibited_cell(L, speed, ctx.position_index(L.k, g, r.hi))) --r.hi;
+    if (r.empty()) {
+      r = RowSpan{};
+      continue;
+    }
+    r.offset = L.states;
+    L.states += r.size();
+    L.rows.push_back(static_cast<std::int64_t>(gi));
+  }
+}
+
+void reset_layer(WorkLayer& L, int k) {
+  L.k = k;
+  L.g_min = 0;
+  L.g_max = -1;
+  L.v_min = 0;
+  L.v_max = -1;
+  L.grid.clear();
+  L.rows.clear();
+  L.states = 0;  // V and W keep their memory: every stored state is written by the sweep
+}
+
+}  // namespace
+
+std::int64_t reachable_set(const PlanContext& ctx, std::vector<WorkLayer>& layers) {
+  const int n_t = ctx.params.horizon_steps;
+  const int n_j = ctx.quanta.n_j;
+  layers.resize(static_cast<std::size_t>(n_t) + 1);
+  for (int k = 0; k <= n_t; ++k) reset_layer(layers[static_cast<std::size_t>(k)], k);
+
+  WorkLayer& first = layers[0];
+  const LatticeIndex& s0 = ctx.frame.initial;
+  first.g_min = first.g_max = s0.g;
+  first.v_min = first.v_max = s0.v;
+  first.grid.assign(1, RowSpan{});
+  first.grid[0].lo = first.grid[0].hi = ctx.cell_of(0, s0.g, s0.l);
+  finalize_layer(ctx, first);
+  std::int64_t total = first.states;
+
+  for (int k = 0; k < n_t; ++k) {
+    const WorkLayer& L = layers[static_cast<std::size_t>(k)];
+    WorkLayer& N = layers[static_cast<std::size_t>(k) + 1];
+    if (L.rows.empty()) break;
+    const IndexRange& S = ctx.speed[static_cast<std::size_t>(k) + 1];
+    // Bounding grid of the successor rows.
+    int g_lo = std::numeric_limits<int>::max(), g_hi = std::numeric_limits<int>::min();
+    std::int64_t v_lo = std::numeric_limits<std::int64_t>::max();
+    std::int64_t v_hi = std::numeric_limits<std::int64_t>::min();
+    for (std::int64_t gi : L.rows) {
+      const int g = L.row_g(gi);
+      const std::int64_t v = L.row_v(gi);
+      g_lo = std::min(g_lo, g - n_j);
+      g_hi = std::max(g_hi, g + n_j);
+      v_lo = std::min(v_lo, v + 2 * std::int64_t{g} - n_j);
+      v_hi = std::max(v_hi, v + 2 * std::int64_t{g} + n_j);
+    }
+    N.g_min = static_cast<int>(std::max<std::int64_t>(g_lo, ctx.accel.lo));
+    N.g_max = static_cast<int>(std::min<std::int64_t>(g_hi, ctx.accel.hi));
+    N.v_min = std::max(v_lo, S.lo);
+    N.v_max = std::min(v_hi, S.hi);
+    if (N.g_min > N.g_max || N.v_min > N.v_max) {
+      N.g_min = 0, N.g_max = -1, N.v_min = 0, N.v_max = -1;
+      break;
+    }
+    N.grid.assign(static_cast<std::size_t>(N.g_max - N.g_min + 1) *
+                      static_cast<std::size_t>(N.v_max - N.v_min + 1),
+                  RowSpan{});
+    for (std::int64_t gi : L.rows) {
+      const RowSpan& r = L.grid[static_cast<std::size_t>(gi)];
+      const int g = L.row_g(gi);
+      const std::int64_t v = L.row_v(gi);
+      for (int ij = -n_j; ij <= n_j; ++ij) {
+        const std::int64_t idx = N.grid_index(g + ij, v + 2 * std::int64_t{g} + ij);
+        if (idx < 0) continue;  // not available: |a| > a_max, v < 0 or v > v_cap
+        const std::int64_t off = ctx.shift(k, g, v, ij);
+        RowSpan& t = N.grid[static_cast<std::size_t>(idx)];
+        t.lo = std::min(t.lo, r.lo + off);
+        t.hi = std::max(t.hi, r.hi + off);
+      }
+    }
+    finalize_layer(ctx, N);
+    total += N.states;
+  }
+  return total;
+}
+
+std::size_t plan_bytes(const std::vector<WorkLayer>& layers) {
+  std::size_t bytes = 0;
+  for (const WorkLayer& L : layers) {
+    bytes += static_cast<std::size_t>(L.states) * 2 * sizeof(double);
+    bytes += L.grid.size() * sizeof(RowSpan) + L.rows.size() * sizeof(std::int64_t);
+    bytes += L.vmax_mps.size() * (2 * sizeof(double) + 1);
+  }
+  return bytes;
+}
+
+}  // namespace merge::dmdp::detail

@@ -1,0 +1,28 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages Merge Studio needs, and only those that are missing.
+# Does nothing (and needs no network) when everything is already installed.
+set -euo pipefail
+PACKAGES=(
+  cmake g++ make pkg-config git
+  libimgui-dev libglfw3-dev libosmesa6-dev libeigen3-dev nlohmann-json3-dev
+  libgtest-dev libbenchmark-dev libstb-dev fonts-dejavu-core xvfb
+)
+# Optional extras, asked for with MERGE_STUDIO_EXTRAS="clang libclang-rt-14-dev ffmpeg".
+read -r -a EXTRAS <<< "${MERGE_STUDIO_EXTRAS:-}"
+missing=()
+for p in "${PACKAGES[@]}" "${EXTRAS[@]}"; do
+  [ -n "$p" ] || continue
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "setup: all packages present"
+  exit 0
+fi
+echo "setup: installing ${missing[*]}"
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"

@@ -1,0 +1,23 @@
+# One GoogleTest executable a layer; a layer's tests are every tests/<layer>/*.cpp.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+function(merge_add_test_suite name dir)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)
+  if(NOT sources)
+    return()
+  endif()
+  add_executable(${name} ${sources})
+  target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest GTest::gtest_main merge_warnings)
+  target_compile_definitions(${name} PRIVATE
+    MERGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" MERGE_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+merge_add_test_suite(test_dmdp core merge_dmdp)
+if(TARGET merge_sim)
+  merge_add_test_suite(test_sim sim merge_sim)
+endif()
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/app/CMakeLists.txt)
+  add_subdirectory(app)
+endif()
