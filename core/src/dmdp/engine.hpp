@@ -14,6 +14,9 @@
 
 namespace merge::dmdp::detail {
 
+/// The sweep keeps one row's actions on the stack: n_j may not exceed this.
+inline constexpr int kMaxJerkLevels = 64;
+
 /// One (k, i_g, i_v) row: the cells [lo, hi] of its positions. Cell c is the position index
 /// c*stride + residue(k, i_g) (see PlanContext).
 struct RowSpan {
@@ -38,6 +41,8 @@ struct WorkLayer {
   std::vector<double> vmax_mps;    // v_max(l) there
   std::vector<double> att;         // min_i att(s, i) there (1 with no vehicles)
   std::vector<std::uint8_t> zone;  // 1 if inside some prohibited zone
+  std::vector<double> open;        // 0 inside a prohibited zone, else 1 (a multiplier)
+  std::vector<std::int64_t> run_end;  // last entry of the run of equal v_max containing entry t
   // Values of the stored states, row after row.
   std::vector<double> V;  // V(s)
   std::vector<double> W;  // V(s) > 0 ? att * r_s(s) : 0, the reward factor of entering s
@@ -76,11 +81,30 @@ struct PlanContext {
   bool exact = true;
   std::int64_t stride = 6;
 
-  std::int64_t residue(int k, int g) const;
+  static std::int64_t mod(std::int64_t a, std::int64_t b) {
+    const std::int64_t r = a % b;
+    return r < 0 ? r + b : r;
+  }
+  std::int64_t residue(int k, int g) const {
+    if (!exact) return 0;
+    const LatticeIndex& s0 = frame.initial;
+    const std::int64_t r3 = mod(s0.l + (g - s0.g), 3);
+    const std::int64_t r2 = mod(s0.l + mod(k, 2) * mod(s0.v + s0.g, 2) + (g - s0.g), 2);
+    return (r3 % 2 == r2) ? r3 : r3 + 3;
+  }
   /// The cell shift of action ij from row (k, g, v): successor cell = cell + shift.
-  std::int64_t shift(int k, int g, std::int64_t v, int ij) const;
+  std::int64_t shift(int k, int g, std::int64_t v, int ij) const {
+    const std::int64_t d = 3 * v + 3 * std::int64_t{g} + ij;
+    if (!exact) return nearest_cell(d, stride);
+    // residue(k, g) + d - residue(k+1, g+ij) is a multiple of 6 (see above).
+    return (residue(k, g) + d - residue(k + 1, g + ij)) / 6;
+  }
   /// The cell holding position index l in a row of (k, g) (nearest cell when thinned).
-  std::int64_t cell_of(int k, int g, std::int64_t l) const;
+  std::int64_t cell_of(int k, int g, std::int64_t l) const {
+    if (!exact) return nearest_cell(l, stride);
+    const std::int64_t d = l - residue(k, g);
+    return d >= 0 ? d / 6 : -((-d + 5) / 6);  // floor; exact for reachable positions
+  }
   std::int64_t position_index(int k, int g, std::int64_t cell) const {
     return cell * stride + residue(k, g);
   }

@@ -30,34 +30,6 @@ PlanContext make_context(const Problem& problem, const LatticeParams& params) {
   return ctx;
 }
 
-namespace {
-std::int64_t mod(std::int64_t a, std::int64_t b) {
-  const std::int64_t r = a % b;
-  return r < 0 ? r + b : r;
-}
-}  // namespace
-
-std::int64_t PlanContext::residue(int k, int g) const {
-  if (!exact) return 0;
-  const LatticeIndex& s0 = frame.initial;
-  const std::int64_t r3 = mod(s0.l + (g - s0.g), 3);
-  const std::int64_t r2 = mod(s0.l + mod(k, 2) * mod(s0.v + s0.g, 2) + (g - s0.g), 2);
-  return (r3 % 2 == r2) ? r3 : r3 + 3;
-}
-
-std::int64_t PlanContext::shift(int k, int g, std::int64_t v, int ij) const {
-  const std::int64_t d = 3 * v + 3 * std::int64_t{g} + ij;
-  if (!exact) return nearest_cell(d, stride);
-  // residue(k, g) + d - residue(k+1, g+ij) is a multiple of 6 (see above).
-  return (residue(k, g) + d - residue(k + 1, g + ij)) / 6;
-}
-
-std::int64_t PlanContext::cell_of(int k, int g, std::int64_t l) const {
-  if (!exact) return nearest_cell(l, stride);
-  const std::int64_t d = l - residue(k, g);
-  return d >= 0 ? d / 6 : -((-d + 5) / 6);  // floor; exact for reachable positions
-}
-
 CellInfo cell_info(const PlanContext& ctx, int k, double l_m) {
   const Problem& p = *ctx.problem;
   CellInfo info{p.speed_limit.at(l_m), 1.0, false};
@@ -112,6 +84,8 @@ void finalize_layer(const PlanContext& ctx, WorkLayer& L) {
     L.vmax_mps.clear();
     L.att.clear();
     L.zone.clear();
+    L.open.clear();
+    L.run_end.clear();
     return;
   }
   L.tab_min = p_min;
@@ -119,12 +93,19 @@ void finalize_layer(const PlanContext& ctx, WorkLayer& L) {
   L.vmax_mps.resize(entries);
   L.att.resize(entries);
   L.zone.resize(entries);
+  L.open.resize(entries);
+  L.run_end.resize(entries);
   for (std::size_t i = 0; i < entries; ++i) {
     const std::int64_t l = p_min + static_cast<std::int64_t>(i) * L.tab_step;
     const CellInfo info = cell_info(ctx, L.k, ctx.frame.position(L.k, l));
     L.vmax_mps[i] = info.vmax_mps;
     L.att[i] = info.att;
     L.zone[i] = info.zone ? 1 : 0;
+    L.open[i] = info.zone ? 0.0 : 1.0;
+  }
+  for (std::size_t i = entries; i-- > 0;) {
+    const bool same = i + 1 < entries && L.vmax_mps[i + 1] == L.vmax_mps[i];
+    L.run_end[i] = same ? L.run_end[i + 1] : static_cast<std::int64_t>(i);
   }
   for (std::size_t gi = 0; gi < L.grid.size(); ++gi) {
     RowSpan& r = L.grid[gi];
@@ -223,7 +204,7 @@ std::size_t plan_bytes(const std::vector<WorkLayer>& layers) {
   for (const WorkLayer& L : layers) {
     bytes += static_cast<std::size_t>(L.states) * 2 * sizeof(double);
     bytes += L.grid.size() * sizeof(RowSpan) + L.rows.size() * sizeof(std::int64_t);
-    bytes += L.vmax_mps.size() * (2 * sizeof(double) + 1);
+    bytes += L.vmax_mps.size() * (3 * sizeof(double) + sizeof(std::int64_t) + 1);
   }
   return bytes;
 }

@@ -6,8 +6,8 @@
 // the same order whatever the thread count, so the results do not depend on it.
 //
 // A row (k, g, v) and action j lead to the row (k+1, g+j, v+2g+j) with every cell shifted by the
-// same amount (PlanContext::shift), so a row's Q values for one action are one contiguous,
-// vectorised operation over a slice of the successor row (Eigen arrays).
+// same amount (PlanContext::shift), so a row's Q values for one action read one contiguous slice
+// of the successor row: vectorised loops over blocks of cells (row_best).
 // GCC 12 reports a false -Wmaybe-uninitialized inside its own AVX-512 max intrinsic
 // (_mm512_undefined_pd) when Eigen vectorises max(); it is not about our data.
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
@@ -21,11 +21,54 @@
 namespace merge::dmdp::detail {
 namespace {
 
-using ArrayMap = Eigen::Map<Eigen::ArrayXd>;
-using ConstArrayMap = Eigen::Map<const Eigen::ArrayXd>;
+// One available action of a row: the cells [c0, c1] (relative to the row's first cell) whose
+// successors are stored, and where they are: successor of cell c at W/V[base + c].
+struct ActionSlice {
+  std::int64_t c0, c1, base;
+  double ra;  // r_a(j)
+};
 
-// V and W of one row from its best Q values (prohibited cells get 0), with the speed factor of
-// r_s reused while v_max(l) stays the same along the row (one exp per row on a flat limit).
+// best[c] = max(0, max over slices of ra*W[base+c] + gamma*V[base+c]) for c in [0, n).
+// Blocks of kBlock cells keep their running maximum in registers across all actions (the
+// inner fixed-size loops vectorise); cells a slice covers only partly are done one by one.
+// Blocks are Eigen fixed-size arrays: one AVX-512 register (two AVX2 registers) each.
+// The maximum of a set does not depend on the order it is taken in, so this equals the plain
+// action-by-action loop bit for bit.
+void row_best(const ActionSlice* slices, int count, const double* W, const double* V,
+              double gamma, std::int64_t n, double* best) {
+  constexpr std::int64_t kBlock = 8;
+  using Block = Eigen::Array<double, kBlock, 1>;
+  using BlockMap = Eigen::Map<const Block, Eigen::Unaligned>;
+  std::int64_t b0 = 0;
+  for (; b0 + kBlock <= n; b0 += kBlock) {
+    Block acc = Block::Zero();
+    for (int a = 0; a < count; ++a) {
+      const ActionSlice& s = slices[a];
+      if (s.c0 <= b0 && b0 + kBlock - 1 <= s.c1) {
+        acc = acc.max(s.ra * BlockMap(W + s.base + b0) + gamma * BlockMap(V + s.base + b0));
+      } else {
+        const std::int64_t lo = std::max(b0, s.c0), hi = std::min(b0 + kBlock - 1, s.c1);
+        for (std::int64_t c = lo; c <= hi; ++c) {
+          const double q = s.ra * W[s.base + c] + gamma * V[s.base + c];
+          acc[c - b0] = acc[c - b0] > q ? acc[c - b0] : q;
+        }
+      }
+    }
+    Eigen::Map<Block, Eigen::Unaligned>(best + b0) = acc;
+  }
+  for (std::int64_t c = b0; c < n; ++c) best[c] = 0.0;
+  for (int a = 0; a < count; ++a) {
+    const ActionSlice& s = slices[a];
+    for (std::int64_t c = std::max(b0, s.c0); c <= s.c1; ++c) {
+      const double q = s.ra * W[s.base + c] + gamma * V[s.base + c];
+      best[c] = best[c] > q ? best[c] : q;
+    }
+  }
+}
+
+// V and W of one row from its best Q values. Prohibited cells get 0. The row is walked in runs
+// of constant v_max(l) (precomputed per layer), so r_s costs one exp per run, not per state:
+// on a flat speed limit one per row.
 void finish_row(const PlanContext& ctx, WorkLayer& L, const RowSpan& r, int g, std::int64_t v,
                 const double* best, bool terminal) {
   const double speed = ctx.frame.speed(L.k, v);
@@ -34,24 +77,39 @@ void finish_row(const PlanContext& ctx, WorkLayer& L, const RowSpan& r, int g, s
   // Table entry of cell c: (c*stride + residue - tab_min) / tab_step, a fixed step per cell.
   const std::int64_t t_step = ctx.stride / L.tab_step;
   std::int64_t t = (ctx.position_index(L.k, g, r.lo) - L.tab_min) / L.tab_step;
-  double last_vmax = -1.0, fv = 0.0;
-  for (std::int64_t c = r.lo; c <= r.hi; ++c, t += t_step) {
-    const auto ci = static_cast<std::size_t>(t);
-    const auto o = static_cast<std::size_t>(r.offset + (c - r.lo));
-    const double vmax = L.vmax_mps[ci];
-    if (L.zone[ci] != 0 || speed > vmax) {
-      L.V[o] = 0.0;
-      L.W[o] = 0.0;
-      continue;
+  double* V = L.V.data() + r.offset;
+  double* W = L.W.data() + r.offset;
+  const std::int64_t n = r.size();
+  for (std::int64_t i = 0; i < n;) {
+    const auto ti = static_cast<std::size_t>(t);
+    const std::int64_t run = std::min(n - i, (L.run_end[ti] - t) / t_step + 1);
+    const double vmax = L.vmax_mps[ti];
+    if (speed > vmax) {  // above the speed limit: prohibited
+      for (std::int64_t c = 0; c < run; ++c) V[i + c] = W[i + c] = 0.0;
+    } else {
+      const double rs = state_reward(fa, speed_factor(speed, vmax));
+      const double end_value = rs * to_terminal;
+      const double* open = L.open.data() + ti;
+      const double* att = L.att.data() + ti;
+      double* v_out = V + i;
+      double* w_out = W + i;
+      const double* b = best + i;
+      if (t_step == 1) {  // thinned: the tables run along the row (vectorised loop)
+        for (std::int64_t c = 0; c < run; ++c) {
+          const double value = (terminal ? end_value : b[c]) * open[c];
+          v_out[c] = value;
+          w_out[c] = value > 0.0 ? att[c] * rs : 0.0;
+        }
+      } else {  // exact: every 6th table entry
+        for (std::int64_t c = 0; c < run; ++c) {
+          const double value = (terminal ? end_value : b[c]) * open[c * t_step];
+          v_out[c] = value;
+          w_out[c] = value > 0.0 ? att[c * t_step] * rs : 0.0;
+        }
+      }
     }
-    if (vmax != last_vmax) {
-      fv = speed_factor(speed, vmax);
-      last_vmax = vmax;
-    }
-    const double rs = state_reward(fa, fv);
-    const double value = terminal ? rs * to_terminal : best[c - r.lo];
-    L.V[o] = value;
-    L.W[o] = value > 0.0 ? L.att[ci] * rs : 0.0;
+    i += run;
+    t += run * t_step;
   }
 }
 
@@ -67,7 +125,8 @@ std::int64_t value_sweep(const PlanContext& ctx, std::vector<WorkLayer>& layers,
   for (const WorkLayer& L : layers)
     for (std::int64_t gi : L.rows)
       longest = std::max(longest, static_cast<std::size_t>(L.grid[static_cast<std::size_t>(gi)].size()));
-  std::vector<Eigen::ArrayXd> best(static_cast<std::size_t>(workers), Eigen::ArrayXd(longest));
+  std::vector<std::vector<double>> best(static_cast<std::size_t>(workers),
+                                       std::vector<double>(longest));
   std::vector<std::int64_t> pairs(static_cast<std::size_t>(workers) * 8, 0);  // padded counters
 
   for (int k = n_t; k >= 0; --k) {
@@ -77,16 +136,17 @@ std::int64_t value_sweep(const PlanContext& ctx, std::vector<WorkLayer>& layers,
     const WorkLayer* N = terminal ? nullptr : &layers[static_cast<std::size_t>(k) + 1];
     const IndexRange* S = terminal ? nullptr : &ctx.speed[static_cast<std::size_t>(k) + 1];
     auto job = [&](std::size_t begin, std::size_t end, int worker) {
-      Eigen::ArrayXd& b = best[static_cast<std::size_t>(worker)];
+      std::vector<double>& b = best[static_cast<std::size_t>(worker)];
       std::int64_t& count = pairs[static_cast<std::size_t>(worker) * 8];
       for (std::size_t i = begin; i < end; ++i) {
         const std::int64_t gi = L.rows[i];
         const RowSpan& r = L.grid[static_cast<std::size_t>(gi)];
         const int g = L.row_g(gi);
         const std::int64_t v = L.row_v(gi);
-        const Eigen::Index n = static_cast<Eigen::Index>(r.size());
+        const std::int64_t n = r.size();
         if (!terminal) {
-          b.head(n).setZero();
+          ActionSlice slices[2 * kMaxJerkLevels + 1];
+          int count_slices = 0;
           for (int ij = -n_j; ij <= n_j; ++ij) {
             const int g2 = g + ij;
             const std::int64_t v2 = v + 2 * std::int64_t{g} + ij;
@@ -98,14 +158,11 @@ std::int64_t value_sweep(const PlanContext& ctx, std::vector<WorkLayer>& layers,
             const std::int64_t c0 = std::max(r.lo, r2->lo - off);
             const std::int64_t c1 = std::min(r.hi, r2->hi - off);
             if (c0 > c1) continue;
-            const Eigen::Index len = static_cast<Eigen::Index>(c1 - c0 + 1);
-            const std::int64_t src = r2->offset + (c0 + off - r2->lo);
-            const ConstArrayMap w_next(N->W.data() + src, len);
-            const ConstArrayMap v_next(N->V.data() + src, len);
-            const double ra = ctx.action_reward[static_cast<std::size_t>(ij + n_j)];
-            auto seg = b.segment(static_cast<Eigen::Index>(c0 - r.lo), len);
-            seg = seg.max(ra * w_next + gamma * v_next);
+            // successor of cell c (absolute) is at r2->offset + (c + off - r2->lo)
+            slices[count_slices++] = {c0 - r.lo, c1 - r.lo, r2->offset + (r.lo + off - r2->lo),
+                                      ctx.action_reward[static_cast<std::size_t>(ij + n_j)]};
           }
+          row_best(slices, count_slices, N->W.data(), N->V.data(), gamma, n, b.data());
         }
         finish_row(ctx, L, r, g, v, b.data(), terminal);
       }
