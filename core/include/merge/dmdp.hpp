@@ -8,3 +8,4 @@
 #include "merge/dmdp/value_table.hpp"     // ValueTable (values kept for figures)
 #include "merge/dmdp/result.hpp"          // PlanResult, TrajectoryPoint, PlanStats, Feasibility
 #include "merge/dmdp/planner.hpp"         // Planner, plan, PlanOptions, StateEstimate
+#include "merge/dmdp/naive_sweep.hpp"     // naive_sweep: the unoptimised reference sweep

@@ -1,0 +1,98 @@
+#include "merge/sim/run_io.hpp"
+
+#include <cmath>
+#include <sstream>
+
+namespace merge::sim {
+
+using nlohmann::json;
+
+json num(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
+
+namespace {
+std::string cell(double x) {
+  if (!std::isfinite(x)) return "";
+  std::ostringstream os;
+  os.precision(12);
+  os << x;
+  return os.str();
+}
+}  // namespace
+
+json metrics_to_json(const Metrics& m) {
+  return {{"merged", m.merged},
+          {"merged_at_lane_end", m.merged_at_lane_end},
+          {"lane_end_violation", m.lane_end_violation},
+          {"merge_time_s", num(m.merge_time_s)},
+          {"merge_position_m", num(m.merge_position_m)},
+          {"front_id", m.front.id},
+          {"front_gap_m", num(m.front.m)},
+          {"front_gap_s", num(m.front.s)},
+          {"rear_id", m.rear.id},
+          {"rear_gap_m", num(m.rear.m)},
+          {"rear_gap_s", num(m.rear.s)},
+          {"gap_ratio", num(m.gap_ratio)},
+          {"min_gap_m", num(m.min_gap_m)},
+          {"entered_prohibited", m.entered_prohibited},
+          {"prohibited_steps", m.prohibited_steps},
+          {"first_prohibited_t_s", num(m.first_prohibited_t_s)},
+          {"max_abs_accel_mps2", m.max_abs_accel_mps2},
+          {"max_abs_jerk_mps3", m.max_abs_jerk_mps3},
+          {"rms_jerk_mps3", m.rms_jerk_mps3},
+          {"mean_abs_speed_error_mps", m.mean_abs_speed_error_mps},
+          {"plans", m.plan_time.count},
+          {"plan_ms_min", m.plan_time.min_ms},
+          {"plan_ms_avg", m.plan_time.avg_ms},
+          {"plan_ms_max", m.plan_time.max_ms},
+          {"plan_ms_p99", m.plan_time.p99_ms},
+          {"states_avg", m.states_avg},
+          {"states_max", m.states_max},
+          {"fallbacks", m.fallbacks},
+          {"sim_time_s", m.sim_time_s},
+          {"end_reason", m.end_reason}};
+}
+
+json run_to_json(const Run& run, const scenario::Scenario& s, const Metrics& m) {
+  json j;
+  j["scenario"] = s.name;
+  j["planner"] = to_string(run.planner);
+  j["end_reason"] = to_string(run.end);
+  j["error"] = run.error;
+  j["merge"] = {{"merged", run.merge.merged}, {"at_lane_end", run.merge.at_lane_end},
+                {"violation", run.merge.violation}, {"step", run.merge.step},
+                {"t_s", run.merge.t_s}, {"l_m", run.merge.l_m}};
+  j["metrics"] = metrics_to_json(m);
+  j["vehicles"] = json::array();
+  for (const auto& v : s.vehicles)
+    j["vehicles"].push_back({{"id", v.id}, {"label", v.label}, {"length_m", v.length_m}});
+  json steps = json::array();
+  for (const StepRecord& r : run.steps) {
+    json vs = json::array();
+    for (const auto& v : r.vehicles) vs.push_back({{"l_m", v.l_m}, {"v_mps", v.v_mps}});
+    steps.push_back({{"t_s", r.t_s}, {"a_mps2", r.a_mps2}, {"v_mps", r.v_mps}, {"l_m", r.l_m},
+                     {"j_mps3", r.j_mps3}, {"v_max_mps", r.v_max_mps}, {"merged", r.merged},
+                     {"in_prohibited", r.in_prohibited}, {"in_caution", r.in_caution},
+                     {"planned", r.planned}, {"feasible", r.feasible}, {"plan_ms", r.plan_ms},
+                     {"states", r.states}, {"vehicles", vs}});
+  }
+  j["steps"] = std::move(steps);
+  return j;
+}
+
+std::string run_to_csv(const Run& run, const scenario::Scenario& s) {
+  std::ostringstream os;
+  os << "t_s,a_mps2,v_mps,l_m,j_mps3,v_max_mps,merged,in_prohibited,in_caution,feasible,plan_ms,states";
+  for (const auto& v : s.vehicles) os << ',' << v.id << "_l_m," << v.id << "_v_mps";
+  os << '\n';
+  for (const StepRecord& r : run.steps) {
+    os << cell(r.t_s) << ',' << cell(r.a_mps2) << ',' << cell(r.v_mps) << ',' << cell(r.l_m) << ','
+       << cell(r.j_mps3) << ',' << cell(r.v_max_mps) << ',' << (r.merged ? 1 : 0) << ','
+       << (r.in_prohibited ? 1 : 0) << ',' << (r.in_caution ? 1 : 0) << ',' << (r.feasible ? 1 : 0)
+       << ',' << cell(r.plan_ms) << ',' << r.states;
+    for (const auto& v : r.vehicles) os << ',' << cell(v.l_m) << ',' << cell(v.v_mps);
+    os << '\n';
+  }
+  return os.str();
+}
+
+}  // namespace merge::sim
