@@ -122,6 +122,8 @@ CellInfo cell_info(const PlanContext& ctx, int k, double l_m);
 
 /// Upper bound of the bytes of the row grids, computed without allocating anything.
 double grid_bytes_bound(const PlanContext& ctx);
+/// Upper bound of the reachable states, computed without allocating anything.
+double states_bound(const PlanContext& ctx);
 
 /// Forward pass: the rows reachable from the initial state (hulls of positions per row), with
 /// prohibited cells trimmed at both ends of a row and fully prohibited rows dropped. Fills

@@ -24,7 +24,8 @@ std::string mib(double bytes) {
 Status over_budget(double states, double bytes, std::size_t budget, const char* what) {
   std::ostringstream os;
   os << "the lattice needs an estimated " << mib(bytes) << " (" << what << ", "
-     << static_cast<long long>(states) << " states), over the memory budget of "
+     << (states < 9e18 ? std::to_string(static_cast<long long>(states)) : std::string("> 9e18"))
+     << " states), over the memory budget of "
      << mib(static_cast<double>(budget)) << "; coarsen dt/dj, thin positions or raise the budget";
   return Status::Error(ErrorCode::kOverMemoryBudget, os.str());
 }
@@ -46,9 +47,13 @@ struct Planner::Impl {
     ctx = detail::make_context(problem, params);
     const double grid_bound = detail::grid_bytes_bound(ctx);
     if (grid_bound > static_cast<double>(params.memory_budget_bytes)) {
-      estimate.status = over_budget(0, grid_bound, params.memory_budget_bytes,
-                                    "row index alone, before counting states");
-      estimate.bytes = static_cast<std::size_t>(std::min(grid_bound, 1e18));
+      const double states = detail::states_bound(ctx);
+      const double bytes = grid_bound + states * 2 * sizeof(double);
+      estimate.status = over_budget(states, bytes, params.memory_budget_bytes,
+                                    "upper bound: the row index alone is over the budget");
+      estimate.states = static_cast<std::int64_t>(std::min(states, 9e18));
+      estimate.states_exact = false;
+      estimate.bytes = static_cast<std::size_t>(std::min(bytes, 1.8e19));
       return false;
     }
     estimate.states = detail::reachable_set(ctx, layers);

@@ -58,6 +58,24 @@ double grid_bytes_bound(const PlanContext& ctx) {
   return bytes;
 }
 
+double states_bound(const PlanContext& ctx) {
+  // Rows as in grid_bytes_bound; positions of a row within the spread of v*t over [0, v_cap],
+  // on cells of `stride` quanta.
+  const double ng = static_cast<double>(ctx.accel.hi - ctx.accel.lo + 1);
+  const double g_abs = std::max(std::abs(static_cast<double>(ctx.accel.lo)),
+                                std::abs(static_cast<double>(ctx.accel.hi)));
+  double states = 0;
+  for (int k = 0; k <= ctx.params.horizon_steps; ++k) {
+    const IndexRange& s = ctx.speed[static_cast<std::size_t>(k)];
+    const double speeds = static_cast<double>(s.hi - s.lo + 1);
+    const double reach = 2.0 * k * (2.0 * g_abs + ctx.quanta.n_j) + 1.0;
+    const double cells = ctx.params.v_cap_mps * ctx.frame.time(k) /
+                             (ctx.frame.ql_m * static_cast<double>(ctx.stride)) + 1.0;
+    states += std::max(1.0, ng) * std::max(1.0, std::min(speeds, reach)) * cells;
+  }
+  return states;
+}
+
 namespace {
 
 bool prohibited_cell(const WorkLayer& L, double speed_mps, std::int64_t position_index) {

@@ -22,7 +22,9 @@ struct Thinning {
 enum class Origin {
   kAnchored,  // at the exact initial state (default; keeps closed-loop re-planning exact)
   kGlobal,    // at a = v = l = 0: the initial state is rounded to the nearest lattice point.
-              // Provided for comparison and tests; it freezes the acceleration in closed loop.
+              // Provided for comparison and tests. In closed loop with a control period much
+              // shorter than dt it can freeze the acceleration (a 0.1 s period changes a by less
+              // than half a quantum, so rounding may return the same lattice acceleration).
 };
 
 struct LatticeParams {

@@ -27,7 +27,10 @@ struct PlanOptions {
 /// The size of a problem before any value is allocated.
 struct StateEstimate {
   Status status;                 // kOverMemoryBudget when bytes > budget
-  std::int64_t states = 0;       // states of the reachable lattice (exact count of the hull)
+  std::int64_t states = 0;       // states of the reachable lattice: the exact count of the
+                                 // stored hull, or an upper bound when !states_exact
+  bool states_exact = true;      // false: refused before the reachable set was counted (its row
+                                 // index alone was over the budget); states is then a bound
   std::int64_t rows = 0;         // (k, i_g, i_v) rows
   std::size_t bytes = 0;         // [bytes] memory the plan needs
   std::size_t budget_bytes = 0;  // [bytes] the limit it was compared with

@@ -50,7 +50,7 @@ struct ZoneOffsets {
 
 /// Another vehicle as the planner sees it: its zone bounds at every time step k = 0..n_t.
 struct Obstacle {
-  std::vector<ZoneBounds> at_step;  // size horizon_steps + 1
+  std::vector<ZoneBounds> at_step;  // at least horizon_steps + 1 entries (extra ones unused)
 };
 
 /// The paper's linear prediction: the vehicle keeps speed `speed_mps` from `position_m` at t = 0,
