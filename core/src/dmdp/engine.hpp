@@ -16,6 +16,10 @@ namespace merge::dmdp::detail {
 
 /// The sweep keeps one row's actions on the stack: n_j may not exceed this.
 inline constexpr int kMaxJerkLevels = 64;
+/// Cells per vector block of the sweep, and the zeros stored before and after every row so that
+/// a block may read up to kBlock - 1 cells past a row's ends (V = W = 0 there: Q = 0).
+inline constexpr std::int64_t kBlock = 8;
+inline constexpr std::int64_t kPad = kBlock;
 
 /// One (k, i_g, i_v) row: the cells [lo, hi] of its positions. Cell c is the position index
 /// c*stride + residue(k, i_g) (see PlanContext).
@@ -43,10 +47,11 @@ struct WorkLayer {
   std::vector<std::uint8_t> zone;  // 1 if inside some prohibited zone
   std::vector<double> open;        // 0 inside a prohibited zone, else 1 (a multiplier)
   std::vector<std::int64_t> run_end;  // last entry of the run of equal v_max containing entry t
-  // Values of the stored states, row after row.
+  // Values of the stored states, row after row, each row between kPad zeros.
   std::vector<double> V;  // V(s)
   std::vector<double> W;  // V(s) > 0 ? att * r_s(s) : 0, the reward factor of entering s
-  std::int64_t states = 0;
+  std::int64_t states = 0;   // stored states
+  std::int64_t slots = 0;    // array entries: states plus padding
 
   std::int64_t grid_index(int g, std::int64_t v) const {
     if (g < g_min || g > g_max || v < v_min || v > v_max) return -1;

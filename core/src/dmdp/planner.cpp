@@ -104,8 +104,8 @@ PlanResult Planner::plan(const Problem& problem, const LatticeParams& params,
     return result;
   }
   for (auto& L : layers) {
-    L.V.resize(static_cast<std::size_t>(L.states));
-    L.W.resize(static_cast<std::size_t>(L.states));
+    L.V.resize(static_cast<std::size_t>(L.slots));
+    L.W.resize(static_cast<std::size_t>(L.slots));
   }
   impl_->pool.resize(params.threads);
   const auto t1 = Clock::now();
@@ -113,7 +113,7 @@ PlanResult Planner::plan(const Problem& problem, const LatticeParams& params,
   result.stats.sweep_ms = ms_since(t1);
 
   const detail::WorkLayer& first = layers[0];
-  result.value = first.V[0];
+  result.value = first.V[static_cast<std::size_t>(first.grid[static_cast<std::size_t>(first.rows[0])].offset)];
   const auto t2 = Clock::now();
   if (result.value > 0.0) {
     result.feasibility = Feasibility::kFeasible;
@@ -135,13 +135,15 @@ PlanResult Planner::plan(const Problem& problem, const LatticeParams& params,
       detail::WorkLayer& L = layers[k];
       ValueLayer& out = table->layers[k];
       out.k = L.k;
-      for (std::int64_t gi : L.rows) {
+      out.value.reserve(static_cast<std::size_t>(L.states));
+      for (std::int64_t gi : L.rows) {  // rows without the sweep's zero padding
         const detail::RowSpan& r = L.grid[static_cast<std::size_t>(gi)];
         const int g = L.row_g(gi);
-        out.rows.push_back({g, L.row_v(gi), r.lo, r.hi, r.offset, ctx.residue(L.k, g)});
+        const auto offset = static_cast<std::int64_t>(out.value.size());
+        out.rows.push_back({g, L.row_v(gi), r.lo, r.hi, offset, ctx.residue(L.k, g)});
+        const auto row_begin = L.V.begin() + r.offset;
+        out.value.insert(out.value.end(), row_begin, row_begin + r.size());
       }
-      out.value = std::move(L.V);
-      L.V.clear();
     }
     result.values = std::move(table);
   }

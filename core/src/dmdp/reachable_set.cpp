@@ -96,6 +96,7 @@ void finalize_layer(const PlanContext& ctx, WorkLayer& L) {
     p_max = std::max(p_max, ctx.position_index(L.k, g, r.hi));
   }
   L.states = 0;
+  L.slots = kPad;
   L.tab_step = ctx.exact ? 1 : ctx.stride;
   if (p_min > p_max) {
     L.tab_min = 0;
@@ -136,8 +137,9 @@ void finalize_layer(const PlanContext& ctx, WorkLayer& L) {
       r = RowSpan{};
       continue;
     }
-    r.offset = L.states;
+    r.offset = L.slots;
     L.states += r.size();
+    L.slots += r.size() + kPad;
     L.rows.push_back(static_cast<std::int64_t>(gi));
   }
 }
@@ -150,7 +152,8 @@ void reset_layer(WorkLayer& L, int k) {
   L.v_max = -1;
   L.grid.clear();
   L.rows.clear();
-  L.states = 0;  // V and W keep their memory: every stored state is written by the sweep
+  L.states = 0;
+  L.slots = 0;  // V and W keep their memory: every stored state is written by the sweep
 }
 
 }  // namespace
@@ -220,7 +223,7 @@ std::int64_t reachable_set(const PlanContext& ctx, std::vector<WorkLayer>& layer
 std::size_t plan_bytes(const std::vector<WorkLayer>& layers) {
   std::size_t bytes = 0;
   for (const WorkLayer& L : layers) {
-    bytes += static_cast<std::size_t>(L.states) * 2 * sizeof(double);
+    bytes += static_cast<std::size_t>(L.slots) * 2 * sizeof(double);
     bytes += L.grid.size() * sizeof(RowSpan) + L.rows.size() * sizeof(std::int64_t);
     bytes += L.vmax_mps.size() * (3 * sizeof(double) + sizeof(std::int64_t) + 1);
   }

@@ -28,41 +28,25 @@ struct ActionSlice {
   double ra;  // r_a(j)
 };
 
-// best[c] = max(0, max over slices of ra*W[base+c] + gamma*V[base+c]) for c in [0, n).
-// Blocks of kBlock cells keep their running maximum in registers across all actions (the
-// inner fixed-size loops vectorise); cells a slice covers only partly are done one by one.
-// Blocks are Eigen fixed-size arrays: one AVX-512 register (two AVX2 registers) each.
+// best[c] = max(0, max over slices of ra*W[base+c] + gamma*V[base+c]) for c in [0, n), and
+// garbage in best[n .. n + kBlock). Blocks of kBlock cells keep their running maximum in a
+// register (an Eigen fixed-size array: one AVX-512 or two AVX2 registers) across all actions.
+// A block that meets a slice is computed whole: its reads reach at most kBlock - 1 cells past the
+// successor row's ends, into the zero padding, where Q = 0 changes no maximum (Q >= 0).
 // The maximum of a set does not depend on the order it is taken in, so this equals the plain
 // action-by-action loop bit for bit.
 void row_best(const ActionSlice* slices, int count, const double* W, const double* V,
               double gamma, std::int64_t n, double* best) {
-  constexpr std::int64_t kBlock = 8;
   using Block = Eigen::Array<double, kBlock, 1>;
   using BlockMap = Eigen::Map<const Block, Eigen::Unaligned>;
-  std::int64_t b0 = 0;
-  for (; b0 + kBlock <= n; b0 += kBlock) {
+  for (std::int64_t b0 = 0; b0 < n; b0 += kBlock) {
     Block acc = Block::Zero();
     for (int a = 0; a < count; ++a) {
       const ActionSlice& s = slices[a];
-      if (s.c0 <= b0 && b0 + kBlock - 1 <= s.c1) {
-        acc = acc.max(s.ra * BlockMap(W + s.base + b0) + gamma * BlockMap(V + s.base + b0));
-      } else {
-        const std::int64_t lo = std::max(b0, s.c0), hi = std::min(b0 + kBlock - 1, s.c1);
-        for (std::int64_t c = lo; c <= hi; ++c) {
-          const double q = s.ra * W[s.base + c] + gamma * V[s.base + c];
-          acc[c - b0] = acc[c - b0] > q ? acc[c - b0] : q;
-        }
-      }
+      if (b0 > s.c1 || b0 + kBlock - 1 < s.c0) continue;  // no successor stored: Q = 0
+      acc = acc.max(s.ra * BlockMap(W + s.base + b0) + gamma * BlockMap(V + s.base + b0));
     }
     Eigen::Map<Block, Eigen::Unaligned>(best + b0) = acc;
-  }
-  for (std::int64_t c = b0; c < n; ++c) best[c] = 0.0;
-  for (int a = 0; a < count; ++a) {
-    const ActionSlice& s = slices[a];
-    for (std::int64_t c = std::max(b0, s.c0); c <= s.c1; ++c) {
-      const double q = s.ra * W[s.base + c] + gamma * V[s.base + c];
-      best[c] = best[c] > q ? best[c] : q;
-    }
   }
 }
 
@@ -80,6 +64,9 @@ void finish_row(const PlanContext& ctx, WorkLayer& L, const RowSpan& r, int g, s
   double* V = L.V.data() + r.offset;
   double* W = L.W.data() + r.offset;
   const std::int64_t n = r.size();
+  for (std::int64_t p = 0; p < kPad; ++p) V[n + p] = W[n + p] = 0.0;  // padding after the row
+  if (r.offset == kPad)
+    for (std::int64_t p = 1; p <= kPad; ++p) V[-p] = W[-p] = 0.0;  // padding before row 0
   for (std::int64_t i = 0; i < n;) {
     const auto ti = static_cast<std::size_t>(t);
     const std::int64_t run = std::min(n - i, (L.run_end[ti] - t) / t_step + 1);
@@ -126,7 +113,7 @@ std::int64_t value_sweep(const PlanContext& ctx, std::vector<WorkLayer>& layers,
     for (std::int64_t gi : L.rows)
       longest = std::max(longest, static_cast<std::size_t>(L.grid[static_cast<std::size_t>(gi)].size()));
   std::vector<std::vector<double>> best(static_cast<std::size_t>(workers),
-                                       std::vector<double>(longest));
+                                       std::vector<double>(longest + kBlock));
   std::vector<std::int64_t> pairs(static_cast<std::size_t>(workers) * 8, 0);  // padded counters
 
   for (int k = n_t; k >= 0; --k) {
