@@ -24,7 +24,7 @@ struct Headway {
 
 struct ZoneSpec {
   ZoneKind kind = ZoneKind::kOffsets;
-  dmdp::ZoneOffsets offsets{-27.0, -13.0, 13.0, 27.0};  // [m] kOffsets: cr <= pr <= pf <= cf
+  dmdp::ZoneOffsets offsets{-35.0, -15.0, 15.0, 35.0};  // [m] kOffsets: cr <= pr <= pf <= cf
   Headway prohibited{3.0, 0.3};                         // kHeadway: the prohibited gap
   Headway caution{5.0, 1.0};                            // kHeadway: the ideal (caution) gap
 };

@@ -1,0 +1,60 @@
+// merge-studio: dispatches a command (cli/cmd_*.cpp), or starts the GUI when there is none.
+#include <exception>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "cli/command.hpp"
+#include "cli/common.hpp"
+#include "merge/scenario/scenario_io.hpp"
+
+namespace {
+
+void usage(std::ostream& os) {
+  os << "usage: merge-studio [COMMAND [ARGS...]]\n"
+        "  With no command, starts the GUI.\n\ncommands:\n";
+  for (const auto& c : merge::cli::list_commands()) {
+    std::string n = c.name;
+    n.resize(std::max<std::size_t>(n.size(), 10), ' ');
+    os << "  " << n << "  " << c.summary << "\n";
+  }
+  os << "\n`merge-studio COMMAND --help` shows a command's options.\n"
+        "Exit status: 0 success, 1 failed run, 2 bad input.\n";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace merge::cli;
+  if (argc < 2) return run_gui(argc, argv);
+  const std::string name = argv[1];
+  if (name == "--help" || name == "-h" || name == "help") {
+    usage(std::cout);
+    return kExitOk;
+  }
+  const Command* cmd = find_command(name);
+  if (!cmd) {
+    std::cerr << "merge-studio: unknown command '" << name << "'\n";
+    usage(std::cerr);
+    return kExitBadInput;
+  }
+  std::vector<std::string> args(argv + 2, argv + argc);
+  for (const auto& a : args)
+    if (a == "--help" || a == "-h") {
+      std::cout << cmd->help;
+      return kExitOk;
+    }
+  try {
+    return cmd->run(args);
+  } catch (const UsageError& e) {
+    std::cerr << "merge-studio " << name << ": " << e.what() << "\n(see merge-studio " << name
+              << " --help)\n";
+    return kExitBadInput;
+  } catch (const merge::scenario::ScenarioError& e) {
+    std::cerr << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "merge-studio " << name << ": " << e.what() << "\n";
+    return kExitFailed;
+  }
+}

@@ -1,0 +1,80 @@
+// Exit codes of the built merge-studio binary.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sys/wait.h>
+
+namespace {
+const std::string kBin = std::string(MERGE_BINARY_DIR) + "/merge-studio";
+const std::string kScn = std::string(MERGE_SOURCE_DIR) + "/scenarios/";
+const std::string kCoarse = " --set planner.lattice.dj_mps3=1";
+
+int run(const std::string& args, const std::string& out = "/dev/null",
+        const std::string& err = "/dev/null") {
+  const int r = std::system((kBin + " " + args + " >" + out + " 2>" + err).c_str());
+  return WIFEXITED(r) ? WEXITSTATUS(r) : -1;
+}
+std::string slurp(const std::string& p) {
+  std::ifstream in(p);
+  return {std::istreambuf_iterator<char>(in), {}};
+}
+}  // namespace
+
+TEST(Cli, HelpAndUnknown) {
+  if (!std::filesystem::exists(kBin)) GTEST_SKIP() << "merge-studio not built";
+  EXPECT_EQ(run("--help"), 0);
+  for (const char* c : {"plan", "simulate", "compare", "batch"}) EXPECT_EQ(run(std::string(c) + " --help"), 0);
+  EXPECT_EQ(run("frobnicate"), 2);
+  EXPECT_EQ(run("simulate"), 2);
+  EXPECT_EQ(run("simulate " + kScn + "empty_road.json --planner foo"), 2);
+  EXPECT_EQ(run("simulate " + kScn + "empty_road.json --bogus 1"), 2);
+}
+
+TEST(Cli, PlanPrintsJson) {
+  if (!std::filesystem::exists(kBin)) GTEST_SKIP();
+  const std::string out = std::filesystem::temp_directory_path() / "merge_cli_plan.json";
+  EXPECT_EQ(run("plan " + kScn + "paper_scenario1.json" + kCoarse, out), 0);
+  const std::string t = slurp(out);
+  for (const char* k : {"\"feasible\": true", "\"value\"", "\"jerk\"", "\"trajectory\"", "\"stats\"",
+                        "\"states\"", "\"state_action_pairs\"", "\"time_ms\""})
+    EXPECT_NE(t.find(k), std::string::npos) << k;
+  std::filesystem::remove(out);
+}
+
+TEST(Cli, BadScenarioFileNamesFilePointerReason) {
+  if (!std::filesystem::exists(kBin)) GTEST_SKIP();
+  const auto dir = std::filesystem::temp_directory_path();
+  const std::string bad = dir / "merge_cli_bad.json";
+  std::string text = slurp(kScn + "paper_scenario1.json");
+  text.replace(text.find("\"name\""), 6, "\"nmae\"");
+  { std::ofstream(bad) << text; }
+  const std::string err = dir / "merge_cli_err.txt";
+  const std::string runfile = dir / "merge_cli_never.json";
+  std::filesystem::remove(runfile);
+  EXPECT_EQ(run("simulate " + bad + " --out " + runfile, "/dev/null", err), 2);
+  EXPECT_NE(slurp(err).find(bad + ": /nmae: unknown field"), std::string::npos) << slurp(err);
+  EXPECT_FALSE(std::filesystem::exists(runfile));
+  EXPECT_EQ(run("simulate " + kScn + "paper_scenario1.json --set planner.lattice.gama=0.9", "/dev/null", err), 2);
+  EXPECT_NE(slurp(err).find("/planner/lattice/gama: unknown field"), std::string::npos);
+  std::filesystem::remove(bad);
+  std::filesystem::remove(err);
+}
+
+TEST(Cli, SimulateWritesRunAndBatchSweeps) {
+  if (!std::filesystem::exists(kBin)) GTEST_SKIP();
+  const auto dir = std::filesystem::temp_directory_path();
+  const std::string csv = dir / "merge_cli_run.csv";
+  EXPECT_EQ(run("simulate " + kScn + "paper_scenario1.json --planner idm --out " + csv), 0);
+  EXPECT_EQ(slurp(csv).rfind("t_s,a_mps2,v_mps,l_m", 0), 0u);
+  const std::string sum = dir / "merge_cli_sum.json";
+  EXPECT_EQ(run("batch " + kScn + "empty_road.json --planner both --set sim.duration_s=3,4" + kCoarse +
+                " --out " + sum),
+            0);
+  const std::string t = slurp(sum);
+  EXPECT_NE(t.find("sim.duration_s=4"), std::string::npos);
+  EXPECT_NE(t.find("\"idm\""), std::string::npos);
+  std::filesystem::remove(csv);
+  std::filesystem::remove(sum);
+}

@@ -1,0 +1,192 @@
+// The simulator's exact integration, fallback, merge rule and metrics, and the paper's results
+// on the shipped scenario files (coarse grid dj = 1 m/s^3 to keep the suite fast).
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "merge/scenario/scenario_io.hpp"
+#include "merge/sim/metrics.hpp"
+#include "merge/sim/simulator.hpp"
+
+using namespace merge;
+
+namespace {
+scenario::Scenario load(const std::string& name, double dj = 1.0) {
+  auto s = scenario::load_scenario(std::string(MERGE_SOURCE_DIR) + "/scenarios/" + name);
+  s.planner.lattice.dj_mps3 = dj;
+  return s;
+}
+}  // namespace
+
+TEST(Simulator, IntegrateJerkIsExact) {
+  const sim::EgoKinematics s{0.5, 20.0, 100.0};
+  const double j = -1.5, T = 0.1;
+  const auto n = sim::integrate_jerk(s, j, T);
+  EXPECT_DOUBLE_EQ(n.a_mps2, 0.5 + j * T);
+  EXPECT_NEAR(n.v_mps, 20.0 + 0.5 * T + 0.5 * j * T * T, 1e-14);
+  EXPECT_NEAR(n.l_m, 100.0 + 20.0 * T + 0.25 * T * T + j * T * T * T / 6.0, 1e-12);
+  // Ten periods of 0.1 s equal one of 1 s (constant jerk).
+  sim::EgoKinematics a = s;
+  for (int i = 0; i < 10; ++i) a = sim::integrate_jerk(a, j, 0.1);
+  const auto b = sim::integrate_jerk(s, j, 1.0);
+  EXPECT_NEAR(a.a_mps2, b.a_mps2, 1e-12);
+  EXPECT_NEAR(a.v_mps, b.v_mps, 1e-12);
+  EXPECT_NEAR(a.l_m, b.l_m, 1e-11);
+}
+
+TEST(Simulator, IntegrateStopsAtZeroSpeed) {
+  // v = 1, a = -2: stops at t = 0.5 after 0.25 m, and stays.
+  const auto n = sim::integrate_jerk({-2.0, 1.0, 0.0}, 0.0, 1.0);
+  EXPECT_DOUBLE_EQ(n.v_mps, 0.0);
+  EXPECT_DOUBLE_EQ(n.a_mps2, 0.0);
+  EXPECT_NEAR(n.l_m, 0.25, 1e-12);
+  // With jerk: v = 1 - 2t + t^2 (a=-2, j=2) touches 0 at t = 1 without going below.
+  const auto m = sim::integrate_jerk({-3.0, 1.0, 0.0}, 2.0, 1.0);  // v = 1 - 3t + t^2: root 0.381966
+  const double tau = (3.0 - std::sqrt(5.0)) / 2.0;
+  EXPECT_DOUBLE_EQ(m.v_mps, 0.0);
+  EXPECT_NEAR(m.l_m, tau - 1.5 * tau * tau + tau * tau * tau / 3.0, 1e-12);
+}
+
+TEST(Simulator, FallbackBrakesWithinLimits) {
+  EXPECT_DOUBLE_EQ(sim::fallback_jerk(0.0, 2.0, 2.0, 0.1), -2.0);
+  EXPECT_NEAR(sim::fallback_jerk(-1.9, 2.0, 2.0, 0.1), -1.0, 1e-12);  // reaches -2 exactly
+  EXPECT_NEAR(sim::fallback_jerk(-2.0, 2.0, 2.0, 0.1), 0.0, 1e-12);
+}
+
+TEST(Simulator, ZoneRelation) {
+  const dmdp::ZoneBounds z{-35, -15, 15, 35};
+  EXPECT_EQ(sim::zone_relation(z, -40), sim::ZoneRelation::kFree);
+  EXPECT_EQ(sim::zone_relation(z, -20), sim::ZoneRelation::kCaution);
+  EXPECT_EQ(sim::zone_relation(z, 0), sim::ZoneRelation::kProhibited);
+  EXPECT_EQ(sim::zone_relation(z, 15), sim::ZoneRelation::kProhibited);
+  EXPECT_EQ(sim::zone_relation(z, 36), sim::ZoneRelation::kFree);
+}
+
+TEST(Metrics, HandMadeRun) {
+  scenario::Scenario s;
+  s.road = {100, 150, 300, 25};
+  s.ego.length_m = 5;
+  s.vehicles.resize(2);
+  s.vehicles[0].id = "front";
+  s.vehicles[1].id = "rear";
+  sim::Run run;
+  auto step = [](double t, double a, double v, double l, double j, double vmax, double ms,
+                 std::vector<sim::VehicleSample> vs, bool planned = true) {
+    sim::StepRecord r;
+    r.t_s = t, r.a_mps2 = a, r.v_mps = v, r.l_m = l, r.j_mps3 = j, r.v_max_mps = vmax;
+    r.plan_ms = ms, r.planned = planned, r.vehicles = std::move(vs), r.states = 10;
+    return r;
+  };
+  run.steps.push_back(step(0.0, 0.0, 20, 90, 1.0, 25, 3.0, {{150, 20, 0}, {60, 20, 0}}));
+  run.steps.push_back(step(0.1, 0.1, 20, 110, -2.0, 25, 1.0, {{152, 20, 0}, {100, 20, 0}}));
+  run.steps.push_back(step(0.2, -0.1, 22, 120, 0.0, 25, 2.0, {{154, 20, 0}, {104, 10, 0}}, false));
+  run.steps[1].in_prohibited = true;
+  run.merge = {true, false, false, 2, 0.2, 120};
+  run.end = sim::EndReason::kAfterMerge;
+  const auto m = sim::compute_metrics(run, s);
+  EXPECT_TRUE(m.merged);
+  EXPECT_DOUBLE_EQ(m.merge_time_s, 0.2);
+  EXPECT_EQ(m.front.id, "front");
+  EXPECT_DOUBLE_EQ(m.front.m, 154 - 5 - 120);    // 29
+  EXPECT_DOUBLE_EQ(m.front.s, 29.0 / 22.0);
+  EXPECT_EQ(m.rear.id, "rear");
+  EXPECT_DOUBLE_EQ(m.rear.m, 120 - 5 - 104);     // 11
+  EXPECT_DOUBLE_EQ(m.rear.s, 11.0 / 10.0);
+  EXPECT_DOUBLE_EQ(m.gap_ratio, 29.0 / 11.0);
+  EXPECT_DOUBLE_EQ(m.min_gap_m, 5.0);            // step 1: 110 - 5 - 100
+  EXPECT_TRUE(m.entered_prohibited);
+  EXPECT_EQ(m.prohibited_steps, 1);
+  EXPECT_DOUBLE_EQ(m.first_prohibited_t_s, 0.1);
+  EXPECT_DOUBLE_EQ(m.max_abs_accel_mps2, 0.1);
+  EXPECT_DOUBLE_EQ(m.max_abs_jerk_mps3, 2.0);    // only executed periods
+  EXPECT_DOUBLE_EQ(m.rms_jerk_mps3, std::sqrt((1.0 + 4.0) / 2.0));
+  EXPECT_DOUBLE_EQ(m.mean_abs_speed_error_mps, (5.0 + 5.0 + 3.0) / 3.0);
+  EXPECT_EQ(m.plan_time.count, 2);
+  EXPECT_DOUBLE_EQ(m.plan_time.min_ms, 1.0);
+  EXPECT_DOUBLE_EQ(m.plan_time.avg_ms, 2.0);
+  EXPECT_DOUBLE_EQ(m.plan_time.max_ms, 3.0);
+  EXPECT_DOUBLE_EQ(m.plan_time.p99_ms, 3.0);
+  EXPECT_EQ(m.end_reason, "after_merge");
+}
+
+TEST(Metrics, TimingPercentile) {
+  std::vector<double> v;
+  for (int i = 1; i <= 200; ++i) v.push_back(i);
+  const auto t = sim::timing_stats(v);
+  EXPECT_DOUBLE_EQ(t.p99_ms, 198.0);
+  EXPECT_DOUBLE_EQ(t.avg_ms, 100.5);
+}
+
+TEST(Simulator, ClosedLoopEgoFollowsItsPlannedJerkExactly) {
+  auto s = load("empty_road.json");
+  s.sim.duration_s = 2.0;
+  const auto run = sim::simulate(s);
+  ASSERT_GE(run.steps.size(), 2u);
+  for (std::size_t i = 0; i + 1 < run.steps.size(); ++i) {
+    const auto& r = run.steps[i];
+    const auto n = sim::integrate_jerk({r.a_mps2, r.v_mps, r.l_m}, r.j_mps3, 0.1);
+    EXPECT_DOUBLE_EQ(run.steps[i + 1].l_m, n.l_m);
+    EXPECT_DOUBLE_EQ(run.steps[i + 1].v_mps, n.v_mps);
+    EXPECT_TRUE(r.feasible);
+  }
+}
+
+TEST(Simulator, BlockedRampStopsBeforeTheMergeSection) {
+  const auto s = load("blocked_ramp.json");
+  const auto run = sim::simulate(s);
+  const auto m = sim::compute_metrics(run, s);
+  EXPECT_FALSE(m.merged);
+  EXPECT_FALSE(m.entered_prohibited);
+  EXPECT_LT(run.steps.back().l_m, s.road.merge_start_m);
+  EXPECT_LT(run.steps.back().v_mps, 0.5);
+}
+
+TEST(PaperResults, Scenario1BalancedGapsAndIdmCloserToRear) {
+  const auto s = load("paper_scenario1.json");
+  sim::SimOptions o;
+  const auto d = sim::compute_metrics(sim::simulate(s, o), s);
+  ASSERT_TRUE(d.merged);
+  EXPECT_EQ(d.front.id, "v1");
+  EXPECT_EQ(d.rear.id, "v2");
+  EXPECT_GE(d.gap_ratio, 0.67);
+  EXPECT_LE(d.gap_ratio, 1.5);
+  EXPECT_FALSE(d.entered_prohibited);
+  o.planner = sim::PlannerKind::kIdm;
+  const auto i = sim::compute_metrics(sim::simulate(s, o), s);
+  ASSERT_TRUE(i.merged);
+  EXPECT_EQ(i.front.id, "v1");
+  EXPECT_EQ(i.rear.id, "v2");
+  EXPECT_LT(i.rear.m, i.front.m);
+  std::printf("scenario 1: dmdp front %.1f rear %.1f ratio %.2f | idm front %.1f rear %.1f ratio %.2f\n",
+              d.front.m, d.rear.m, d.gap_ratio, i.front.m, i.rear.m, i.gap_ratio);
+}
+
+TEST(PaperResults, Scenario2DecelerateThenMergeAtAProperDistance) {
+  const auto s = load("paper_scenario2.json");
+  const auto run = sim::simulate(s);
+  const auto d = sim::compute_metrics(run, s);
+  ASSERT_TRUE(d.merged);
+  EXPECT_FALSE(d.entered_prohibited);
+  EXPECT_EQ(d.fallbacks, 0);
+  // Accelerates first, then decelerates for a while (at least 1 s below -0.2 m/s^2).
+  std::size_t k = 0;
+  while (k < run.steps.size() && run.steps[k].a_mps2 < 0.3) ++k;
+  ASSERT_LT(k, run.steps.size()) << "never accelerated";
+  double decel_time = 0;
+  for (std::size_t i = k; i < static_cast<std::size_t>(run.merge.step); ++i)
+    if (run.steps[i].a_mps2 < -0.2) decel_time += s.planner.control_period_s;
+  EXPECT_GE(decel_time, 1.0);
+  // Merges behind the hinderer with the rear gap at least the ideal (caution) distance.
+  EXPECT_EQ(d.front.id, "v2");
+  ASSERT_FALSE(d.rear.id.empty());
+  const auto& rear = s.vehicles[2];
+  const double ideal = rear.zones.offsets.cf_m - s.ego.length_m;  // bumper gap at cf
+  EXPECT_GE(d.rear.m, ideal);
+  sim::SimOptions o;
+  o.planner = sim::PlannerKind::kIdm;
+  const auto i = sim::compute_metrics(sim::simulate(s, o), s);
+  std::printf("scenario 2: dmdp front %.1f rear %.1f prohibited %d | idm front %.1f rear %.1f "
+              "prohibited %d (%d steps) min gap %.1f\n",
+              d.front.m, d.rear.m, d.entered_prohibited, i.front.m, i.rear.m,
+              i.entered_prohibited, i.prohibited_steps, i.min_gap_m);
+}
