@@ -94,6 +94,17 @@ Run simulate(const scenario::Scenario& s, const SimOptions& options) {
   for (const auto& v : s.vehicles) motions.emplace_back(v);
   dmdp::Planner planner;
   EgoKinematics ego{s.ego.a_mps2, s.ego.v_mps, s.ego.l_m};
+  if (options.planner == PlannerKind::kDmdp) {
+    // Warm-up, not timed and not used: the planner allocates and touches its buffers once, as a
+    // vehicle's planner does at start-up, so the first control period is not charged with the
+    // page faults of fresh memory (0.1-0.2 s for the ~40 MB of the reference grid on this VM).
+    std::vector<VehicleSample> at_start;
+    for (const auto& m : motions) {
+      const MotionState st = m.at(0.0);
+      at_start.push_back({st.l_m, st.v_mps, st.a_mps2});
+    }
+    planner.plan(make_problem(s, ego, at_start, false), lat);
+  }
   bool merged = false;
   double standstill_since = -1;
   const long max_steps = static_cast<long>(std::ceil(s.sim.duration_s / T - 1e-9));
