@@ -3,8 +3,59 @@
 #   render/  plots on ImDrawList, the OSMesa offscreen context, PNG output (shared with the GUI)
 #   gui/     the interactive Dear ImGui front end (GLFW window, or offscreen for tests)
 #   main.cpp dispatches a command, or starts the GUI when there is none.
+
+# ---- Dear ImGui (Debian's libimgui-dev 1.86) and OSMesa -----------------------------------------
+# libimgui.a holds the ImGui core and prebuilt backends. Its OpenGL3 backend finds GL by dlopening
+# libGL, which gives dead pointers in an OSMesa context; so merge_render compiles the backend from
+# Debian's source with IMGUI_IMPL_OPENGL_LOADER_CUSTOM and fills ImGui's gl3w pointer table from
+# the API that owns the context (OSMesaGetProcAddress here, glfwGetProcAddress in the GUI), see
+# render/gl_loader.hpp. Our objects define ImGui_ImplOpenGL3_* and imgl3w*, so the linker never
+# pulls libimgui.a's own imgui_impl_opengl3.o. Never link -lGL together with -lOSMesa.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(MERGE_OSMESA REQUIRED osmesa)
+find_library(MERGE_IMGUI_LIBRARY NAMES libimgui.a imgui REQUIRED)
+find_path(MERGE_IMGUI_INCLUDE_DIR imgui.h PATHS /usr/include/imgui REQUIRED)
+find_library(MERGE_STB_LIBRARY NAMES stb REQUIRED)  # libimgui.a's font code uses stb_truetype
+find_path(MERGE_STB_INCLUDE_DIR stb_image_write.h PATHS /usr/include/stb REQUIRED)
+set(MERGE_IMGUI_BACKEND_SOURCE_DIR /usr/share/doc/libimgui-dev/examples/backends
+    CACHE PATH "Folder of Dear ImGui's backend sources (imgui_impl_opengl3.cpp)")
+if(NOT EXISTS ${MERGE_IMGUI_BACKEND_SOURCE_DIR}/imgui_impl_opengl3.cpp)
+  message(FATAL_ERROR "imgui_impl_opengl3.cpp not found in ${MERGE_IMGUI_BACKEND_SOURCE_DIR} "
+                      "(install libimgui-dev or set MERGE_IMGUI_BACKEND_SOURCE_DIR)")
+endif()
+
+# ---- merge_render: the plots, the offscreen context, PNG files, the report ---------------------
+file(GLOB MERGE_RENDER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/render/*.cpp)
+# The adapter from simulator runs to figure data needs merge_sim.
+list(FILTER MERGE_RENDER_SOURCES EXCLUDE REGEX "figure_data_sim\\.cpp$")
+set(MERGE_IMGUI_OPENGL3_SOURCE ${MERGE_IMGUI_BACKEND_SOURCE_DIR}/imgui_impl_opengl3.cpp)
+add_library(merge_render STATIC ${MERGE_RENDER_SOURCES} ${MERGE_IMGUI_OPENGL3_SOURCE})
+set_source_files_properties(${MERGE_IMGUI_OPENGL3_SOURCE} PROPERTIES
+  COMPILE_DEFINITIONS IMGUI_IMPL_OPENGL_LOADER_CUSTOM
+  COMPILE_OPTIONS "-include;${CMAKE_CURRENT_SOURCE_DIR}/render/gl_backend_prefix.h;-w")
+target_include_directories(merge_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
+                                               ${PROJECT_SOURCE_DIR}/core/include)
+target_include_directories(merge_render SYSTEM PUBLIC ${MERGE_IMGUI_INCLUDE_DIR}
+  ${MERGE_IMGUI_INCLUDE_DIR}/backends ${MERGE_STB_INCLUDE_DIR} ${MERGE_OSMESA_INCLUDE_DIRS})
+target_link_libraries(merge_render PUBLIC ${MERGE_IMGUI_LIBRARY} ${MERGE_STB_LIBRARY}
+                                          ${MERGE_OSMESA_LINK_LIBRARIES}
+                                          ${CMAKE_DL_LIBS} Threads::Threads PRIVATE merge_warnings)
+if(TARGET merge_sim)
+  target_sources(merge_render PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/render/figure_data_sim.cpp)
+  target_link_libraries(merge_render PUBLIC merge_sim)
+  target_compile_definitions(merge_render PUBLIC MERGE_RENDER_HAS_SIM=1)
+endif()
+
+# ---- merge-studio -------------------------------------------------------------------------------
 file(GLOB MERGE_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
-add_executable(merge-studio ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp ${MERGE_CLI_SOURCES})
-target_include_directories(merge-studio PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(merge-studio PRIVATE merge_sim merge_warnings)
-set_target_properties(merge-studio PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp AND TARGET merge_sim)
+  add_executable(merge-studio ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp ${MERGE_CLI_SOURCES})
+  target_include_directories(merge-studio PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(merge-studio PRIVATE merge_sim merge_render merge_warnings)
+  set_target_properties(merge-studio PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+endif()
+
+# ---- merge_gui: the interactive front end (app/gui/CMakeLists.txt) -------------------------------
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/gui/CMakeLists.txt AND TARGET merge-studio)
+  add_subdirectory(gui)
+endif()

@@ -1,0 +1,127 @@
+#include "render/figure_common.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+namespace merge::render {
+
+double speed_limit_at(const std::vector<dmdp::SpeedLimitPoint>& pts, double l) {
+  if (pts.empty()) return kNaN;
+  if (l <= pts.front().l_m) return pts.front().v_mps;
+  if (l >= pts.back().l_m) return pts.back().v_mps;
+  for (std::size_t i = 1; i < pts.size(); ++i)
+    if (l <= pts[i].l_m) {
+      const double f = (l - pts[i - 1].l_m) / (pts[i].l_m - pts[i - 1].l_m);
+      return pts[i - 1].v_mps + f * (pts[i].v_mps - pts[i - 1].v_mps);
+    }
+  return pts.back().v_mps;
+}
+
+SeriesStyle PlotStyle::ego(int index, const char* planner_name) const {
+  std::string n = planner_name != nullptr ? planner_name : "";
+  std::transform(n.begin(), n.end(), n.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  if (n.find("dmdp") != std::string::npos) return ego_dmdp;
+  if (n.find("idm") != std::string::npos) return ego_idm;
+  switch (index % 3) {
+    case 0: return ego_dmdp;
+    case 1: return ego_idm;
+    default: return ego_other;
+  }
+}
+
+SeriesStyle PlotStyle::vehicle_line(int index) const {
+  SeriesStyle v = vehicle;
+  static constexpr LineStyle kLines[] = {LineStyle::kSolid, LineStyle::kDashed, LineStyle::kDotted,
+                                         LineStyle::kDashDot};
+  static constexpr Marker kMarkers[] = {Marker::kNone, Marker::kDiamond, Marker::kCross,
+                                        Marker::kTriangle};
+  v.line = kLines[index % 4];
+  v.marker = kMarkers[index % 4];
+  v.marker_px = 5.5f;
+  v.marker_spacing_px = 140.0f;
+  return v;
+}
+
+const char* figure_name(FigureKind k) {
+  switch (k) {
+    case FigureKind::kPositionTime: return "position";
+    case FigureKind::kVelocityTime: return "velocity";
+    case FigureKind::kVelocityPosition: return "speed-limit";
+    case FigureKind::kAccelJerk: return "accel-jerk";
+    case FigureKind::kValueMap: return "value-map";
+    case FigureKind::kCalcTime: return "calc-time";
+  }
+  return "?";
+}
+
+const char* figure_title(FigureKind k) {
+  switch (k) {
+    case FigureKind::kPositionTime: return "Position over time";
+    case FigureKind::kVelocityTime: return "Velocity over time";
+    case FigureKind::kVelocityPosition: return "Velocity over position and the speed limit";
+    case FigureKind::kAccelJerk: return "Acceleration and jerk over time";
+    case FigureKind::kValueMap: return "Value function of one plan";
+    case FigureKind::kCalcTime: return "Calculation time per re-plan";
+  }
+  return "?";
+}
+
+std::optional<FigureKind> figure_from_name(const std::string& name) {
+  for (FigureKind k : kAllFigures)
+    if (name == figure_name(k)) return k;
+  return std::nullopt;
+}
+
+const ViewLimits& FigureView::panel(std::size_t i) const {
+  static const ViewLimits kAuto{};
+  return i < panels.size() ? panels[i] : kAuto;
+}
+
+FigureLayout plot_figure(FigureKind k, ImDrawList* dl, ImVec2 min, ImVec2 max,
+                         const FigureData& d, const PlotStyle& style, const FigureView& view) {
+  switch (k) {
+    case FigureKind::kPositionTime: return plot_position_time(dl, min, max, d, style, view);
+    case FigureKind::kVelocityTime: return plot_velocity_time(dl, min, max, d, style, view);
+    case FigureKind::kVelocityPosition: return plot_velocity_position(dl, min, max, d, style, view);
+    case FigureKind::kAccelJerk: return plot_accel_jerk(dl, min, max, d, style, view);
+    case FigureKind::kValueMap: return plot_value_map(dl, min, max, d, style, view);
+    case FigureKind::kCalcTime: return plot_calc_time(dl, min, max, d, style, view);
+  }
+  return {};
+}
+
+bool figure_available(FigureKind k, const FigureData& d) {
+  if (k == FigureKind::kValueMap) return d.has_value_map && !d.value_map.cells.empty();
+  if (k == FigureKind::kCalcTime)
+    return std::any_of(d.egos.begin(), d.egos.end(), [](const EgoTrack& e) { return !e.plan_ms.empty(); });
+  return !d.egos.empty() || !d.vehicles.empty();
+}
+
+namespace detail {
+
+SeriesStyle ego_style(const PlotStyle& st, const FigureData& d, std::size_t i) {
+  return st.ego(static_cast<int>(i), d.egos[i].planner.c_str());
+}
+
+float marker_phase(std::size_t i) { return 20.0f + 30.0f * static_cast<float>(i); }
+
+std::string fmt(double v, int decimals) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
+  return buf;
+}
+
+void add_all_y(DataBounds& b, const std::vector<double>& ys) {
+  for (double y : ys) b.add_y(y);
+}
+void add_all_x(DataBounds& b, const std::vector<double>& xs) {
+  for (double x : xs) b.add_x(x);
+}
+void add_time_range(DataBounds& b, const FigureData& d) {
+  for (const auto& e : d.egos) add_all_x(b, e.t_s);
+  for (const auto& v : d.vehicles) add_all_x(b, v.t_s);
+}
+
+}  // namespace detail
+}  // namespace merge::render

@@ -1,0 +1,24 @@
+#pragma once
+// Helpers shared by the figure files (internal to merge_render).
+#include <string>
+#include <vector>
+
+#include "render/figures.hpp"
+
+namespace merge::render::detail {
+
+/// The ego series' styles, in track order.
+SeriesStyle ego_style(const PlotStyle& st, const FigureData& d, std::size_t i);
+/// Marker phase of series i so that markers of different series do not sit on top of each other.
+float marker_phase(std::size_t i);
+/// "12.3"
+std::string fmt(double v, int decimals);
+/// The view of panel i, or an empty (auto) one.
+inline const ViewLimits& view_of(const FigureView& v, std::size_t i) { return v.panel(i); }
+/// Adds every sample of a vector to a DataBounds axis.
+void add_all_y(DataBounds& b, const std::vector<double>& ys);
+void add_all_x(DataBounds& b, const std::vector<double>& xs);
+/// The time range of all egos and vehicles.
+void add_time_range(DataBounds& b, const FigureData& d);
+
+}  // namespace merge::render::detail

@@ -1,0 +1,80 @@
+#pragma once
+// Everything the figures draw, as plain arrays: filled from the simulator's runs by
+// build_figure_data (figure_data_sim.hpp), or by hand in tests and the GUI. SI units throughout.
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "merge/dmdp/problem.hpp"
+#include "merge/dmdp/result.hpp"
+#include "merge/dmdp/value_table.hpp"
+
+namespace merge::render {
+
+inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+/// The ego's closed-loop run under one planner.
+struct EgoTrack {
+  std::string planner;  // shown in legends: "DMDP", "IDM"
+  std::vector<double> t_s, l_m, v_mps, a_mps2, j_mps3;  // one sample per control step
+  std::vector<double> v_max_mps;                        // the limit at the ego's position
+  std::vector<double> plan_t_s, plan_ms;                // calculation time of each re-plan
+  bool merged = false;                                  // the merge happened
+  double merge_t_s = kNaN, merge_l_m = kNaN;            // where and when
+};
+
+/// A target-lane vehicle: its path and its zone bounds (absolute ego positions) over time.
+struct VehicleTrack {
+  std::string name;  // "v1 (lead)"
+  std::vector<double> t_s, l_m, v_mps;
+  std::vector<double> cr_m, pr_m, pf_m, cf_m;  // same length as t_s
+};
+
+/// One plan's value function, for the "intermediate result" figure.
+struct ValueMap {
+  std::string planner = "DMDP";
+  double plan_t_s = 0;   // [s] simulation time of the plan (the map's t is relative to it)
+  double dt_s = 0.5;     // [s] lattice time step
+  double cell_m = 0.5;   // [m] position cell of the value table
+  std::vector<dmdp::ValueTable::Cell> cells;          // best value over (a, v) per (t, l)
+  std::vector<dmdp::TrajectoryPoint> plan;            // the optimal trajectory
+  struct ZoneTrack {                                  // a vehicle's predicted zones
+    std::string name;
+    std::vector<double> t_s;                          // relative to the plan
+    std::vector<double> cr_m, pr_m, pf_m, cf_m;
+  };
+  std::vector<ZoneTrack> zones;
+  double value = 0;  // V(initial state)
+};
+
+/// A table of metrics: one column per planner.
+struct MetricTable {
+  std::vector<std::string> columns;  // planner names
+  struct Row {
+    std::string name;                 // "merge time [s]"
+    std::vector<std::string> values;  // one per column
+  };
+  std::vector<Row> rows;
+};
+
+struct FigureData {
+  std::string scenario;     // short name, used in file names: "paper_scenario1"
+  std::string description;  // one sentence
+  std::vector<EgoTrack> egos;
+  std::vector<VehicleTrack> vehicles;
+  double merge_start_m = kNaN;  // [m] where the ramp starts beside the target lane
+  double merge_by_m = kNaN;     // [m] the merge-by point
+  double lane_end_m = kNaN;     // [m] the end of the ramp
+  std::vector<dmdp::SpeedLimitPoint> speed_limit;  // ramp v_max(l)
+  double target_lane_speed_limit_mps = kNaN;       // v_max once merged
+  double a_max_mps2 = 2.0, j_max_mps3 = 2.0;       // planner limits
+  bool has_value_map = false;
+  ValueMap value_map;
+  MetricTable metrics;
+};
+
+/// v_max(l) of a profile: piecewise linear, constant beyond the ends (NaN when empty).
+double speed_limit_at(const std::vector<dmdp::SpeedLimitPoint>& points, double l_m);
+
+}  // namespace merge::render

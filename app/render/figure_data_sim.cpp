@@ -1,0 +1,191 @@
+#include "render/figure_data_sim.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+#include "merge/dmdp/planner.hpp"
+#include "merge/sim/metrics.hpp"
+
+namespace merge::render {
+
+namespace {
+
+std::string num(double v, int decimals) {
+  if (!std::isfinite(v)) return "\xE2\x80\x93";  // en dash
+  char b[64];
+  std::snprintf(b, sizeof b, "%.*f", decimals, v);
+  return b;
+}
+
+std::string planner_label(sim::PlannerKind k) {
+  return k == sim::PlannerKind::kDmdp ? "DMDP" : "IDM";
+}
+
+void fill_metrics(const scenario::Scenario& s, const std::vector<sim::Run>& runs, MetricTable* t) {
+  std::vector<sim::Metrics> ms;
+  for (const auto& r : runs) {
+    t->columns.push_back(planner_label(r.planner));
+    ms.push_back(sim::compute_metrics(r, s));
+  }
+  auto row = [&](const std::string& name, auto value) {
+    MetricTable::Row r{name, {}};
+    for (const auto& m : ms) r.values.push_back(value(m));
+    t->rows.push_back(std::move(r));
+  };
+  row("merged", [](const sim::Metrics& m) {
+    return std::string(m.merged ? (m.merged_at_lane_end ? "yes (at lane end)" : "yes")
+                                : (m.lane_end_violation ? "no (lane-end violation)" : "no"));
+  });
+  row("merge time [s]", [](const sim::Metrics& m) { return num(m.merge_time_s, 1); });
+  row("merge position [m]", [](const sim::Metrics& m) { return num(m.merge_position_m, 1); });
+  row("front gap at merge [m] / [s]", [](const sim::Metrics& m) {
+    return num(m.front.m, 1) + " / " + num(m.front.s, 2);
+  });
+  row("rear gap at merge [m] / [s]", [](const sim::Metrics& m) {
+    return num(m.rear.m, 1) + " / " + num(m.rear.s, 2);
+  });
+  row("gap ratio front/rear", [](const sim::Metrics& m) { return num(m.gap_ratio, 2); });
+  row("min gap [m]", [](const sim::Metrics& m) { return num(m.min_gap_m, 1); });
+  row("steps in a prohibited zone", [](const sim::Metrics& m) { return std::to_string(m.prohibited_steps); });
+  row("max |a| [m/s²]", [](const sim::Metrics& m) { return num(m.max_abs_accel_mps2, 2); });
+  row("max |j| [m/s³]", [](const sim::Metrics& m) { return num(m.max_abs_jerk_mps3, 2); });
+  row("RMS jerk [m/s³]", [](const sim::Metrics& m) { return num(m.rms_jerk_mps3, 2); });
+  row("plan time min / avg / max [ms]", [](const sim::Metrics& m) {
+    const int d = m.plan_time.max_ms < 1.0 ? 3 : 1;
+    return num(m.plan_time.min_ms, d) + " / " + num(m.plan_time.avg_ms, d) + " / " +
+           num(m.plan_time.max_ms, d);
+  });
+  row("fallbacks", [](const sim::Metrics& m) { return std::to_string(m.fallbacks); });
+  row("end", [](const sim::Metrics& m) { return m.end_reason; });
+}
+
+}  // namespace
+
+FigureData build_figure_data(const scenario::Scenario& s, const std::vector<sim::Run>& runs,
+                             const SimFigureOptions& options) {
+  FigureData d;
+  d.scenario = s.name;
+  d.description = s.description;
+  d.merge_start_m = s.road.merge_start_m;
+  d.merge_by_m = s.road.merge_by_m;
+  d.lane_end_m = s.road.lane_end_m;
+  d.speed_limit = s.speed_limit.points;
+  d.target_lane_speed_limit_mps = s.road.target_lane_speed_limit_mps;
+  d.a_max_mps2 = s.planner.lattice.a_max_mps2;
+  d.j_max_mps3 = s.planner.lattice.j_max_mps3;
+
+  for (const auto& run : runs) {
+    EgoTrack e;
+    e.planner = planner_label(run.planner);
+    for (const auto& st : run.steps) {
+      e.t_s.push_back(st.t_s);
+      e.l_m.push_back(st.l_m);
+      e.v_mps.push_back(st.v_mps);
+      e.a_mps2.push_back(st.a_mps2);
+      e.j_mps3.push_back(st.j_mps3);
+      e.v_max_mps.push_back(st.v_max_mps);
+      if (st.planned) {
+        e.plan_t_s.push_back(st.t_s);
+        e.plan_ms.push_back(st.plan_ms);
+      }
+    }
+    e.merged = run.merge.merged;
+    if (e.merged) {
+      e.merge_t_s = run.merge.t_s;
+      e.merge_l_m = run.merge.l_m;
+    }
+    d.egos.push_back(std::move(e));
+  }
+
+  // The vehicles from the longest run (they do not depend on the ego).
+  const sim::Run* longest = nullptr;
+  for (const auto& r : runs)
+    if (longest == nullptr || r.steps.size() > longest->steps.size()) longest = &r;
+  for (std::size_t i = 0; i < s.vehicles.size(); ++i) {
+    VehicleTrack v;
+    v.name = s.vehicles[i].id + (s.vehicles[i].label.empty() ? "" : ": " + s.vehicles[i].label);
+    if (longest != nullptr)
+      for (const auto& st : longest->steps) {
+        if (i >= st.vehicles.size()) continue;
+        const auto z = sim::real_zones(s, st.vehicles);
+        v.t_s.push_back(st.t_s);
+        v.l_m.push_back(st.vehicles[i].l_m);
+        v.v_mps.push_back(st.vehicles[i].v_mps);
+        v.cr_m.push_back(z[i].cr_m);
+        v.pr_m.push_back(z[i].pr_m);
+        v.pf_m.push_back(z[i].pf_m);
+        v.cf_m.push_back(z[i].cf_m);
+      }
+    d.vehicles.push_back(std::move(v));
+  }
+
+  fill_metrics(s, runs, &d.metrics);
+
+  // The value map: re-plan the chosen DMDP step keeping the values.
+  const sim::Run* dmdp_run = nullptr;
+  for (const auto& r : runs)
+    if (r.planner == sim::PlannerKind::kDmdp) dmdp_run = &r;
+  if (options.value_map && dmdp_run != nullptr) {
+    double want = options.value_map_t_s;
+    if (want < 0) {
+      want = 0;
+      const double half = 0.5 * s.planner.lattice.dt_s * s.planner.lattice.horizon_steps;
+      for (const auto& st : dmdp_run->steps)
+        if (st.planned && st.l_m + st.v_mps * half >= s.road.merge_start_m) {
+          want = st.t_s;
+          break;
+        }
+    }
+    const sim::StepRecord* pick = nullptr;
+    for (const auto& st : dmdp_run->steps)
+      if (st.planned &&
+          (pick == nullptr || std::abs(st.t_s - want) < std::abs(pick->t_s - want)))
+        pick = &st;
+    if (pick != nullptr) {
+      const dmdp::Problem problem =
+          sim::make_problem(s, {pick->a_mps2, pick->v_mps, pick->l_m}, pick->vehicles, pick->merged);
+      dmdp::PlanOptions po;
+      po.keep_values = true;
+      const dmdp::PlanResult r = dmdp::plan(problem, s.planner.lattice, po);
+      if (r.status.ok() && r.values) {
+        ValueMap& m = d.value_map;
+        m.plan_t_s = pick->t_s;
+        m.dt_s = r.values->frame.dt_s;
+        m.cell_m = r.values->frame.ql_m * static_cast<double>(r.values->exact ? 1 : r.values->stride);
+        m.cells = r.values->best_over_time_position();
+        m.plan = r.trajectory;
+        m.value = r.value;
+        for (std::size_t i = 0; i < problem.obstacles.size() && i < d.vehicles.size(); ++i) {
+          ValueMap::ZoneTrack z;
+          z.name = d.vehicles[i].name;
+          const auto& steps = problem.obstacles[i].at_step;
+          for (std::size_t k = 0; k < steps.size(); ++k) {
+            z.t_s.push_back(static_cast<double>(k) * m.dt_s);
+            z.cr_m.push_back(steps[k].cr_m);
+            z.pr_m.push_back(steps[k].pr_m);
+            z.pf_m.push_back(steps[k].pf_m);
+            z.cf_m.push_back(steps[k].cf_m);
+          }
+          m.zones.push_back(std::move(z));
+        }
+        d.has_value_map = !m.cells.empty();
+      }
+    }
+  }
+  return d;
+}
+
+FigureData simulate_figure_data(const scenario::Scenario& s, const SimFigureOptions& options,
+                                std::vector<sim::Run>* runs_out) {
+  std::vector<sim::Run> runs;
+  for (const auto kind : {sim::PlannerKind::kDmdp, sim::PlannerKind::kIdm}) {
+    sim::SimOptions o;
+    o.planner = kind;
+    runs.push_back(sim::simulate(s, o));
+  }
+  FigureData d = build_figure_data(s, runs, options);
+  if (runs_out != nullptr) *runs_out = std::move(runs);
+  return d;
+}
+
+}  // namespace merge::render

@@ -1,0 +1,47 @@
+// Defines ImGui's gl3w pointer table (IMGL3W_IMPL) once, for our build of the OpenGL3 backend.
+// We only ever call imgl3wInit2(get_proc): imgl3wInit() would dlopen libGL and, in an OSMesa
+// context, return dead pointers.
+#include "render/gl_loader.hpp"
+
+#define IMGL3W_IMPL
+#include "imgui_impl_opengl3_loader.h"
+
+#ifndef GL_RENDERER
+#define GL_RENDERER 0x1F01
+#endif
+
+namespace merge::render {
+
+bool load_gl(GlGetProcAddress get) {
+  if (get == nullptr) return false;
+  // gl3w's own types: GL3WglProc is void(*)(void), the same as GlProc.
+  if (imgl3wInit2(reinterpret_cast<GL3WGetProcAddressProc>(get)) != GL3W_OK) return false;
+  return glClear != nullptr && glReadPixels != nullptr && glViewport != nullptr &&
+         glClearColor != nullptr && glGetString != nullptr;
+}
+
+void gl_viewport(int x, int y, int w, int h) { glViewport(x, y, w, h); }
+
+void gl_clear_color(float r, float g, float b, float a) {
+  glClearColor(r, g, b, a);
+  glClear(GL_COLOR_BUFFER_BIT);
+}
+
+void gl_read_rgba(int w, int h, unsigned char* out) {
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, out);
+}
+
+const char* gl_version_string() {
+  if (glGetString == nullptr) return "";
+  const auto* s = glGetString(GL_VERSION);
+  return s != nullptr ? reinterpret_cast<const char*>(s) : "";
+}
+
+const char* gl_renderer_string() {
+  if (glGetString == nullptr) return "";
+  const auto* s = glGetString(GL_RENDERER);
+  return s != nullptr ? reinterpret_cast<const char*>(s) : "";
+}
+
+}  // namespace merge::render

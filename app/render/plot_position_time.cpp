@@ -1,0 +1,66 @@
+// Figure 1: position over time (paper Figs. 3 and 6).
+#include "render/figure_common.hpp"
+
+namespace merge::render {
+
+using detail::ego_style;
+
+FigureLayout plot_position_time(ImDrawList* dl, ImVec2 min, ImVec2 max, const FigureData& d,
+                                const PlotStyle& st, const FigureView& view) {
+  PlotCanvas c(dl, min, max, st);
+  c.set_title(std::string(figure_title(FigureKind::kPositionTime)) +
+              (d.scenario.empty() ? "" : " \xE2\x80\x94 " + d.scenario));
+  c.set_x_label("time t [s]");
+  c.set_y_label("position l [m]");
+  for (std::size_t i = 0; i < d.egos.size(); ++i)
+    c.add_legend_line("ego (" + d.egos[i].planner + ")", ego_style(st, d, i));
+  for (std::size_t i = 0; i < d.vehicles.size(); ++i)
+    c.add_legend_line(d.vehicles[i].name, st.vehicle_line(static_cast<int>(i)));
+  if (!d.vehicles.empty()) {
+    c.add_legend_fill("prohibited zone", st.prohibited_fill);
+    c.add_legend_fill("caution zone", st.caution_fill);
+  }
+  if (std::isfinite(d.merge_start_m)) c.add_legend_line("merge section start", st.merge_point);
+  if (std::isfinite(d.lane_end_m)) c.add_legend_line("ramp end", st.limit);
+  bool any_merge = false;
+  for (const auto& e : d.egos) any_merge = any_merge || e.merged;
+  if (any_merge) {
+    SeriesStyle m{st.text, 0.0f, LineStyle::kSolid, Marker::kDiamond, 10.0f};
+    c.add_legend_line("merge point (lane change)", m);
+  }
+
+  DataBounds b;
+  detail::add_time_range(b, d);
+  for (const auto& e : d.egos) detail::add_all_y(b, e.l_m);
+  for (const auto& v : d.vehicles) detail::add_all_y(b, v.l_m);
+  if (std::isfinite(d.merge_start_m)) b.add_y(d.merge_start_m);
+  if (std::isfinite(d.lane_end_m)) b.add_y(d.lane_end_m);
+  const ViewLimits& vl = detail::view_of(view, 0);
+  c.begin(b.fit(vl.x, vl.y));
+
+  for (const auto& v : d.vehicles) {
+    c.band(v.t_s, v.cr_m, v.pr_m, st.caution_fill);
+    c.band(v.t_s, v.pf_m, v.cf_m, st.caution_fill);
+  }
+  for (const auto& v : d.vehicles) c.band(v.t_s, v.pr_m, v.pf_m, st.prohibited_fill);
+  for (std::size_t i = 0; i < d.vehicles.size(); ++i)
+    c.line(d.vehicles[i].t_s, d.vehicles[i].l_m, st.vehicle_line(static_cast<int>(i)));
+  if (std::isfinite(d.merge_start_m)) c.hline(d.merge_start_m, st.merge_point);
+  if (std::isfinite(d.lane_end_m)) c.hline(d.lane_end_m, st.limit);
+  for (std::size_t i = d.egos.size(); i-- > 0;)
+    c.line(d.egos[i].t_s, d.egos[i].l_m, ego_style(st, d, i), detail::marker_phase(i));
+  for (std::size_t i = 0; i < d.egos.size(); ++i) {
+    const EgoTrack& e = d.egos[i];
+    if (!e.merged) continue;
+    c.marker(e.merge_t_s, e.merge_l_m, Marker::kDiamond, st.text, 11.0f);
+    c.marker(e.merge_t_s, e.merge_l_m, Marker::kDiamond, ego_style(st, d, i).colour, 7.0f);
+    c.annotate(e.merge_t_s, e.merge_l_m,
+               e.planner + " merges: " + detail::fmt(e.merge_t_s, 1) + " s, " +
+                   detail::fmt(e.merge_l_m, 0) + " m",
+               i % 2 == 0 ? ImVec2(14, -14) : ImVec2(14, 14), ego_style(st, d, i).colour);
+  }
+  c.end();
+  return {{c.map()}};
+}
+
+}  // namespace merge::render

@@ -1,0 +1,130 @@
+// Figure 5: the value function of one plan (paper Fig. 9, "intermediate result"): the best value
+// over acceleration and speed at every (time, position), the zones, the optimal trajectory.
+#include <algorithm>
+#include <cmath>
+
+#include "render/figure_common.hpp"
+
+namespace merge::render {
+
+HeatGrid value_grid(const ValueMap& m, int max_rows) {
+  HeatGrid g;
+  if (m.cells.empty()) return g;
+  double t_hi = 0, l_lo = 1e300, l_hi = -1e300;
+  for (const auto& c : m.cells) {
+    t_hi = std::max(t_hi, c.t_s);
+    l_lo = std::min(l_lo, c.l_m);
+    l_hi = std::max(l_hi, c.l_m);
+  }
+  const double dt = m.dt_s > 0 ? m.dt_s : 1.0;
+  const double cell = m.cell_m > 0 ? m.cell_m : 1.0;
+  g.nx = static_cast<int>(std::lround(t_hi / dt)) + 1;
+  g.x0 = -0.5 * dt;
+  g.dx = dt;
+  const double rows_exact = (l_hi - l_lo) / cell + 1.0;
+  const int merge = std::max(1, static_cast<int>(std::ceil(rows_exact / std::max(1, max_rows))));
+  g.dy = cell * merge;
+  g.y0 = l_lo - 0.5 * cell;
+  g.ny = std::max(1, static_cast<int>(std::ceil((l_hi - l_lo + cell) / g.dy - 1e-9)));
+  g.value.assign(static_cast<std::size_t>(g.nx) * static_cast<std::size_t>(g.ny), kNaN);
+  for (const auto& c : m.cells) {
+    const int i = std::clamp(static_cast<int>(std::lround(c.t_s / dt)), 0, g.nx - 1);
+    const int j = std::clamp(static_cast<int>(std::floor((c.l_m - g.y0) / g.dy)), 0, g.ny - 1);
+    double& v = g.value[static_cast<std::size_t>(j * g.nx + i)];
+    v = std::isfinite(v) ? std::max(v, c.value) : c.value;
+  }
+  return g;
+}
+
+FigureLayout plot_value_map(ImDrawList* dl, ImVec2 min, ImVec2 max, const FigureData& d,
+                            const PlotStyle& st, const FigureView& view) {
+  const ValueMap& m = d.value_map;
+  PlotCanvas c(dl, min, max, st);
+  c.set_title(std::string(figure_title(FigureKind::kValueMap)) + " (" + m.planner + ", t = " +
+              detail::fmt(m.plan_t_s, 1) + " s" + (d.scenario.empty() ? "" : ", " + d.scenario) +
+              ")");
+  c.set_x_label("time since the plan's start [s]");
+  c.set_y_label("position l [m]");
+  const std::uint32_t zero = rgba(190, 190, 190);
+  SeriesStyle traj{okabe_ito::kVermillion, 3.5f, LineStyle::kSolid, Marker::kCircle, 6.0f, 60.0f};
+  SeriesStyle halo{rgba(255, 255, 255), 8.0f, LineStyle::kSolid, Marker::kNone};
+  SeriesStyle prohibited{rgba(0, 0, 0), 2.5f, LineStyle::kSolid, Marker::kNone};
+  SeriesStyle caution{rgba(0, 0, 0), 2.0f, LineStyle::kDashed, Marker::kNone};
+  c.add_legend_line("optimal trajectory", traj);
+  if (!m.zones.empty()) {
+    c.add_legend_line("prohibited-zone bounds", prohibited);
+    c.add_legend_line("caution-zone bounds", caution);
+  }
+  if (std::isfinite(d.merge_start_m)) c.add_legend_line("zones act from here", st.merge_point);
+  c.add_legend_fill("V = 0: every sequence", zero);
+  c.add_legend_fill("  ends prohibited", 0);
+  c.add_legend_fill("white: not reachable", rgba(255, 255, 255));
+
+  const HeatGrid g = value_grid(m);
+  // The colour scale spans the positive values (zeros have their own grey), so that the
+  // differences between the gaps stay visible.
+  double vmax = 0, vmin = 1e300;
+  for (double v : g.value)
+    if (std::isfinite(v) && v > 0) {
+      vmax = std::max(vmax, v);
+      vmin = std::min(vmin, v);
+    }
+  if (vmax <= 0) vmax = 1;
+  if (vmin >= vmax) vmin = 0;
+  {
+    double step = 1;
+    nice_ticks({vmin, vmax}, 6, &step);
+    vmin = std::floor(vmin / step) * step;
+  }
+  const std::string bar_label = "best value max over (a, v) of V";
+  c.reserve_right(c.colour_bar_width(vmin, vmax, bar_label));
+
+  DataBounds b;
+  if (g.nx > 0) {
+    b.add(g.x0, g.y0);
+    b.add(g.x0 + g.nx * g.dx, g.y0 + g.ny * g.dy);
+  }
+  for (const auto& p : m.plan) b.add(p.t_s, p.l_m);
+  const ViewLimits& vl = detail::view_of(view, 0);
+  c.begin(b.fit(vl.x, vl.y, 0.0, 0.02));
+  c.heat_map(g, vmin, vmax, zero);
+  // The zones act only where the ramp runs beside the target lane (l >= merge start).
+  const double from = std::isfinite(d.merge_start_m) ? d.merge_start_m : -1e300;
+  auto acting = [&](const std::vector<double>& ls) {
+    std::vector<double> out(ls);
+    for (double& l : out)
+      if (l < from) l = kNaN;
+    return out;
+  };
+  SeriesStyle from_style = st.merge_point;
+  if (std::isfinite(d.merge_start_m)) c.hline(d.merge_start_m, from_style);
+  for (const auto& z : m.zones) {
+    c.line(z.t_s, acting(z.cr_m), caution);
+    c.line(z.t_s, acting(z.cf_m), caution);
+    c.line(z.t_s, acting(z.pr_m), prohibited);
+    c.line(z.t_s, acting(z.pf_m), prohibited);
+    if (!z.t_s.empty()) {
+      // The name goes on the side of the zone away from the trajectory (out of the gap).
+      const double mid = 0.5 * (z.pr_m.back() + z.pf_m.back());
+      const bool plan_above = !m.plan.empty() && m.plan.back().l_m > mid;
+      if (mid >= from) {
+        if (plan_above)
+          c.annotate(z.t_s.back(), z.cr_m.back(), z.name, ImVec2(-12, 8));
+        else
+          c.annotate(z.t_s.back(), z.cf_m.back(), z.name, ImVec2(-12, -8));
+      }
+    }
+  }
+  std::vector<double> ts, ls;
+  for (const auto& p : m.plan) {
+    ts.push_back(p.t_s);
+    ls.push_back(p.l_m);
+  }
+  c.line(ts, ls, halo);
+  c.line(ts, ls, traj);
+  c.colour_bar(vmin, vmax, bar_label);
+  c.end();
+  return {{c.map()}};
+}
+
+}  // namespace merge::render

@@ -1,0 +1,79 @@
+// Figure 3: velocity over position with the speed limit v_max(l) and the prohibited region above
+// it (paper Fig. 2).
+#include "render/figure_common.hpp"
+
+#include <algorithm>
+
+namespace merge::render {
+
+using detail::ego_style;
+
+FigureLayout plot_velocity_position(ImDrawList* dl, ImVec2 min, ImVec2 max, const FigureData& d,
+                                    const PlotStyle& st, const FigureView& view) {
+  PlotCanvas c(dl, min, max, st);
+  c.set_title(std::string(figure_title(FigureKind::kVelocityPosition)) +
+              (d.scenario.empty() ? "" : " \xE2\x80\x94 " + d.scenario));
+  c.set_x_label("position l [m]");
+  c.set_y_label("velocity v [m/s]");
+  for (std::size_t i = 0; i < d.egos.size(); ++i)
+    c.add_legend_line("ego (" + d.egos[i].planner + ")", ego_style(st, d, i));
+  const bool has_limit = !d.speed_limit.empty();
+  if (has_limit) {
+    c.add_legend_line("ramp speed limit v_max(l)", st.limit);
+    c.add_legend_fill("prohibited: v > v_max(l)", st.prohibited_fill);
+  }
+  SeriesStyle target = st.limit;
+  target.line = LineStyle::kDotted;
+  target.width_px = 2.5f;
+  if (std::isfinite(d.target_lane_speed_limit_mps))
+    c.add_legend_line("target-lane limit (after merge)", target);
+  if (std::isfinite(d.merge_start_m)) c.add_legend_line("merge section start", st.merge_point);
+  SeriesStyle lane_end = st.statistic;
+  lane_end.line = LineStyle::kDashed;
+  if (std::isfinite(d.lane_end_m)) c.add_legend_line("ramp end", lane_end);
+  bool any_merge = false;
+  for (const auto& e : d.egos) any_merge = any_merge || e.merged;
+  if (any_merge)
+    c.add_legend_line("merge (lane change)",
+                      SeriesStyle{st.text, 0.0f, LineStyle::kSolid, Marker::kDiamond, 10.0f});
+
+  DataBounds b;
+  for (const auto& e : d.egos) b.add(e.l_m, e.v_mps);
+  for (const auto& p : d.speed_limit) b.add_y(p.v_mps);
+  if (std::isfinite(d.target_lane_speed_limit_mps)) b.add_y(d.target_lane_speed_limit_mps);
+  if (std::isfinite(d.lane_end_m)) b.add_x(d.lane_end_m);
+  const ViewLimits& vl = detail::view_of(view, 0);
+  DataBounds::Fitted f = b.fit(vl.x, vl.y, 0.02, 0.06);
+  if (!vl.y) f.y.hi += 0.12 * f.y.span();  // room for the prohibited band above the limit
+  c.begin(f);
+
+  if (has_limit) {
+    // v_max(l) sampled over the view (exact at the control points).
+    std::vector<double> ls, vs;
+    ls.push_back(f.x.lo);
+    for (const auto& p : d.speed_limit)
+      if (p.l_m > f.x.lo && p.l_m < f.x.hi) ls.push_back(p.l_m);
+    ls.push_back(f.x.hi);
+    for (double l : ls) vs.push_back(speed_limit_at(d.speed_limit, l));
+    c.fill_above(ls, vs, f.y.hi, st.prohibited_fill);
+    c.line(ls, vs, st.limit);
+  }
+  if (std::isfinite(d.target_lane_speed_limit_mps)) c.hline(d.target_lane_speed_limit_mps, target);
+  if (std::isfinite(d.merge_start_m)) c.vline(d.merge_start_m, st.merge_point);
+  if (std::isfinite(d.lane_end_m)) c.vline(d.lane_end_m, lane_end);
+  for (std::size_t i = d.egos.size(); i-- > 0;)
+    c.line(d.egos[i].l_m, d.egos[i].v_mps, ego_style(st, d, i), detail::marker_phase(i));
+  for (std::size_t i = 0; i < d.egos.size(); ++i) {
+    const EgoTrack& e = d.egos[i];
+    if (!e.merged || e.t_s.empty()) continue;
+    double v = e.v_mps.front();
+    for (std::size_t k = 0; k < e.t_s.size(); ++k)
+      if (e.t_s[k] <= e.merge_t_s + 1e-9) v = e.v_mps[k];
+    c.marker(e.merge_l_m, v, Marker::kDiamond, st.text, 11.0f);
+    c.marker(e.merge_l_m, v, Marker::kDiamond, ego_style(st, d, i).colour, 7.0f);
+  }
+  c.end();
+  return {{c.map()}};
+}
+
+}  // namespace merge::render

@@ -1,0 +1,56 @@
+// Figure 2: velocity over time (paper Fig. 7).
+#include "render/figure_common.hpp"
+
+namespace merge::render {
+
+using detail::ego_style;
+
+FigureLayout plot_velocity_time(ImDrawList* dl, ImVec2 min, ImVec2 max, const FigureData& d,
+                                const PlotStyle& st, const FigureView& view) {
+  PlotCanvas c(dl, min, max, st);
+  c.set_title(std::string(figure_title(FigureKind::kVelocityTime)) +
+              (d.scenario.empty() ? "" : " \xE2\x80\x94 " + d.scenario));
+  c.set_x_label("time t [s]");
+  c.set_y_label("velocity v [m/s]");
+  for (std::size_t i = 0; i < d.egos.size(); ++i)
+    c.add_legend_line("ego (" + d.egos[i].planner + ")", ego_style(st, d, i));
+  for (std::size_t i = 0; i < d.vehicles.size(); ++i)
+    c.add_legend_line(d.vehicles[i].name, st.vehicle_line(static_cast<int>(i)));
+  const bool has_vmax = !d.egos.empty() && !d.egos.front().v_max_mps.empty();
+  SeriesStyle vmax = st.limit;
+  vmax.width_px = 2.0f;
+  if (has_vmax) c.add_legend_line("v_max at the ego (" + d.egos.front().planner + ")", vmax);
+  bool any_merge = false;
+  for (const auto& e : d.egos) any_merge = any_merge || e.merged;
+  if (any_merge)
+    c.add_legend_line("merge (lane change)",
+                      SeriesStyle{st.text, 0.0f, LineStyle::kSolid, Marker::kDiamond, 10.0f});
+
+  DataBounds b;
+  detail::add_time_range(b, d);
+  for (const auto& e : d.egos) detail::add_all_y(b, e.v_mps);
+  for (const auto& v : d.vehicles) detail::add_all_y(b, v.v_mps);
+  if (has_vmax) detail::add_all_y(b, d.egos.front().v_max_mps);
+  const ViewLimits& vl = detail::view_of(view, 0);
+  c.begin(b.fit(vl.x, vl.y, 0.02, 0.08));
+
+  if (has_vmax) c.line(d.egos.front().t_s, d.egos.front().v_max_mps, vmax);
+  for (std::size_t i = 0; i < d.vehicles.size(); ++i)
+    c.line(d.vehicles[i].t_s, d.vehicles[i].v_mps, st.vehicle_line(static_cast<int>(i)));
+  for (std::size_t i = d.egos.size(); i-- > 0;)
+    c.line(d.egos[i].t_s, d.egos[i].v_mps, ego_style(st, d, i), detail::marker_phase(i));
+  for (std::size_t i = 0; i < d.egos.size(); ++i) {
+    const EgoTrack& e = d.egos[i];
+    if (!e.merged || e.t_s.empty()) continue;
+    // the speed at the merge step
+    double v = e.v_mps.front();
+    for (std::size_t k = 0; k < e.t_s.size(); ++k)
+      if (e.t_s[k] <= e.merge_t_s + 1e-9) v = e.v_mps[k];
+    c.marker(e.merge_t_s, v, Marker::kDiamond, st.text, 11.0f);
+    c.marker(e.merge_t_s, v, Marker::kDiamond, ego_style(st, d, i).colour, 7.0f);
+  }
+  c.end();
+  return {{c.map()}};
+}
+
+}  // namespace merge::render

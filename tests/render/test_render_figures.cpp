@@ -1,0 +1,212 @@
+// Render tests: headless context, pixel checks against the axis mapping, determinism, goldens.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+
+#include "render/render.hpp"
+#include "synthetic.hpp"
+
+namespace mr = merge::render;
+
+namespace {
+
+const std::filesystem::path kGoldenDir = std::filesystem::path(MERGE_SOURCE_DIR) / "tests/render/golden";
+const std::filesystem::path kOutDir = std::filesystem::path(MERGE_BINARY_DIR) / "test_render_out";
+constexpr int kGoldenW = 960, kGoldenH = 540;
+
+class RenderTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    unsetenv("DISPLAY");
+    unsetenv("WAYLAND_DISPLAY");
+    std::string err;
+    ctx_ = mr::OffscreenContext::create({kGoldenW, kGoldenH, 0.0f}, &err).release();
+    ASSERT_NE(ctx_, nullptr) << err;
+    std::filesystem::create_directories(kOutDir);
+  }
+  static void TearDownTestSuite() {
+    delete ctx_;
+    ctx_ = nullptr;
+  }
+  static mr::OffscreenContext* ctx_;
+};
+mr::OffscreenContext* RenderTest::ctx_ = nullptr;
+
+mr::Rgba to_rgba(std::uint32_t c) {
+  return {static_cast<std::uint8_t>(c & 0xFF), static_cast<std::uint8_t>((c >> 8) & 0xFF),
+          static_cast<std::uint8_t>((c >> 16) & 0xFF), 255};
+}
+mr::Rgba over_white(std::uint32_t c) {
+  const double a = static_cast<double>((c >> 24) & 0xFF) / 255.0;
+  const mr::Rgba s = to_rgba(c);
+  auto mix = [&](std::uint8_t v) { return static_cast<std::uint8_t>(std::lround(v * a + 255 * (1 - a))); };
+  return {mix(s.r), mix(s.g), mix(s.b), 255};
+}
+mr::Rgba pixel_at(const mr::Image& img, ImVec2 p) {
+  return img.at(static_cast<int>(std::floor(p.x)), static_cast<int>(std::floor(p.y)));
+}
+/// The smallest colour distance to `want` within a (2r+1)^2 neighbourhood.
+int nearest_distance(const mr::Image& img, ImVec2 p, mr::Rgba want, int r) {
+  int best = 1000;
+  const int cx = static_cast<int>(std::floor(p.x)), cy = static_cast<int>(std::floor(p.y));
+  for (int y = cy - r; y <= cy + r; ++y)
+    for (int x = cx - r; x <= cx + r; ++x)
+      if (x >= 0 && y >= 0 && x < img.width && y < img.height)
+        best = std::min(best, mr::colour_distance(img.at(x, y), want));
+  return best;
+}
+
+}  // namespace
+
+TEST_F(RenderTest, ContextIsHeadlessAndUsesTheRealRenderer) {
+  EXPECT_EQ(std::getenv("DISPLAY"), nullptr);
+  EXPECT_TRUE(ctx_->has_dejavu() || mr::find_font_file(false).empty());
+  const mr::Image img = ctx_->render([](ImDrawList* dl, float, float) {
+    dl->AddRectFilled(ImVec2(10, 10), ImVec2(20, 20), mr::rgba(255, 0, 0));
+  });
+  ASSERT_EQ(img.width, kGoldenW);
+  ASSERT_EQ(img.height, kGoldenH);
+  EXPECT_EQ(img.at(15, 15), (mr::Rgba{255, 0, 0, 255}));
+  EXPECT_EQ(img.at(5, 5), (mr::Rgba{255, 255, 255, 255}));
+  EXPECT_EQ(img.at(25, 15), (mr::Rgba{255, 255, 255, 255}));
+}
+
+TEST_F(RenderTest, AllFiguresRenderWithoutDisplay) {
+  const mr::FigureData d = mr::testing::synthetic_figure_data();
+  std::vector<mr::RenderedFigure> out;
+  std::string err;
+  ASSERT_TRUE(mr::render_to_files(*ctx_, d, {}, kOutDir.string(), &out, &err)) << err;
+  EXPECT_EQ(out.size(), 6u);
+  for (const auto& f : out) EXPECT_TRUE(std::filesystem::exists(kOutDir / f.file)) << f.file;
+}
+
+TEST_F(RenderTest, PositionFigurePixelsFollowTheAxisMapping) {
+  const mr::FigureData d = mr::testing::synthetic_figure_data();
+  mr::FigureLayout layout;
+  const mr::Image img = mr::render_figure(*ctx_, mr::FigureKind::kPositionTime, d, &layout);
+  ASSERT_EQ(layout.panels.size(), 1u);
+  const mr::AxisMap& m = layout.panels[0];
+  const mr::PlotStyle st = mr::make_style(*ctx_);
+  // The DMDP ego's colour on its trajectory (away from the merge annotation at t = 8 s).
+  for (double t : {1.0, 6.0, 15.0, 18.0}) {
+    const ImVec2 p = m.to_pixel(t, mr::testing::dmdp_l(t));
+    ASSERT_TRUE(m.inside(p));
+    EXPECT_LE(nearest_distance(img, p, to_rgba(st.ego_dmdp.colour), 2), 16) << "t = " << t;
+  }
+  // v1's prohibited band at (t, l) = (3 s, p + 6 m): fill over white, nothing else drawn there.
+  const double t = 3.0, l = mr::testing::kV1Start + mr::testing::kVehicleSpeed * t + 6.0;
+  EXPECT_LE(mr::colour_distance(pixel_at(img, m.to_pixel(t, l)), over_white(st.prohibited_fill)), 3);
+  // v1's caution band at (3 s, p + 20 m)
+  EXPECT_LE(mr::colour_distance(pixel_at(img, m.to_pixel(t, l + 14.0)), over_white(st.caution_fill)), 3);
+  // Background far from any data: early time, high position (between grid lines).
+  const ImVec2 empty = m.to_pixel(1.3, 430.0 - 17.0);
+  EXPECT_EQ(pixel_at(img, empty), to_rgba(st.plot_background));
+}
+
+TEST_F(RenderTest, ValueMapPixelsShowTheHeatMapAndTrajectory) {
+  const mr::FigureData d = mr::testing::synthetic_figure_data();
+  mr::FigureLayout layout;
+  const mr::Image img = mr::render_figure(*ctx_, mr::FigureKind::kValueMap, d, &layout);
+  const mr::AxisMap& m = layout.panels[0];
+  // A zero-value cell inside v1's prohibited zone (reachable there) at t = 8.5 s is grey.
+  const ImVec2 z = m.to_pixel(8.5, 239.5);
+  EXPECT_EQ(pixel_at(img, z), (mr::Rgba{190, 190, 190, 255}));
+  // The optimal trajectory is vermillion.
+  const ImVec2 p = m.to_pixel(6.0, mr::testing::dmdp_l(6.0));
+  EXPECT_LE(nearest_distance(img, p, to_rgba(mr::okabe_ito::kVermillion), 2), 16);
+}
+
+TEST_F(RenderTest, RendersAreDeterministic) {
+  const mr::FigureData d = mr::testing::synthetic_figure_data();
+  for (mr::FigureKind k : mr::kAllFigures) {
+    const mr::Image a = mr::render_figure(*ctx_, k, d);
+    const mr::Image b = mr::render_figure(*ctx_, k, d);
+    EXPECT_TRUE(a.rgba == b.rgba) << mr::figure_name(k);
+  }
+}
+
+// Goldens: tests/render/golden/<figure>.png, rendered from the synthetic data at 960x540.
+// Regenerate with:  MERGE_UPDATE_GOLDEN=1 ./build-render/tests/test_render --gtest_filter='*Golden*'
+TEST_F(RenderTest, FiguresMatchTheirGoldenImages) {
+  const bool update = std::getenv("MERGE_UPDATE_GOLDEN") != nullptr &&
+                      std::string(std::getenv("MERGE_UPDATE_GOLDEN")) == "1";
+  const mr::FigureData d = mr::testing::synthetic_figure_data();
+  for (mr::FigureKind k : mr::kAllFigures) {
+    const mr::Image img = mr::render_figure(*ctx_, k, d);
+    const auto path = kGoldenDir / (std::string(mr::figure_name(k)) + ".png");
+    std::string err;
+    if (update) {
+      std::filesystem::create_directories(kGoldenDir);
+      ASSERT_TRUE(mr::write_png(img, path.string(), &err)) << err;
+      continue;
+    }
+    mr::Image golden;
+    ASSERT_TRUE(mr::read_png(path.string(), &golden, &err))
+        << err << " (regenerate: MERGE_UPDATE_GOLDEN=1 test_render --gtest_filter='*Golden*')";
+    const mr::ImageDiff diff = mr::compare_images(img, golden, 8);
+    EXPECT_TRUE(diff.same_size) << mr::figure_name(k);
+    EXPECT_LE(diff.fraction(), 0.002) << mr::figure_name(k) << ": " << diff.differing_pixels
+                                      << " pixels differ (max delta " << diff.max_channel_delta
+                                      << "); written to " << (kOutDir / path.filename()).string();
+    if (diff.fraction() > 0.002) mr::write_png(img, (kOutDir / path.filename()).string(), &err);
+  }
+}
+
+TEST_F(RenderTest, OneFrameAfterWarmUpEqualsSeveralFrames) {
+  const mr::FigureData d = mr::testing::synthetic_figure_data();
+  const mr::PlotStyle style = mr::make_style(*ctx_);
+  auto draw = [&](ImDrawList* dl, float w, float h) {
+    mr::plot_position_time(dl, ImVec2(0, 0), ImVec2(w, h), d, style);
+  };
+  const mr::Image one = ctx_->render(draw, 1);
+  const mr::Image three = ctx_->render(draw, 3);
+  EXPECT_TRUE(one.rgba == three.rgba);
+}
+
+TEST_F(RenderTest, MissingFiguresAreSkipped) {
+  mr::FigureData d = mr::testing::synthetic_figure_data();
+  d.has_value_map = false;
+  for (auto& e : d.egos) e.plan_ms.clear();
+  EXPECT_FALSE(mr::figure_available(mr::FigureKind::kValueMap, d));
+  EXPECT_FALSE(mr::figure_available(mr::FigureKind::kCalcTime, d));
+  std::vector<mr::RenderedFigure> out;
+  std::string err;
+  ASSERT_TRUE(mr::render_to_files(*ctx_, d, {}, (kOutDir / "skip").string(), &out, &err)) << err;
+  EXPECT_EQ(out.size(), 4u);
+}
+
+TEST(RenderUnits, NiceTicksAndLabels) {
+  double step = 0;
+  const auto t = mr::nice_ticks({0.0, 20.0}, 5, &step);
+  EXPECT_DOUBLE_EQ(step, 5.0);
+  ASSERT_EQ(t.size(), 5u);
+  EXPECT_DOUBLE_EQ(t.front(), 0.0);
+  EXPECT_DOUBLE_EQ(t.back(), 20.0);
+  EXPECT_EQ(mr::format_tick(2.5, 2.5), "2.5");
+  EXPECT_EQ(mr::format_tick(-10, 5), "\xE2\x88\x92" "10");
+  EXPECT_EQ(mr::format_tick(-0.0, 1), "0");
+  mr::AxisMap m;
+  m.min = ImVec2(100, 50);
+  m.max = ImVec2(500, 450);
+  m.x = {0, 10};
+  m.y = {0, 100};
+  EXPECT_FLOAT_EQ(m.to_pixel(5, 50).x, 300.0f);
+  EXPECT_FLOAT_EQ(m.to_pixel(5, 50).y, 250.0f);
+  EXPECT_FLOAT_EQ(m.to_pixel(0, 100).y, 50.0f);
+  EXPECT_NEAR(m.x_of(300.0f), 5.0, 1e-9);
+  EXPECT_NEAR(m.y_of(250.0f), 50.0, 1e-9);
+}
+
+TEST(RenderUnits, ValueGridTakesTheBestValuePerBin) {
+  mr::ValueMap m;
+  m.dt_s = 0.5;
+  m.cell_m = 1.0;
+  m.cells = {{0.0, 10.0, 1.0}, {0.0, 10.2, 3.0}, {0.5, 12.0, 2.0}};
+  const mr::HeatGrid g = mr::value_grid(m);
+  EXPECT_EQ(g.nx, 2);
+  EXPECT_GE(g.ny, 3);
+  EXPECT_DOUBLE_EQ(g.at(0, 0), 3.0);
+  EXPECT_TRUE(std::isnan(g.at(1, 0)));
+}

@@ -1,0 +1,73 @@
+// The figures of the paper's scenario 1, from the real simulator, rendered with DISPLAY unset.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+
+#include "render/render.hpp"
+
+#if defined(MERGE_RENDER_HAS_SIM)
+#include "merge/scenario/scenario_io.hpp"
+#include "render/figure_data_sim.hpp"
+
+namespace mr = merge::render;
+
+TEST(RenderScenario, PaperScenario1FiguresRenderHeadless) {
+  unsetenv("DISPLAY");
+  unsetenv("WAYLAND_DISPLAY");
+  const auto file = std::filesystem::path(MERGE_SOURCE_DIR) / "scenarios/paper_scenario1.json";
+  if (!std::filesystem::exists(file)) GTEST_SKIP() << file << " is missing";
+  const auto out = std::filesystem::path(MERGE_BINARY_DIR) / "test_render_out/scenario1";
+  const merge::scenario::Scenario s = merge::scenario::load_scenario(file);
+
+  const auto t0 = std::chrono::steady_clock::now();
+  std::string err;
+  auto ctx = mr::OffscreenContext::create({1600, 900, 0.0f}, &err);
+  ASSERT_NE(ctx, nullptr) << err;
+  const auto t1 = std::chrono::steady_clock::now();
+  const mr::FigureData d = mr::simulate_figure_data(s);
+  const auto t2 = std::chrono::steady_clock::now();
+  std::vector<mr::RenderedFigure> figs;
+  ASSERT_TRUE(mr::render_to_files(*ctx, d, {}, out.string(), &figs, &err)) << err;
+  const auto t3 = std::chrono::steady_clock::now();
+  auto ms = [](auto a, auto b) { return std::chrono::duration<double, std::milli>(b - a).count(); };
+  // A printed timing, not a timed test (docs/figures.md quotes it).
+  std::printf("[ timing ] scenario 1: context %.0f ms, simulation + value map %.0f ms, "
+              "%zu figures %.0f ms, total %.0f ms\n",
+              ms(t0, t1), ms(t1, t2), figs.size(), ms(t2, t3), ms(t0, t3));
+  EXPECT_EQ(figs.size(), 6u);
+  for (const auto& f : figs) {
+    mr::Image img;
+    ASSERT_TRUE(mr::read_png((out / f.file).string(), &img, &err)) << err;
+    EXPECT_EQ(img.width, 1600);
+    EXPECT_EQ(img.height, 900);
+  }
+
+  // The DMDP ego's colour where its trajectory maps (away from the merge marker and its label).
+  ASSERT_FALSE(d.egos.empty());
+  mr::FigureLayout layout;
+  const mr::Image img = mr::render_figure(*ctx, mr::FigureKind::kPositionTime, d, &layout);
+  const mr::AxisMap& m = layout.panels.at(0);
+  const mr::PlotStyle st = mr::make_style(*ctx);
+  const mr::Rgba want{static_cast<std::uint8_t>(st.ego_dmdp.colour & 0xFF),
+                      static_cast<std::uint8_t>((st.ego_dmdp.colour >> 8) & 0xFF),
+                      static_cast<std::uint8_t>((st.ego_dmdp.colour >> 16) & 0xFF), 255};
+  const mr::EgoTrack& e = d.egos.front();
+  const ImVec2 merge_px = m.to_pixel(e.merge_t_s, e.merge_l_m);
+  int checked = 0;
+  for (std::size_t i = e.t_s.size() / 10; i < e.t_s.size(); i += e.t_s.size() / 10) {
+    const ImVec2 p = m.to_pixel(e.t_s[i], e.l_m[i]);
+    if (std::hypot(p.x - merge_px.x, p.y - merge_px.y) < 300) continue;
+    int best = 1000;
+    for (int y = -2; y <= 2; ++y)
+      for (int x = -2; x <= 2; ++x)
+        best = std::min(best, mr::colour_distance(
+                                  img.at(static_cast<int>(p.x) + x, static_cast<int>(p.y) + y), want));
+    EXPECT_LE(best, 16) << "t = " << e.t_s[i];
+    ++checked;
+  }
+  EXPECT_GE(checked, 3);
+}
+#endif
