@@ -12,6 +12,7 @@ namespace {
 
 void usage(std::ostream& os) {
   os << "usage: merge-studio [COMMAND [ARGS...]]\n"
+        "       merge-studio [GUI OPTIONS] [FILE.json]   (the GUI; see merge-studio gui --help)\n"
         "  With no command, starts the GUI.\n\ncommands:\n";
   for (const auto& c : merge::cli::list_commands()) {
     std::string n = c.name;
@@ -32,6 +33,10 @@ int main(int argc, char** argv) {
     usage(std::cout);
     return kExitOk;
   }
+  // GUI options (`merge-studio --offscreen --script F`) and a scenario to open
+  // (`merge-studio scenarios/x.json`) start the GUI, which parses them.
+  const bool json_file = name.size() > 5 && name.compare(name.size() - 5, 5, ".json") == 0;
+  if ((name.rfind("--", 0) == 0 || json_file) && !find_command(name)) return run_gui(argc, argv);
   const Command* cmd = find_command(name);
   if (!cmd) {
     std::cerr << "merge-studio: unknown command '" << name << "'\n";

@@ -1,0 +1,233 @@
+#pragma once
+// The model of the Merge Studio GUI, independent of the platform (GLFW window or OSMesa):
+//  - Document: the scenario being edited, its file, the dirty flag and the undo/redo stacks of
+//    whole-scenario snapshots;
+//  - the edit API (edit.cpp): every change of the scenario goes through it, so undo covers every
+//    edit. Widgets edit `draft`, a copy made at the start of each frame; commit_edits() turns a
+//    changed draft into one undo step (a drag or a typed number is one step while its widget
+//    stays active);
+//  - PlanWorker (worker.cpp): re-plans and re-simulates in a background thread; every request is
+//    tagged with a generation, results of older generations are dropped;
+//  - the UI state drawn by draw_ui() (ui.cpp), the same for both platforms.
+#include <imgui.h>
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "merge/dmdp/planner.hpp"
+#include "merge/scenario/scenario.hpp"
+#include "render/figure_data.hpp"
+#include "render/figures.hpp"
+#include "render/image.hpp"
+#include "render/plot_style.hpp"
+
+namespace merge::gui {
+
+// ---- Background planning ------------------------------------------------------------------------
+
+/// What the worker computed for one generation of the scenario.
+struct PlanOutcome {
+  std::uint64_t generation = 0;
+  scenario::Scenario scenario;     // the scenario it was computed for
+  bool ok = false;                 // simulations ran; `figures` is valid
+  std::string error;               // invalid scenario, refused lattice, ...
+  bool has_estimate = false;
+  dmdp::StateEstimate estimate;    // states and memory of the first plan
+  render::FigureData figures;      // both planners' runs, metrics, value map
+  double compute_ms = 0;           // [ms] wall time of the whole job
+};
+
+class PlanWorker {
+ public:
+  PlanWorker();
+  ~PlanWorker();
+  PlanWorker(const PlanWorker&) = delete;
+  PlanWorker& operator=(const PlanWorker&) = delete;
+
+  /// Replaces any pending request; a running job of an older generation is cancelled at its next
+  /// plan. Never blocks on a computation.
+  void submit(const scenario::Scenario& s, std::uint64_t generation);
+  /// The newest finished outcome, if one arrived since the last call (any generation).
+  std::optional<PlanOutcome> take();
+  /// The estimate of the newest job once it is known (before its simulations finish).
+  std::optional<PlanOutcome> take_estimate();
+  /// A job is pending or running.
+  bool busy() const;
+
+ private:
+  void loop();
+  mutable std::mutex mu_;
+  std::condition_variable cv_;
+  bool stop_ = false, has_job_ = false, running_ = false;
+  scenario::Scenario job_;
+  std::uint64_t job_gen_ = 0;
+  std::atomic<std::uint64_t> latest_gen_{0};
+  std::optional<PlanOutcome> done_, estimate_;
+  std::thread thread_;
+};
+
+// ---- Document and UI state ---------------------------------------------------------------------
+
+struct Document {
+  scenario::Scenario scenario;
+  scenario::Scenario saved;      // as last opened/saved: dirty = scenario != saved
+  std::string path;              // "" = untitled
+  bool dirty = false;
+  std::vector<scenario::Scenario> undo, redo;
+};
+
+struct GuiFonts {
+  ImFont* ui = nullptr;          // widgets
+  ImFont* ui_large = nullptr;    // presentation mode
+  render::Fonts plot, plot_large;
+  bool dejavu = false;
+};
+
+struct Playback {
+  double t_s = 0;
+  bool playing = false;
+  double speed = 1.0;  // x real time
+};
+
+struct ExportJob {
+  bool active = false;
+  std::string dir;
+  double fps = 20;
+  int frame = 0, frames = 0;
+  int max_frames = 0;  // 0 = the whole playback
+  bool mp4 = true;
+  std::string status;
+};
+
+enum class Modal { kNone, kError, kOpen, kSaveAs, kQuit, kRecover };
+
+struct AppState {
+  AppState();
+  ~AppState();
+
+  Document doc;
+  scenario::Scenario draft;     // widgets edit this copy during a frame
+  bool gesture_open = false;    // an undo step is open for the active widget
+  std::uint64_t generation = 0; // of doc.scenario; bumped on every committed change
+  std::unique_ptr<PlanWorker> worker;
+  std::optional<PlanOutcome> result;    // newest accepted outcome (may be older than generation)
+  std::optional<PlanOutcome> estimate;  // estimate of the current generation
+  int stale_dropped = 0;                // outcomes dropped because a newer edit existed
+  int results_accepted = 0;
+  std::string validation_error;         // of doc.scenario, "" when valid
+
+  // Selection and views.
+  int selected_vehicle = 0;
+  int selected_point = -1;      // speed-limit point
+  int drag_point = -1;          // speed-limit point being dragged
+  int figure_tab = 0;           // index into kAllFigures, or 6 = metrics
+  std::map<std::string, render::FigureView> views;  // zoom/pan per interactive figure
+  double birdseye_span_m = 300; // visible road length of the bird's-eye view
+  Playback play;
+  bool presentation = false;
+  bool want_fullscreen = false; // platform: full screen while presenting (GLFW)
+  float ui_scale = 1.0f;
+  bool fonts_dirty = false;     // rebuild fonts (UI scale changed)
+  GuiFonts fonts;
+
+  // Messages and modals.
+  std::string status;           // last action ("Saved x.json")
+  std::string error_title, error_text;
+  Modal modal = Modal::kNone;   // requested modal; the UI opens it
+  std::string active_modal;     // title of the modal shown in the last frame ("" none)
+  std::string path_input;       // the Open / Save As path field
+  bool quit_requested = false;  // ask (unsaved changes) then quit
+  bool quit_now = false;        // the platform leaves its loop
+
+  // Files.
+  std::vector<std::string> recent;
+  std::string state_dir;        // autosave, recent files, clean-exit marker
+  double autosave_interval_s = 10;
+  std::chrono::steady_clock::time_point last_autosave;
+  std::uint64_t autosaved_generation = 0;
+  std::string autosave_time;    // shown in the recover prompt
+
+  // Script support: named item rectangles and plot mappings of the last frame.
+  struct Rect { ImVec2 min, max; int frame = 0; };
+  std::map<std::string, Rect> items;
+  std::map<std::string, render::AxisMap> plots;
+  int frame = 0;
+  float frame_dt = 1.0f / 60.0f;
+
+  // Export and screenshots (filled by the platform after rendering a frame).
+  ExportJob exp;
+  std::function<render::Image()> capture;  // reads the current framebuffer (top row first)
+  std::atomic<int> mp4_state{0};  // 0 none, 1 encoding, 2 done, 3 failed
+  std::thread ffmpeg;
+
+  bool offscreen = false;
+};
+
+// ---- Edit API (edit.cpp) -----------------------------------------------------------------------
+
+/// Start of a frame: draft = doc.scenario, collect worker results.
+void begin_frame(AppState& app);
+/// End of a frame: a changed draft becomes the document (one undo step per widget gesture).
+void commit_edits(AppState& app, bool gesture_active);
+/// An immediate edit from code (menus, scripts): one undo step.
+void apply_edit(AppState& app, const std::function<void(scenario::Scenario&)>& fn);
+bool undo(AppState& app);
+bool redo(AppState& app);
+/// Replaces the document (new/open/recover): clears undo, re-plans.
+void set_document(AppState& app, const scenario::Scenario& s, const std::string& path,
+                  bool dirty);
+/// Sends doc.scenario to the worker with a new generation.
+void request_plan(AppState& app);
+/// Collects finished work; drops stale outcomes.
+void poll_worker(AppState& app);
+/// The worker is idle and the accepted result is of the current generation.
+bool plan_idle(const AppState& app);
+
+/// A fresh scenario for File > New: the paper's scenario 1 layout.
+scenario::Scenario default_scenario();
+/// A new vehicle id not used in s ("v4").
+std::string fresh_vehicle_id(const scenario::Scenario& s);
+
+// ---- Files (files.cpp) -------------------------------------------------------------------------
+
+/// Writes text to a temporary file in the same folder, fsyncs it and renames it over `path`.
+/// `chunk` (tests) is called after each written chunk of 1 MiB. Returns false with *error.
+bool write_atomic(const std::string& path, const std::string& text, std::string* error,
+                  const std::function<void(std::size_t)>& chunk = {});
+bool open_file(AppState& app, const std::string& path);  // errors go to the error modal
+bool save_file(AppState& app, const std::string& path);  // "" = doc.path (Save As if none)
+void add_recent(AppState& app, const std::string& path);
+void load_state(AppState& app);        // recent files, autosave offer
+void maybe_autosave(AppState& app);    // periodic, when dirty
+void recover_autosave(AppState& app);
+void discard_autosave(AppState& app);
+void clean_exit(AppState& app);        // marks a clean exit, removes the autosave
+std::string default_state_dir();
+
+// ---- The frame (ui.cpp) ------------------------------------------------------------------------
+
+/// Draws one frame of the whole UI (between ImGui::NewFrame and ImGui::Render).
+void draw_ui(AppState& app);
+/// After the frame was rendered into the framebuffer: export frames.
+void after_render(AppState& app);
+/// Fonts (fonts.cpp): loads DejaVu Sans (or ImGui's font) at the UI scale into the current
+/// context's atlas; the platform rebuilds the texture.
+void load_fonts(AppState& app);
+/// Rebuilds the fonts and the font texture when app.fonts_dirty (call before NewFrame).
+void rebuild_fonts_if_needed(AppState& app);
+void apply_style(float scale);
+
+/// Records the last ImGui item's rectangle under `name` (for scripts).
+void track(AppState& app, const std::string& name);
+
+}  // namespace merge::gui

@@ -1,0 +1,37 @@
+#pragma once
+// Entry points of the GUI: options, the GLFW window and the offscreen (OSMesa) driver.
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace merge::gui {
+
+struct AppState;
+
+struct GuiOptions {
+  bool offscreen = false;
+  std::string script;          // script file (see docs/gui.md)
+  std::string scenario;        // scenario file to open at start
+  std::string screenshot;      // offscreen without a script: screenshot when the plan is ready
+  int width = 1600, height = 900;
+  float ui_scale = 0;          // 0 = automatic (1, or the monitor's content scale)
+  std::string state_dir;       // "" = $MERGE_STUDIO_STATE_DIR or ~/.local/state/merge-studio
+  double autosave_interval_s = -1;  // < 0 = $MERGE_STUDIO_AUTOSAVE_S or 10 s
+  bool presentation = false;
+};
+
+/// Parses the GUI's arguments; returns false with *error (or sets *help) on a bad command line.
+bool parse_gui_args(const std::vector<std::string>& args, GuiOptions* o, std::string* error,
+                    bool* help);
+extern const char* const kGuiHelp;
+
+/// Runs the UI in an OSMesa context (no display, no GLFW). `on_exit` (tests) sees the final
+/// state. Returns 0, 1 (script failure) or 2 (bad input / no context).
+int run_offscreen(const GuiOptions& o, const std::function<void(AppState&)>& on_exit = {});
+/// Runs the UI in a GLFW window.
+int run_window(const GuiOptions& o);
+
+/// Shared start-up of both platforms: state dir, recent files, autosave offer, first document.
+void init_app(AppState& app, const GuiOptions& o);
+
+}  // namespace merge::gui

@@ -1,0 +1,145 @@
+// The offscreen platform: the real UI in an OSMesa context, driven by a script. No GLFW here.
+#include <GL/osmesa.h>
+#include <imgui.h>
+#include <imgui_impl_opengl3.h>
+
+#include <algorithm>
+#include <chrono>
+#include <iostream>
+#include <thread>
+
+#include "app_state.hpp"
+#include "gui.hpp"
+#include "keys.hpp"
+#include "render/gl_loader.hpp"
+#include "script.hpp"
+
+namespace merge::gui {
+
+namespace {
+render::GlProc osmesa_proc(const char* name) {
+  return reinterpret_cast<render::GlProc>(OSMesaGetProcAddress(name));
+}
+
+render::Image read_framebuffer(int w, int h) {
+  render::Image img;
+  img.width = w;
+  img.height = h;
+  const std::size_t row = static_cast<std::size_t>(w) * 4;
+  std::vector<unsigned char> gl(row * static_cast<std::size_t>(h));
+  render::gl_read_rgba(w, h, gl.data());
+  img.rgba.resize(gl.size());
+  for (int y = 0; y < h; ++y)
+    std::copy_n(gl.data() + static_cast<std::size_t>(h - 1 - y) * row, row,
+                img.rgba.data() + static_cast<std::size_t>(y) * row);
+  for (std::size_t i = 3; i < img.rgba.size(); i += 4) img.rgba[i] = 255;
+  return img;
+}
+}  // namespace
+
+void set_key_map(ImGuiIO& io) {
+  io.KeyMap[ImGuiKey_Tab] = keys::kTab;
+  io.KeyMap[ImGuiKey_LeftArrow] = keys::kLeft;
+  io.KeyMap[ImGuiKey_RightArrow] = keys::kRight;
+  io.KeyMap[ImGuiKey_UpArrow] = keys::kUp;
+  io.KeyMap[ImGuiKey_DownArrow] = keys::kDown;
+  io.KeyMap[ImGuiKey_PageUp] = keys::kPageUp;
+  io.KeyMap[ImGuiKey_PageDown] = keys::kPageDown;
+  io.KeyMap[ImGuiKey_Home] = keys::kHome;
+  io.KeyMap[ImGuiKey_End] = keys::kEnd;
+  io.KeyMap[ImGuiKey_Insert] = keys::kInsert;
+  io.KeyMap[ImGuiKey_Delete] = keys::kDelete;
+  io.KeyMap[ImGuiKey_Backspace] = keys::kBackspace;
+  io.KeyMap[ImGuiKey_Space] = keys::kSpace;
+  io.KeyMap[ImGuiKey_Enter] = keys::kEnter;
+  io.KeyMap[ImGuiKey_Escape] = keys::kEscape;
+  io.KeyMap[ImGuiKey_KeyPadEnter] = keys::kKeypadEnter;
+  io.KeyMap[ImGuiKey_A] = 'A';
+  io.KeyMap[ImGuiKey_C] = 'C';
+  io.KeyMap[ImGuiKey_V] = 'V';
+  io.KeyMap[ImGuiKey_X] = 'X';
+  io.KeyMap[ImGuiKey_Y] = 'Y';
+  io.KeyMap[ImGuiKey_Z] = 'Z';
+}
+
+int run_offscreen(const GuiOptions& o, const std::function<void(AppState&)>& on_exit) {
+  const int W = o.width, H = o.height;
+  const int attribs[] = {OSMESA_FORMAT, OSMESA_RGBA, OSMESA_DEPTH_BITS, 0, OSMESA_STENCIL_BITS, 0,
+                         OSMESA_PROFILE, OSMESA_CORE_PROFILE, OSMESA_CONTEXT_MAJOR_VERSION, 3,
+                         OSMESA_CONTEXT_MINOR_VERSION, 3, 0};
+  OSMesaContext ctx = OSMesaCreateContextAttribs(attribs, nullptr);
+  if (ctx == nullptr) {
+    std::cerr << "merge-studio: cannot create an OSMesa GL 3.3 context\n";
+    return 2;
+  }
+  std::vector<unsigned char> buffer(static_cast<std::size_t>(W) * static_cast<std::size_t>(H) * 4);
+  if (OSMesaMakeCurrent(ctx, buffer.data(), GL_UNSIGNED_BYTE, W, H) == 0 ||
+      !render::load_gl(&osmesa_proc)) {
+    std::cerr << "merge-studio: cannot make the OSMesa context current / load GL\n";
+    OSMesaDestroyContext(ctx);
+    return 2;
+  }
+  ImGuiContext* previous = ImGui::GetCurrentContext();
+  ImGuiContext* imgui = ImGui::CreateContext();
+  ImGui::SetCurrentContext(imgui);
+  ImGuiIO& io = ImGui::GetIO();
+  io.IniFilename = nullptr;
+  io.LogFilename = nullptr;
+  io.DisplaySize = ImVec2(static_cast<float>(W), static_cast<float>(H));
+  set_key_map(io);
+  int rc = 0;
+  {
+    AppState app;
+    app.offscreen = true;
+    init_app(app, o);
+    load_fonts(app);
+    ImGui_ImplOpenGL3_Init("#version 330 core");
+    app.capture = [W, H] { return read_framebuffer(W, H); };
+    ScriptRunner script;
+    if (!o.script.empty()) {
+      std::string err;
+      if (!script.load(o.script, &err)) {
+        std::cerr << "merge-studio: " << err << "\n";
+        rc = 2;
+        app.quit_now = true;
+      }
+    } else if (o.screenshot.empty()) {
+      // Without a script: run until the plans are ready, then leave.
+      script.load_text("wait_idle 300\nwait 2\n", "<offscreen>");
+    } else {
+      script.load_text("wait_idle 300\nwait 2\nscreenshot \"" + o.screenshot + "\"\n",
+                       "<offscreen>");
+    }
+    while (!app.quit_now) {
+      rebuild_fonts_if_needed(app);
+      io.DisplaySize = ImVec2(static_cast<float>(W), static_cast<float>(H));
+      io.DisplayFramebufferScale = ImVec2(1, 1);
+      io.DeltaTime = 1.0f / 30.0f;
+      app.frame_dt = io.DeltaTime;
+      script.before_frame(app, io);
+      if (script.finished()) break;
+      if (script.waiting()) std::this_thread::sleep_for(std::chrono::milliseconds(15));
+      ImGui_ImplOpenGL3_NewFrame();
+      ImGui::NewFrame();
+      draw_ui(app);
+      ImGui::Render();
+      render::gl_viewport(0, 0, W, H);
+      render::gl_clear_color(0.94f, 0.94f, 0.94f, 1.0f);
+      ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+      after_render(app);
+      script.after_frame(app);
+      if (script.finished()) break;
+    }
+    if (script.failed()) rc = 1;
+    if (app.ffmpeg.joinable()) app.ffmpeg.join();
+    if (rc != 2) clean_exit(app);
+    if (on_exit) on_exit(app);
+    ImGui_ImplOpenGL3_Shutdown();
+  }
+  ImGui::DestroyContext(imgui);
+  if (previous != nullptr) ImGui::SetCurrentContext(previous);
+  OSMesaDestroyContext(ctx);
+  return rc;
+}
+
+}  // namespace merge::gui

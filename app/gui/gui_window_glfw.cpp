@@ -1,0 +1,164 @@
+// The windowed platform: GLFW + the ImGui GLFW backend + our OpenGL3 backend build, with every GL
+// function loaded through glfwGetProcAddress (the app never links libGL).
+#include <GLFW/glfw3.h>
+#include <imgui.h>
+#include <imgui_impl_glfw.h>
+#include <imgui_impl_opengl3.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <iostream>
+
+#include "app_state.hpp"
+#include "gui.hpp"
+#include "render/gl_loader.hpp"
+#include "script.hpp"
+
+namespace merge::gui {
+
+namespace {
+render::GlProc glfw_proc(const char* name) {
+  return reinterpret_cast<render::GlProc>(glfwGetProcAddress(name));
+}
+void glfw_error(int code, const char* text) {
+  std::cerr << "GLFW error " << code << ": " << text << "\n";
+}
+std::string title_of(const AppState& app) {
+  const std::string name = app.doc.path.empty()
+                               ? std::string("untitled")
+                               : std::filesystem::path(app.doc.path).filename().string();
+  return name + (app.doc.dirty ? " *" : "") + " - Merge Studio";
+}
+}  // namespace
+
+int run_window(const GuiOptions& o) {
+  glfwSetErrorCallback(glfw_error);
+  if (glfwInit() == GLFW_FALSE) {
+    std::cerr << "merge-studio: cannot open a window (no display?). Use --offscreen.\n";
+    return 2;
+  }
+  glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
+  glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
+  glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
+  glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GLFW_TRUE);
+  GLFWwindow* window = glfwCreateWindow(o.width, o.height, "Merge Studio", nullptr, nullptr);
+  if (window == nullptr) {
+    std::cerr << "merge-studio: cannot create a GL 3.3 window\n";
+    glfwTerminate();
+    return 2;
+  }
+  glfwMakeContextCurrent(window);
+  glfwSwapInterval(1);
+  if (!render::load_gl(&glfw_proc)) {
+    std::cerr << "merge-studio: cannot load the OpenGL 3 functions\n";
+    glfwDestroyWindow(window);
+    glfwTerminate();
+    return 2;
+  }
+  ImGui::CreateContext();
+  ImGuiIO& io = ImGui::GetIO();
+  io.IniFilename = nullptr;
+  int rc = 0;
+  {
+    AppState app;
+    GuiOptions opt = o;
+    if (opt.ui_scale <= 0) {
+      float sx = 1, sy = 1;
+      glfwGetWindowContentScale(window, &sx, &sy);
+      opt.ui_scale = std::clamp(sx, 1.0f, 3.0f);
+    }
+    init_app(app, opt);
+    load_fonts(app);
+    ImGui_ImplGlfw_InitForOpenGL(window, true);
+    ImGui_ImplOpenGL3_Init("#version 330 core");
+    int fw = 0, fh = 0;
+    app.capture = [&fw, &fh] {
+      render::Image img;
+      img.width = fw;
+      img.height = fh;
+      const std::size_t row = static_cast<std::size_t>(fw) * 4;
+      std::vector<unsigned char> gl(row * static_cast<std::size_t>(fh));
+      render::gl_read_rgba(fw, fh, gl.data());
+      img.rgba.resize(gl.size());
+      for (int y = 0; y < fh; ++y)
+        std::copy_n(gl.data() + static_cast<std::size_t>(fh - 1 - y) * row, row,
+                    img.rgba.data() + static_cast<std::size_t>(y) * row);
+      for (std::size_t i = 3; i < img.rgba.size(); i += 4) img.rgba[i] = 255;
+      return img;
+    };
+    ScriptRunner script;
+    if (!o.script.empty()) {
+      std::string err;
+      if (!script.load(o.script, &err)) {
+        std::cerr << "merge-studio: " << err << "\n";
+        rc = 2;
+        app.quit_now = true;
+      }
+    }
+    std::string title;
+    bool fullscreen = false;
+    int saved_x = 0, saved_y = 0, saved_w = o.width, saved_h = o.height;
+    while (!app.quit_now) {
+      const bool idle = plan_idle(app) && !app.play.playing && !app.exp.active &&
+                        !script.active() && app.modal == Modal::kNone;
+      if (idle) glfwWaitEventsTimeout(0.25);
+      else glfwPollEvents();
+      if (glfwWindowShouldClose(window) != 0) {
+        glfwSetWindowShouldClose(window, GLFW_FALSE);
+        app.quit_requested = true;  // asks first when there are unsaved changes
+      }
+      if (app.want_fullscreen != fullscreen) {
+        fullscreen = app.want_fullscreen;
+        GLFWmonitor* mon = glfwGetPrimaryMonitor();
+        const GLFWvidmode* mode = mon != nullptr ? glfwGetVideoMode(mon) : nullptr;
+        if (fullscreen && mode != nullptr) {
+          glfwGetWindowPos(window, &saved_x, &saved_y);
+          glfwGetWindowSize(window, &saved_w, &saved_h);
+          glfwSetWindowMonitor(window, mon, 0, 0, mode->width, mode->height, mode->refreshRate);
+        } else if (!fullscreen) {
+          glfwSetWindowMonitor(window, nullptr, saved_x, saved_y, saved_w, saved_h, 0);
+        }
+      }
+      rebuild_fonts_if_needed(app);
+      ImGui_ImplOpenGL3_NewFrame();
+      ImGui_ImplGlfw_NewFrame();
+      app.frame_dt = io.DeltaTime;
+      if (script.active()) {
+        script.before_frame(app, io);
+        if (script.finished()) break;
+      }
+      ImGui::NewFrame();
+      draw_ui(app);
+      ImGui::Render();
+      glfwGetFramebufferSize(window, &fw, &fh);
+      render::gl_viewport(0, 0, fw, fh);
+      render::gl_clear_color(0.94f, 0.94f, 0.94f, 1.0f);
+      ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+      after_render(app);
+      if (script.active()) {
+        script.after_frame(app);
+        if (script.finished()) {
+          glfwSwapBuffers(window);
+          break;
+        }
+      }
+      glfwSwapBuffers(window);
+      const std::string t = title_of(app);
+      if (t != title) {
+        title = t;
+        glfwSetWindowTitle(window, title.c_str());
+      }
+    }
+    if (script.failed()) rc = 1;
+    if (app.ffmpeg.joinable()) app.ffmpeg.join();
+    clean_exit(app);
+    ImGui_ImplOpenGL3_Shutdown();
+    ImGui_ImplGlfw_Shutdown();
+  }
+  ImGui::DestroyContext();
+  glfwDestroyWindow(window);
+  glfwTerminate();
+  return rc;
+}
+
+}  // namespace merge::gui

@@ -1,0 +1,464 @@
+// The editor panels: scenario (road, ego, vehicles), speed limit, planner settings.
+#include <imgui.h>
+#include <imgui_stdlib.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <thread>
+
+#include "render/plot_canvas.hpp"
+#include "ui_internal.hpp"
+
+namespace merge::gui::ui {
+
+namespace {
+std::string visible(const char* label) {
+  std::string s(label);
+  const auto p = s.find("##");
+  return p == std::string::npos ? s : s.substr(0, p);
+}
+constexpr double kKmh = 3.6;
+}  // namespace
+
+std::string fmt(const char* f, double v) {
+  char b[64];
+  std::snprintf(b, sizeof b, f, v);
+  return b;
+}
+
+bool num(AppState& app, const char* label, double* v, double lo, double hi, const char* f,
+         double factor) {
+  ImGui::PushID(label);
+  double shown = *v * factor;
+  const double slo = lo * factor, shi = hi * factor;
+  const float w = ImGui::GetContentRegionAvail().x;
+  const float sp = ImGui::GetStyle().ItemInnerSpacing.x;
+  const float lw = w * 0.40f;
+  const float sw = (w - lw) * 0.58f, iw = w - lw - sw - 2 * sp;
+  ImGui::SetNextItemWidth(sw);
+  bool ch = ImGui::SliderScalar("##s", ImGuiDataType_Double, &shown, &slo, &shi, f);
+  track(app, label);
+  ImGui::SameLine(0, sp);
+  ImGui::SetNextItemWidth(iw);
+  ch |= ImGui::InputScalar("##i", ImGuiDataType_Double, &shown, nullptr, nullptr, f);
+  track(app, std::string(label) + "/input");
+  ImGui::SameLine(0, sp);
+  ImGui::TextUnformatted(visible(label).c_str());
+  ImGui::PopID();
+  if (ch && std::isfinite(shown)) *v = shown / factor;
+  return ch;
+}
+
+bool speed(AppState& app, const char* label, double* v_mps, double hi_mps) {
+  ImGui::PushID(label);
+  double kmh = *v_mps * kKmh, mps = *v_mps;
+  const double lo = 0, hi = hi_mps * kKmh;
+  const float w = ImGui::GetContentRegionAvail().x;
+  const float sp = ImGui::GetStyle().ItemInnerSpacing.x;
+  const float lw = w * 0.40f;
+  const float sw = (w - lw) * 0.58f, iw = w - lw - sw - 2 * sp;
+  ImGui::SetNextItemWidth(sw);
+  bool a = ImGui::SliderScalar("##kmh", ImGuiDataType_Double, &kmh, &lo, &hi, "%.1f km/h");
+  track(app, label);
+  ImGui::SameLine(0, sp);
+  ImGui::SetNextItemWidth(iw);
+  bool b = ImGui::InputScalar("##mps", ImGuiDataType_Double, &mps, nullptr, nullptr, "%.2f m/s");
+  track(app, std::string(label) + "/input");
+  ImGui::SameLine(0, sp);
+  ImGui::TextUnformatted(visible(label).c_str());
+  ImGui::PopID();
+  if (a && std::isfinite(kmh)) *v_mps = std::max(0.0, kmh / kKmh);
+  if (b && std::isfinite(mps)) *v_mps = std::max(0.0, mps);
+  return a || b;
+}
+
+bool int_field(AppState& app, const char* label, int* v, int lo, int hi) {
+  ImGui::PushID(label);
+  const float w = ImGui::GetContentRegionAvail().x;
+  const float sp = ImGui::GetStyle().ItemInnerSpacing.x;
+  const float lw = w * 0.40f;
+  const float sw = (w - lw) * 0.58f, iw = w - lw - sw - 2 * sp;
+  ImGui::SetNextItemWidth(sw);
+  bool ch = ImGui::SliderInt("##s", v, lo, hi);
+  track(app, label);
+  ImGui::SameLine(0, sp);
+  ImGui::SetNextItemWidth(iw);
+  ch |= ImGui::InputInt("##i", v, 0, 0);
+  track(app, std::string(label) + "/input");
+  ImGui::SameLine(0, sp);
+  ImGui::TextUnformatted(visible(label).c_str());
+  ImGui::PopID();
+  *v = std::clamp(*v, lo, hi);
+  return ch;
+}
+
+bool button(AppState& app, const char* label, ImVec2 size) {
+  const bool r = ImGui::Button(label, size);
+  track(app, label);
+  return r;
+}
+
+// ---- Scenario ----------------------------------------------------------------------------------
+
+void panel_scenario(AppState& app) {
+  scenario::Scenario& s = app.draft;
+  ImGui::SetNextItemWidth(-1);
+  ImGui::InputTextWithHint("##name", "name", &s.name);
+  track(app, "Name");
+  ImGui::SetNextItemWidth(-1);
+  ImGui::InputTextWithHint("##description", "description", &s.description);
+  track(app, "Description");
+
+  if (ImGui::CollapsingHeader("Road", ImGuiTreeNodeFlags_DefaultOpen)) {
+    num(app, "Merge start [m]", &s.road.merge_start_m, 0, 2000, "%.1f");
+    num(app, "Merge-by [m]", &s.road.merge_by_m, 0, 2000, "%.1f");
+    num(app, "Lane end [m]", &s.road.lane_end_m, 0, 2000, "%.1f");
+    speed(app, "Target-lane limit", &s.road.target_lane_speed_limit_mps, 50);
+  }
+  if (ImGui::CollapsingHeader("Ego", ImGuiTreeNodeFlags_DefaultOpen)) {
+    num(app, "Ego position [m]", &s.ego.l_m, -500, 1000, "%.1f");
+    speed(app, "Ego speed", &s.ego.v_mps, 50);
+    num(app, "Ego accel. [m/s\xc2\xb2]", &s.ego.a_mps2, -5, 5, "%.2f");
+    num(app, "Ego length [m]", &s.ego.length_m, 1, 30, "%.1f");
+  }
+  if (ImGui::CollapsingHeader("Target-lane vehicles", ImGuiTreeNodeFlags_DefaultOpen)) {
+    int& sel = app.selected_vehicle;
+    const int n = static_cast<int>(s.vehicles.size());
+    ImGui::BeginChild("##vehicle_list", ImVec2(0, ImGui::GetTextLineHeightWithSpacing() * 4.3f),
+                      true);
+    for (int i = 0; i < n; ++i) {
+      const auto& v = s.vehicles[static_cast<std::size_t>(i)];
+      const std::string text = v.id + (v.label.empty() ? "" : "  (" + v.label + ")") + "   " +
+                               fmt("%.1f m", v.l_m) + ", " + fmt("%.1f km/h", v.v_mps * kKmh) +
+                               "##veh" + std::to_string(i);
+      if (ImGui::Selectable(text.c_str(), sel == i)) sel = i;
+      track(app, "vehicle:" + v.id);
+    }
+    ImGui::EndChild();
+    if (button(app, "Add vehicle")) {
+      scenario::Vehicle v;
+      if (sel >= 0 && sel < n) v = s.vehicles[static_cast<std::size_t>(sel)];
+      else v.zones.offsets = {-35, -15, 15, 35};
+      v.behaviour = {};
+      v.label.clear();
+      v.id = fresh_vehicle_id(s);
+      double lo = 0;
+      for (const auto& o : s.vehicles) lo = std::min(lo, o.l_m);
+      v.l_m = lo - 80;
+      if (n == 0) v.l_m = s.ego.l_m + 50;
+      v.v_mps = n > 0 ? v.v_mps : 22.22;
+      s.vehicles.push_back(v);
+      sel = n;
+    }
+    ImGui::SameLine();
+    ImGui::BeginDisabled(sel < 0 || sel >= n);
+    if (button(app, "Duplicate") && sel >= 0 && sel < n) {
+      scenario::Vehicle v = s.vehicles[static_cast<std::size_t>(sel)];
+      v.id = fresh_vehicle_id(s);
+      v.l_m -= 40;
+      s.vehicles.insert(s.vehicles.begin() + sel + 1, v);
+      sel = sel + 1;
+    }
+    ImGui::SameLine();
+    if (button(app, "Remove") && sel >= 0 && sel < n) {
+      s.vehicles.erase(s.vehicles.begin() + sel);
+      sel = std::min(sel, static_cast<int>(s.vehicles.size()) - 1);
+    }
+    ImGui::EndDisabled();
+
+    if (sel >= 0 && sel < static_cast<int>(s.vehicles.size())) {
+      scenario::Vehicle& v = s.vehicles[static_cast<std::size_t>(sel)];
+      ImGui::PushID(sel);
+      ImGui::Separator();
+      const float half = ImGui::GetContentRegionAvail().x * 0.5f - 4;
+      ImGui::SetNextItemWidth(half * 0.6f);
+      ImGui::InputText("ID", &v.id);
+      track(app, "Vehicle ID");
+      ImGui::SameLine();
+      ImGui::SetNextItemWidth(half * 0.9f);
+      ImGui::InputText("Label", &v.label);
+      track(app, "Vehicle label");
+      num(app, "Position [m]", &v.l_m, -500, 1000, "%.1f");
+      speed(app, "Speed", &v.v_mps, 50);
+      num(app, "Length [m]", &v.length_m, 1, 30, "%.1f");
+      int zk = v.zones.kind == scenario::ZoneKind::kOffsets ? 0 : 1;
+      ImGui::SetNextItemWidth(ImGui::GetContentRegionAvail().x * 0.6f);
+      if (ImGui::Combo("Zones", &zk, "offsets (m)\0headway (gap + time gap)\0"))
+        v.zones.kind = zk == 0 ? scenario::ZoneKind::kOffsets : scenario::ZoneKind::kHeadway;
+      track(app, "Zones");
+      if (v.zones.kind == scenario::ZoneKind::kOffsets) {
+        auto& o = v.zones.offsets;
+        num(app, "Caution rear [m]", &o.cr_m, -200, 0, "%.1f");
+        num(app, "Prohibited rear [m]", &o.pr_m, -200, 0, "%.1f");
+        num(app, "Prohibited front [m]", &o.pf_m, 0, 200, "%.1f");
+        num(app, "Caution front [m]", &o.cf_m, 0, 200, "%.1f");
+      } else {
+        num(app, "Prohib. gap [m]", &v.zones.prohibited.standstill_m, 0, 100, "%.1f");
+        num(app, "Prohib. time gap [s]", &v.zones.prohibited.time_gap_s, 0, 5, "%.2f");
+        num(app, "Caution gap [m]", &v.zones.caution.standstill_m, 0, 100, "%.1f");
+        num(app, "Caution time gap [s]", &v.zones.caution.time_gap_s, 0, 5, "%.2f");
+      }
+      int bk = v.behaviour.kind == scenario::BehaviourKind::kConstantSpeed ? 0 : 1;
+      ImGui::SetNextItemWidth(ImGui::GetContentRegionAvail().x * 0.6f);
+      if (ImGui::Combo("Behaviour", &bk, "constant speed\0scripted speed changes\0")) {
+        v.behaviour.kind =
+            bk == 0 ? scenario::BehaviourKind::kConstantSpeed : scenario::BehaviourKind::kScripted;
+        if (bk == 0) v.behaviour.changes.clear();
+        if (bk == 1 && v.behaviour.changes.empty())
+          v.behaviour.changes.push_back({1.0, v.v_mps + 4.0, 1.5});
+      }
+      track(app, "Behaviour");
+      if (v.behaviour.kind == scenario::BehaviourKind::kScripted) {
+        auto& ch = v.behaviour.changes;
+        int remove = -1;
+        for (std::size_t i = 0; i < ch.size(); ++i) {
+          ImGui::PushID(static_cast<int>(i));
+          ImGui::Text("Change %zu", i + 1);
+          ImGui::SameLine();
+          if (ImGui::SmallButton("remove")) remove = static_cast<int>(i);
+          num(app, "from t [s]", &ch[i].t_s, 0, 60, "%.1f");
+          speed(app, "to speed", &ch[i].v_mps, 50);
+          num(app, "with |a| [m/s\xc2\xb2]", &ch[i].a_mps2, 0.05, 5, "%.2f");
+          ImGui::PopID();
+        }
+        if (remove >= 0) ch.erase(ch.begin() + remove);
+        if (button(app, "Add speed change")) {
+          const double t = ch.empty() ? 1.0 : ch.back().t_s + 2.0;
+          ch.push_back({t, v.v_mps, 1.0});
+        }
+      }
+      ImGui::PopID();
+    }
+  }
+  if (ImGui::CollapsingHeader("Simulation")) {
+    num(app, "Duration [s]", &s.sim.duration_s, 1, 120, "%.1f");
+    num(app, "After merge [s]", &s.sim.after_merge_s, 0, 30, "%.1f");
+    num(app, "Standstill stop [s]", &s.sim.standstill_stop_s, 0, 30, "%.1f");
+  }
+}
+
+// ---- Speed limit -------------------------------------------------------------------------------
+
+void panel_speed_limit(AppState& app) {
+  scenario::Scenario& s = app.draft;
+  auto& pts = s.speed_limit.points;
+  ImGui::TextWrapped(
+      "v_max(l) of the ramp. Drag a point, double-click to add one, right-click or Delete to "
+      "remove the selected one. Above the line is prohibited.");
+  const float w = ImGui::GetContentRegionAvail().x;
+  const ImVec2 size(w, std::max(220.0f, w * 0.72f));
+  const ImVec2 p0 = ImGui::GetCursorScreenPos();
+  ImGui::InvisibleButton("speed_limit_canvas", size,
+                         ImGuiButtonFlags_MouseButtonLeft | ImGuiButtonFlags_MouseButtonRight);
+  track(app, "speed_limit_canvas");
+  const bool hovered = ImGui::IsItemHovered(), active = ImGui::IsItemActive();
+  ImDrawList* dl = ImGui::GetWindowDrawList();
+  render::PlotStyle st = plot_style(app, false);
+  render::PlotCanvas c(dl, p0, ImVec2(p0.x + size.x, p0.y + size.y), st);
+  c.set_x_label("position l [m]");
+  c.set_y_label("v_max [km/h]");
+  double xlo = std::min(s.ego.l_m, pts.empty() ? 0.0 : pts.front().l_m) - 20;
+  double xhi = std::max(s.road.lane_end_m, pts.empty() ? 0.0 : pts.back().l_m) + 50;
+  double yhi = 40;
+  for (const auto& p : pts) yhi = std::max(yhi, p.v_mps * 1.15);
+  c.add_legend_fill("prohibited", st.prohibited_fill);
+  c.set_legend_width(1);  // no legend column: the hint text above explains it
+  c.begin(render::Range{xlo, xhi}, render::Range{0, yhi * kKmh});
+  const auto& map = c.map();
+  std::vector<double> xs, ys;
+  if (!pts.empty()) {
+    xs.push_back(xlo);
+    ys.push_back(pts.front().v_mps * kKmh);
+    for (const auto& p : pts) {
+      xs.push_back(p.l_m);
+      ys.push_back(p.v_mps * kKmh);
+    }
+    xs.push_back(xhi);
+    ys.push_back(pts.back().v_mps * kKmh);
+    c.fill_above(xs, ys, yhi * kKmh, st.prohibited_fill);
+    render::SeriesStyle line = st.ego_dmdp;
+    line.marker = render::Marker::kNone;
+    c.line(xs, ys, line);
+  }
+  render::SeriesStyle road = st.merge_point;
+  road.width_px = 1.5f;
+  c.vline(s.road.merge_start_m, road);
+  c.vline(s.road.lane_end_m, road);
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const bool sel = static_cast<int>(i) == app.selected_point;
+    c.marker(pts[i].l_m, pts[i].v_mps * kKmh, render::Marker::kCircle,
+             sel ? render::okabe_ito::kVermillion : render::okabe_ito::kBlue, sel ? 8.0f : 6.0f);
+  }
+  c.end();
+  // Plot mapping in data units (l [m], v [km/h]) for scripts.
+  app.plots["speed_limit"] = map;
+
+  const ImVec2 m = ImGui::GetIO().MousePos;
+  auto nearest = [&](float max_px) {
+    int best = -1;
+    float bd = max_px * max_px;
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      const ImVec2 q = map.to_pixel(pts[i].l_m, pts[i].v_mps * kKmh);
+      const float d = (q.x - m.x) * (q.x - m.x) + (q.y - m.y) * (q.y - m.y);
+      if (d <= bd) {
+        bd = d;
+        best = static_cast<int>(i);
+      }
+    }
+    return best;
+  };
+  const double v_cap = s.planner.lattice.v_cap_mps;
+  if (hovered && ImGui::IsMouseDoubleClicked(ImGuiMouseButton_Left) && nearest(10) < 0 &&
+      map.inside(m)) {
+    const double l = std::round(map.x_of(m.x));
+    const double v = std::clamp(map.y_of(m.y) / kKmh, 0.0, v_cap);
+    auto it = std::lower_bound(pts.begin(), pts.end(), l,
+                               [](const dmdp::SpeedLimitPoint& p, double x) { return p.l_m < x; });
+    if (it == pts.end() || std::abs(it->l_m - l) > 0.25) {
+      it = pts.insert(it, dmdp::SpeedLimitPoint{l, std::round(v * 100) / 100});
+      app.selected_point = static_cast<int>(it - pts.begin());
+    }
+    app.drag_point = -1;
+  } else if (ImGui::IsItemClicked(ImGuiMouseButton_Left)) {
+    app.drag_point = nearest(12);
+    if (app.drag_point >= 0) app.selected_point = app.drag_point;
+  } else if (ImGui::IsItemClicked(ImGuiMouseButton_Right)) {
+    const int k = nearest(12);
+    if (k >= 0 && pts.size() > 1) {
+      pts.erase(pts.begin() + k);
+      app.selected_point = -1;
+    }
+  }
+  if (active && app.drag_point >= 0 && app.drag_point < static_cast<int>(pts.size()) &&
+      ImGui::IsMouseDown(ImGuiMouseButton_Left)) {
+    const std::size_t k = static_cast<std::size_t>(app.drag_point);
+    double l = map.x_of(m.x), v = map.y_of(m.y) / kKmh;
+    const double lo = k > 0 ? pts[k - 1].l_m + 0.5 : -1e9;
+    const double hi = k + 1 < pts.size() ? pts[k + 1].l_m - 0.5 : 1e9;
+    pts[k].l_m = std::clamp(std::round(l * 2) / 2, lo, hi);
+    pts[k].v_mps = std::clamp(std::round(v * kKmh * 2) / 2 / kKmh, 0.0, v_cap);
+  }
+  if (!active) app.drag_point = -1;
+  if (hovered && map.inside(m)) {
+    const double l = map.x_of(m.x);
+    const double lim = s.speed_limit.points.empty() ? 0 : s.speed_limit.at(l);
+    ImGui::SetTooltip("l = %.1f m\nv_max(l) = %.1f km/h (%.2f m/s)\ncursor v = %.1f km/h", l,
+                      lim * kKmh, lim, map.y_of(m.y));
+  }
+  if (app.selected_point >= 0 && ImGui::IsKeyPressed(261 /* Delete */) &&
+      !ImGui::IsAnyItemActive() && pts.size() > 1 &&
+      app.selected_point < static_cast<int>(pts.size())) {
+    pts.erase(pts.begin() + app.selected_point);
+    app.selected_point = -1;
+  }
+
+  // The points as a table of exact values.
+  if (ImGui::BeginTable("##points", 4, ImGuiTableFlags_Borders | ImGuiTableFlags_RowBg)) {
+    ImGui::TableSetupColumn("l [m]");
+    ImGui::TableSetupColumn("v_max [km/h]");
+    ImGui::TableSetupColumn("[m/s]");
+    ImGui::TableSetupColumn("", ImGuiTableColumnFlags_WidthFixed, 60 * app.ui_scale);
+    ImGui::TableHeadersRow();
+    int remove = -1;
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      ImGui::PushID(static_cast<int>(i));
+      ImGui::TableNextRow();
+      ImGui::TableNextColumn();
+      ImGui::SetNextItemWidth(-1);
+      double l = pts[i].l_m;
+      if (ImGui::InputDouble("##l", &l, 0, 0, "%.1f")) pts[i].l_m = l;
+      track(app, "point " + std::to_string(i) + " l");
+      if (ImGui::IsItemActivated()) app.selected_point = static_cast<int>(i);
+      ImGui::TableNextColumn();
+      ImGui::SetNextItemWidth(-1);
+      double kmh = pts[i].v_mps * kKmh;
+      if (ImGui::InputDouble("##v", &kmh, 0, 0, "%.1f")) pts[i].v_mps = std::max(0.0, kmh / kKmh);
+      track(app, "point " + std::to_string(i) + " v");
+      ImGui::TableNextColumn();
+      ImGui::Text("%.2f", pts[i].v_mps);
+      ImGui::TableNextColumn();
+      ImGui::BeginDisabled(pts.size() <= 1);
+      if (ImGui::SmallButton("delete")) remove = static_cast<int>(i);
+      track(app, "point " + std::to_string(i) + " delete");
+      ImGui::EndDisabled();
+      ImGui::PopID();
+    }
+    ImGui::EndTable();
+    if (remove >= 0) {
+      pts.erase(pts.begin() + remove);
+      app.selected_point = -1;
+    }
+  }
+  if (button(app, "Add point")) {
+    const double l = pts.empty() ? 0.0 : pts.back().l_m + 50;
+    pts.push_back({l, pts.empty() ? 22.22 : pts.back().v_mps});
+    app.selected_point = static_cast<int>(pts.size()) - 1;
+  }
+  ImGui::Spacing();
+  speed(app, "Target-lane limit##sl", &s.road.target_lane_speed_limit_mps, 50);
+}
+
+// ---- Planner -----------------------------------------------------------------------------------
+
+void panel_planner(AppState& app) {
+  scenario::Scenario& s = app.draft;
+  auto& p = s.planner.lattice;
+  if (ImGui::CollapsingHeader("DMDP lattice", ImGuiTreeNodeFlags_DefaultOpen)) {
+    num(app, "Time step dt [s]", &p.dt_s, 0.05, 2, "%.3f");
+    num(app, "Jerk step dj [m/s\xc2\xb3]", &p.dj_mps3, 0.05, 2, "%.3f");
+    num(app, "Max |jerk| [m/s\xc2\xb3]", &p.j_max_mps3, 0.1, 10, "%.2f");
+    num(app, "Max |accel| [m/s\xc2\xb2]", &p.a_max_mps2, 0.1, 10, "%.2f");
+    speed(app, "Speed cap", &p.v_cap_mps, 60);
+    int_field(app, "Horizon [steps]", &p.horizon_steps, 1, 200);
+    ImGui::TextDisabled("   horizon = %.1f s", p.horizon_steps * p.dt_s);
+    num(app, "Decay gamma", &p.gamma, 0.5, 0.999, "%.3f");
+    int mode = p.thinning.cell_m > 0 ? 1 : 0;
+    ImGui::SetNextItemWidth(ImGui::GetContentRegionAvail().x * 0.6f);
+    if (ImGui::Combo("Thinning", &mode, "factor (position quanta)\0cell size (m)\0")) {
+      if (mode == 1 && p.thinning.cell_m <= 0) p.thinning.cell_m = 0.5;
+      if (mode == 0) p.thinning.cell_m = 0;
+    }
+    track(app, "Thinning");
+    if (mode == 1) num(app, "Cell size [m]", &p.thinning.cell_m, 0.01, 5, "%.2f");
+    else int_field(app, "Thinning factor", &p.thinning.factor, 1, 4096);
+    const int hw = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+    int_field(app, "Threads", &p.threads, 1, std::max(hw, 2) * 2);
+    int mib = static_cast<int>(p.memory_budget_bytes >> 20);
+    if (int_field(app, "Memory budget [MiB]", &mib, 16, 65536))
+      p.memory_budget_bytes = static_cast<std::size_t>(mib) << 20;
+    num(app, "Control period [s]", &s.planner.control_period_s, 0.02, 1, "%.2f");
+  }
+  // The estimate of the first plan (computed in the background before the simulations).
+  ImGui::Separator();
+  if (app.estimate && app.estimate->has_estimate) {
+    const auto& e = app.estimate->estimate;
+    ImGui::Text("Estimate: %lld states, %lld rows", static_cast<long long>(e.states),
+                static_cast<long long>(e.rows));
+    ImGui::Text("Memory: %.1f MiB of a %.0f MiB budget", static_cast<double>(e.bytes) / 1048576.0,
+                static_cast<double>(e.budget_bytes) / 1048576.0);
+    if (!e.status.ok()) {
+      ImGui::PushStyleColor(ImGuiCol_Text, IM_COL32(190, 30, 30, 255));
+      ImGui::TextWrapped("Refused (not planned): %s", e.status.message.c_str());
+      ImGui::PopStyleColor();
+    }
+  } else if (!app.validation_error.empty()) {
+    ImGui::TextDisabled("No estimate: the scenario is invalid.");
+  } else {
+    spinner(7 * app.ui_scale, IM_COL32(0, 114, 178, 255));
+    ImGui::SameLine();
+    ImGui::TextUnformatted("estimating states and memory...");
+  }
+  ImGui::Separator();
+  if (ImGui::CollapsingHeader("IDM baseline", ImGuiTreeNodeFlags_DefaultOpen)) {
+    auto& i = s.idm;
+    num(app, "Time gap T [s]", &i.time_gap_s, 0, 5, "%.2f");
+    num(app, "Max accel a [m/s\xc2\xb2]", &i.max_accel_mps2, 0.05, 5, "%.2f");
+    num(app, "Comfort decel b [m/s\xc2\xb2]", &i.comfort_decel_mps2, 0.05, 9, "%.2f");
+    num(app, "Exponent delta", &i.delta, 0.5, 10, "%.1f");
+    num(app, "Jam distance s0 [m]", &i.min_gap_m, 0, 20, "%.1f");
+    num(app, "Max decel [m/s\xc2\xb2]", &i.max_decel_mps2, 0.5, 15, "%.1f");
+  }
+}
+
+}  // namespace merge::gui::ui

@@ -1,0 +1,508 @@
+// The script runner (format: docs/gui.md).
+#include "script.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include "keys.hpp"
+#include "merge/scenario/scenario_io.hpp"
+
+namespace merge::gui {
+
+namespace {
+
+double now_s() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+std::vector<std::string> tokenize(const std::string& line) {
+  std::vector<std::string> t;
+  std::size_t i = 0;
+  while (i < line.size()) {
+    while (i < line.size() && std::isspace(static_cast<unsigned char>(line[i]))) ++i;
+    if (i >= line.size() || line[i] == '#') break;
+    std::string cur;
+    if (line[i] == '"') {
+      ++i;
+      while (i < line.size() && line[i] != '"') {
+        if (line[i] == '\\' && i + 1 < line.size()) ++i;
+        cur += line[i++];
+      }
+      ++i;
+    } else {
+      while (i < line.size() && !std::isspace(static_cast<unsigned char>(line[i]))) cur += line[i++];
+    }
+    t.push_back(cur);
+  }
+  return t;
+}
+
+double to_num(const std::string& s) {
+  std::size_t n = 0;
+  const double v = std::stod(s, &n);
+  if (n != s.size()) throw std::runtime_error("not a number: " + s);
+  return v;
+}
+
+int key_code(const std::string& k) {
+  static const std::pair<const char*, int> named[] = {
+      {"space", keys::kSpace},   {"escape", keys::kEscape}, {"esc", keys::kEscape},
+      {"enter", keys::kEnter},   {"return", keys::kEnter},  {"tab", keys::kTab},
+      {"backspace", keys::kBackspace}, {"delete", keys::kDelete}, {"del", keys::kDelete},
+      {"right", keys::kRight},   {"left", keys::kLeft},     {"down", keys::kDown},
+      {"up", keys::kUp},         {"home", keys::kHome},     {"end", keys::kEnd},
+      {"pageup", keys::kPageUp}, {"pagedown", keys::kPageDown}, {"f5", keys::kF5},
+      {"f11", keys::kF11}};
+  for (const auto& [n, c] : named)
+    if (k == n) return c;
+  if (k.size() == 1 && std::isalnum(static_cast<unsigned char>(k[0])))
+    return std::toupper(static_cast<unsigned char>(k[0]));
+  throw std::runtime_error("unknown key: " + k);
+}
+
+/// Compares a JSON value with the expected text: numbers (with tolerance), strings, booleans.
+bool compare(const nlohmann::json& v, const std::string& op, const std::string& want, double tol,
+             std::string* got) {
+  *got = v.dump();
+  if (v.is_number()) {
+    const double a = v.get<double>(), b = to_num(want);
+    if (op == "==" || op == "~") return std::abs(a - b) <= (op == "~" ? std::max(tol, 1e-6) : tol);
+    if (op == "!=") return std::abs(a - b) > tol;
+    if (op == "<") return a < b;
+    if (op == ">") return a > b;
+    if (op == "<=") return a <= b;
+    if (op == ">=") return a >= b;
+    throw std::runtime_error("unknown operator " + op);
+  }
+  std::string s = v.is_string() ? v.get<std::string>() : v.dump();
+  if (op == "==") return s == want;
+  if (op == "!=") return s != want;
+  if (op == "contains") return s.find(want) != std::string::npos;
+  throw std::runtime_error("operator " + op + " needs a number, got " + v.dump());
+}
+
+nlohmann::json state_value(const AppState& app, const std::string& key) {
+  if (key == "dirty") return app.doc.dirty;
+  if (key == "undo") return app.doc.undo.size();
+  if (key == "redo") return app.doc.redo.size();
+  if (key == "modal") return app.active_modal;
+  if (key == "path") return app.doc.path;
+  if (key == "vehicles") return app.doc.scenario.vehicles.size();
+  if (key == "selected_vehicle") return app.selected_vehicle;
+  if (key == "selected_point") return app.selected_point;
+  if (key == "presentation") return app.presentation;
+  if (key == "playing") return app.play.playing;
+  if (key == "t") return app.play.t_s;
+  if (key == "generation") return app.generation;
+  if (key == "results") return app.results_accepted;
+  if (key == "stale_dropped") return app.stale_dropped;
+  if (key == "invalid") return !app.validation_error.empty();
+  if (key == "validation_error") return app.validation_error;
+  if (key == "plan_ok") return app.result && app.result->ok;
+  if (key == "plan_error") return app.result ? app.result->error : std::string();
+  if (key == "idle") return plan_idle(app);
+  if (key == "status") return app.status;
+  if (key == "error") return app.error_text;
+  if (key == "estimate_states") return app.estimate ? app.estimate->estimate.states : -1;
+  if (key == "ui_scale") return app.ui_scale;
+  if (key == "exporting") return app.exp.active;
+  if (key == "export_frames") return app.exp.frames;
+  if (key == "mp4") return app.mp4_state.load();
+  if (key == "dmdp_merged") {
+    const auto* d = app.result ? &app.result->figures : nullptr;
+    return d != nullptr && !d->egos.empty() && d->egos[0].merged;
+  }
+  if (key == "dmdp_merge_t") {
+    const auto* d = app.result ? &app.result->figures : nullptr;
+    return d != nullptr && !d->egos.empty() ? d->egos[0].merge_t_s : -1.0;
+  }
+  throw std::runtime_error("unknown state key: " + key);
+}
+
+}  // namespace
+
+bool ScriptRunner::load(const std::string& path, std::string* error) {
+  std::ifstream in(path);
+  if (!in) {
+    if (error != nullptr) *error = "cannot read the script " + path;
+    return false;
+  }
+  std::stringstream ss;
+  ss << in.rdbuf();
+  load_text(ss.str(), path);
+  return true;
+}
+
+void ScriptRunner::load_text(const std::string& text, const std::string& name) {
+  lines_.clear();
+  std::stringstream ss(text);
+  std::string line;
+  while (std::getline(ss, line)) lines_.push_back(line);
+  if (lines_.empty()) lines_.push_back("");
+  name_ = name;
+}
+
+void ScriptRunner::fail(const std::string& m) {
+  if (failed_) return;
+  failed_ = true;
+  done_ = true;
+  error_ = name_ + ":" + std::to_string(line_no_) + ": " + m;
+  std::cerr << "script: " << error_ << "\n";
+  frames_.clear();
+}
+
+ImVec2 ScriptRunner::item_point(AppState& app, const std::string& name, float fx, float fy) {
+  const auto it = app.items.find(name);
+  if (it == app.items.end() || it->second.frame < app.frame - 1) {
+    std::string known;
+    int n = 0;
+    for (const auto& [k, r] : app.items)
+      if (r.frame >= app.frame - 1 && n++ < 60) known += " \"" + k + "\"";
+    throw std::runtime_error("no visible item \"" + name + "\"; visible:" + known);
+  }
+  const auto& r = it->second;
+  return ImVec2(r.min.x + (r.max.x - r.min.x) * fx, r.min.y + (r.max.y - r.min.y) * fy);
+}
+
+ImVec2 ScriptRunner::data_point(AppState& app, const std::string& plot, double x, double y) {
+  const auto it = app.plots.find(plot);
+  if (it == app.plots.end()) throw std::runtime_error("no plot \"" + plot + "\" drawn yet");
+  return it->second.to_pixel(x, y);
+}
+
+void ScriptRunner::click_at(ImVec2 p, int button, int clicks) {
+  Frame m;
+  m.set_pos = true;
+  m.pos = p;
+  frames_.push_back(m);
+  for (int i = 0; i < clicks; ++i) {
+    Frame d;
+    d.button = button;
+    d.down = true;
+    frames_.push_back(d);
+    Frame u;
+    u.button = button;
+    u.down = false;
+    frames_.push_back(u);
+  }
+  frames_.push_back(Frame{});
+}
+
+void ScriptRunner::drag(ImVec2 a, ImVec2 b, int n) {
+  n = std::max(n, 2);
+  Frame m;
+  m.set_pos = true;
+  m.pos = a;
+  frames_.push_back(m);
+  Frame d;
+  d.button = 0;
+  d.down = true;
+  frames_.push_back(d);
+  for (int i = 1; i <= n; ++i) {
+    const float f = static_cast<float>(i) / static_cast<float>(n);
+    Frame s;
+    s.set_pos = true;
+    s.pos = ImVec2(a.x + (b.x - a.x) * f, a.y + (b.y - a.y) * f);
+    frames_.push_back(s);
+  }
+  Frame u;
+  u.button = 0;
+  u.down = false;
+  frames_.push_back(u);
+  frames_.push_back(Frame{});
+}
+
+void ScriptRunner::run_command(AppState& app, const std::vector<std::string>& t) {
+  const std::string& c = t[0];
+  auto need = [&](std::size_t n) {
+    if (t.size() < n + 1) throw std::runtime_error(c + " needs " + std::to_string(n) + " argument(s)");
+  };
+  auto f = [&](std::size_t i) { return static_cast<float>(to_num(t[i])); };
+  if (c == "move") {
+    need(2);
+    Frame m;
+    m.set_pos = true;
+    m.pos = ImVec2(f(1), f(2));
+    frames_.push_back(m);
+  } else if (c == "down" || c == "up") {
+    Frame m;
+    m.button = t.size() > 1 ? static_cast<int>(to_num(t[1])) : 0;
+    m.down = c == "down";
+    frames_.push_back(m);
+  } else if (c == "click" || c == "dblclick" || c == "rclick") {
+    need(2);
+    click_at(ImVec2(f(1), f(2)), c == "rclick" ? 1 : 0, c == "dblclick" ? 2 : 1);
+  } else if (c == "click_item" || c == "dblclick_item" || c == "rclick_item" || c == "hover_item") {
+    need(1);
+    const float fx = t.size() > 3 ? f(2) : 0.5f, fy = t.size() > 3 ? f(3) : 0.5f;
+    const ImVec2 p = item_point(app, t[1], fx, fy);
+    if (c == "hover_item") {
+      Frame m;
+      m.set_pos = true;
+      m.pos = p;
+      frames_.push_back(m);
+      frames_.push_back(Frame{});
+    } else {
+      click_at(p, c == "rclick_item" ? 1 : 0, c == "dblclick_item" ? 2 : 1);
+    }
+  } else if (c == "click_data" || c == "dblclick_data" || c == "rclick_data") {
+    need(3);
+    click_at(data_point(app, t[1], to_num(t[2]), to_num(t[3])), c == "rclick_data" ? 1 : 0,
+             c == "dblclick_data" ? 2 : 1);
+  } else if (c == "drag") {
+    need(4);
+    drag(ImVec2(f(1), f(2)), ImVec2(f(3), f(4)), t.size() > 5 ? static_cast<int>(to_num(t[5])) : 10);
+  } else if (c == "drag_item") {
+    need(3);
+    const ImVec2 a = item_point(app, t[1]);
+    drag(a, ImVec2(a.x + f(2), a.y + f(3)), t.size() > 4 ? static_cast<int>(to_num(t[4])) : 10);
+  } else if (c == "drag_data") {
+    need(5);
+    drag(data_point(app, t[1], to_num(t[2]), to_num(t[3])),
+         data_point(app, t[1], to_num(t[4]), to_num(t[5])),
+         t.size() > 6 ? static_cast<int>(to_num(t[6])) : 10);
+  } else if (c == "scroll") {
+    need(3);
+    Frame m;
+    m.set_pos = true;
+    m.pos = ImVec2(f(1), f(2));
+    frames_.push_back(m);
+    Frame w;
+    w.wheel = f(3);
+    frames_.push_back(w);
+    frames_.push_back(Frame{});
+  } else if (c == "scroll_item") {
+    need(2);
+    Frame m;
+    m.set_pos = true;
+    m.pos = item_point(app, t[1]);
+    frames_.push_back(m);
+    Frame w;
+    w.wheel = f(2);
+    frames_.push_back(w);
+    frames_.push_back(Frame{});
+  } else if (c == "key") {
+    need(1);
+    Frame k;
+    std::stringstream ss(t[1]);
+    std::string part;
+    while (std::getline(ss, part, '+')) {
+      std::transform(part.begin(), part.end(), part.begin(), ::tolower);
+      if (part == "ctrl") k.ctrl = true;
+      else if (part == "shift") k.shift = true;
+      else if (part == "alt") k.alt = true;
+      else k.keys.push_back(key_code(part));
+    }
+    frames_.push_back(k);
+    frames_.push_back(Frame{});
+  } else if (c == "type") {
+    need(1);
+    Frame k;
+    for (std::size_t i = 1; i < t.size(); ++i) k.text += (i > 1 ? " " : "") + t[i];
+    frames_.push_back(k);
+    frames_.push_back(Frame{});
+  } else if (c == "wait") {
+    const int n = t.size() > 1 ? static_cast<int>(to_num(t[1])) : 1;
+    for (int i = 0; i < n; ++i) frames_.push_back(Frame{});
+  } else if (c == "sleep") {
+    need(1);
+    const double until = now_s() + to_num(t[1]);
+    Frame w;
+    w.until = [until](AppState&) { return now_s() >= until; };
+    w.timeout_s = to_num(t[1]) + 60;
+    w.what = "sleep";
+    frames_.push_back(w);
+  } else if (c == "wait_idle" || c == "wait_export") {
+    Frame w;
+    if (c == "wait_idle")
+      w.until = [](AppState& a) { return plan_idle(a); };
+    else
+      w.until = [](AppState& a) { return !a.exp.active && a.mp4_state.load() != 1; };
+    w.timeout_s = t.size() > 1 ? to_num(t[1]) : 120;
+    w.what = c;
+    frames_.push_back(w);
+    frames_.push_back(Frame{});
+    frames_.push_back(Frame{});
+  } else if (c == "screenshot") {
+    need(1);
+    frames_.push_back(Frame{});
+    Frame s;
+    s.screenshot = t[1];
+    frames_.push_back(s);
+  } else if (c == "open") {
+    need(1);
+    open_file(app, t[1]);
+  } else if (c == "save") {
+    save_file(app, t.size() > 1 ? t[1] : "");
+  } else if (c == "new") {
+    set_document(app, default_scenario(), "", false);
+  } else if (c == "undo") {
+    undo(app);
+  } else if (c == "redo") {
+    redo(app);
+  } else if (c == "set") {
+    need(2);
+    nlohmann::json j = scenario::scenario_to_json(app.doc.scenario);
+    nlohmann::json v;
+    try {
+      v = nlohmann::json::parse(t[2]);
+    } catch (const std::exception&) {
+      v = t[2];
+    }
+    j[nlohmann::json::json_pointer(t[1])] = v;
+    const scenario::Scenario s = scenario::scenario_from_json(j, "set");
+    apply_edit(app, [&](scenario::Scenario& x) { x = s; });
+  } else if (c == "presentation") {
+    app.presentation = t.size() < 2 || t[1] == "on";
+    app.want_fullscreen = app.presentation;
+  } else if (c == "play") {
+    app.play.playing = true;
+  } else if (c == "pause") {
+    app.play.playing = false;
+  } else if (c == "seek") {
+    need(1);
+    app.play.t_s = to_num(t[1]);
+  } else if (c == "ui_scale") {
+    need(1);
+    app.ui_scale = f(1);
+    app.fonts_dirty = true;
+  } else if (c == "export") {
+    need(1);
+    app.exp = ExportJob{};
+    app.exp.dir = t[1];
+    app.exp.fps = t.size() > 2 ? to_num(t[2]) : 20;
+    app.exp.max_frames = t.size() > 3 ? static_cast<int>(to_num(t[3])) : 0;
+    app.exp.mp4 = !(t.size() > 4 && t[4] == "nomp4");
+    app.exp.active = true;
+    app.exp.frame = -2;
+  } else if (c == "quit") {
+    if (t.size() > 1 && t[1] == "force") app.quit_now = true;
+    else app.quit_requested = true;
+    frames_.push_back(Frame{});
+  } else if (c == "echo") {
+    std::string s;
+    for (std::size_t i = 1; i < t.size(); ++i) s += (i > 1 ? " " : "") + t[i];
+    std::cout << "script: " << s << "\n";
+  } else if (c == "assert_model" || c == "assert_file") {
+    const bool file = c == "assert_file";
+    need(file ? 4 : 3);
+    const std::size_t o = file ? 1 : 0;
+    nlohmann::json j;
+    if (file) {
+      std::ifstream in(t[1]);
+      if (!in) throw std::runtime_error("assert_file: cannot read " + t[1]);
+      j = nlohmann::json::parse(in);
+    } else {
+      j = scenario::scenario_to_json(app.doc.scenario);
+    }
+    const nlohmann::json::json_pointer ptr(t[1 + o]);
+    if (!j.contains(ptr)) throw std::runtime_error("assert: no " + t[1 + o]);
+    std::string got;
+    const double tol = t.size() > 4 + o ? to_num(t[4 + o]) : 1e-9;
+    if (!compare(j[ptr], t[2 + o], t[3 + o], tol, &got))
+      throw std::runtime_error("assert failed: " + t[1 + o] + " " + t[2 + o] + " " + t[3 + o] +
+                               " (got " + got + ")");
+  } else if (c == "assert_count") {
+    need(2);
+    const nlohmann::json j = scenario::scenario_to_json(app.doc.scenario);
+    const nlohmann::json::json_pointer ptr(t[1]);
+    if (!j.contains(ptr)) throw std::runtime_error("assert_count: no " + t[1]);
+    if (j[ptr].size() != static_cast<std::size_t>(to_num(t[2])))
+      throw std::runtime_error("assert_count failed: " + t[1] + " has " +
+                               std::to_string(j[ptr].size()) + ", want " + t[2]);
+  } else if (c == "assert_state") {
+    need(3);
+    std::string got;
+    const double tol = t.size() > 4 ? to_num(t[4]) : 1e-9;
+    if (!compare(state_value(app, t[1]), t[2], t[3], tol, &got))
+      throw std::runtime_error("assert_state failed: " + t[1] + " " + t[2] + " " + t[3] +
+                               " (got " + got + ")");
+  } else if (c == "assert_item") {
+    need(1);
+    item_point(app, t[1]);
+  } else {
+    throw std::runtime_error("unknown command: " + c);
+  }
+}
+
+void ScriptRunner::before_frame(AppState& app, ImGuiIO& io) {
+  waiting_ = false;
+  if (!has_current_) {
+    try {
+      while (frames_.empty() && next_ < lines_.size() && !failed_) {
+        line_no_ = static_cast<int>(next_) + 1;
+        const auto t = tokenize(lines_[next_++]);
+        if (!t.empty()) run_command(app, t);
+      }
+    } catch (const std::exception& e) {
+      fail(e.what());
+    }
+    if (frames_.empty()) {
+      if (next_ >= lines_.size()) done_ = true;
+    } else {
+      current_ = std::move(frames_.front());
+      frames_.pop_front();
+      has_current_ = true;
+      wait_started_ = now_s();
+    }
+  }
+  // Keys of the previous frame are released.
+  for (int k : held_keys_) io.KeysDown[k] = false;
+  held_keys_.clear();
+  io.KeyCtrl = io.KeyShift = io.KeyAlt = false;
+  io.KeysDown[keys::kLeftControl] = io.KeysDown[keys::kLeftShift] = io.KeysDown[keys::kLeftAlt] = false;
+  if (has_current_) {
+    const Frame& f = current_;
+    if (f.set_pos) mouse_ = f.pos;
+    if (f.button >= 0 && f.button < 3) mouse_down_[f.button] = f.down;
+    io.MouseWheel = f.wheel;
+    for (int k : f.keys) {
+      io.KeysDown[k] = true;
+      held_keys_.push_back(k);
+    }
+    io.KeyCtrl = f.ctrl;
+    io.KeyShift = f.shift;
+    io.KeyAlt = f.alt;
+    io.KeysDown[keys::kLeftControl] = f.ctrl;
+    io.KeysDown[keys::kLeftShift] = f.shift;
+    io.KeysDown[keys::kLeftAlt] = f.alt;
+    for (char ch : f.text) io.AddInputCharacter(static_cast<unsigned char>(ch));
+    if (f.until) waiting_ = true;
+  }
+  io.MousePos = mouse_;
+  for (int b = 0; b < 3; ++b) io.MouseDown[b] = mouse_down_[b];
+}
+
+void ScriptRunner::after_frame(AppState& app) {
+  if (!has_current_) return;
+  Frame& f = current_;
+  if (!f.screenshot.empty()) {
+    if (!app.capture) {
+      fail("screenshot: no capture on this platform");
+    } else {
+      std::string err;
+      if (!render::write_png(app.capture(), f.screenshot, &err)) fail("screenshot: " + err);
+    }
+  }
+  if (f.until && !f.until(app)) {
+    if (now_s() - wait_started_ > f.timeout_s) {
+      has_current_ = false;
+      fail(f.what + ": timed out after " + std::to_string(f.timeout_s) + " s");
+    }
+    // Repeat this frame (no input changes).
+    f.set_pos = false;
+    f.button = -1;
+    f.wheel = 0;
+    f.keys.clear();
+    f.text.clear();
+    return;
+  }
+  has_current_ = false;
+  if (frames_.empty() && next_ >= lines_.size()) done_ = true;
+}
+
+}  // namespace merge::gui

@@ -1,0 +1,378 @@
+// Tests of the GUI: the edit API and the worker (no GL), atomic saves, and the real UI driven by
+// scripts offscreen (OSMesa), as a separate process (autosave after SIGKILL), and in a real GLFW
+// window under Xvfb. DISPLAY is not needed (the Xvfb test sets its own).
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include "app_state.hpp"
+#include "gui.hpp"
+#include "merge/scenario/scenario_io.hpp"
+#include "render/image.hpp"
+
+namespace fs = std::filesystem;
+using namespace merge;
+
+namespace {
+
+const std::string kSource = MERGE_SOURCE_DIR;
+const std::string kBinary = std::string(MERGE_BINARY_DIR) + "/merge-studio";
+
+std::string temp_dir(const std::string& name) {
+  std::string t = "/tmp/merge_gui_" + name + "_XXXXXX";
+  std::vector<char> b(t.begin(), t.end());
+  b.push_back('\0');
+  const char* d = mkdtemp(b.data());
+  return d != nullptr ? std::string(d) : std::string("/tmp");
+}
+
+std::string read_text(const std::string& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+void write_text(const std::string& p, const std::string& t) { std::ofstream(p) << t; }
+
+/// The paper's scenario 2 with a shorter horizon and run, so that a re-plan takes ~1 s.
+scenario::Scenario light_scenario() {
+  scenario::Scenario s = scenario::load_scenario(kSource + "/scenarios/paper_scenario2.json");
+  s.planner.lattice.horizon_steps = 10;
+  s.sim.duration_s = 20;
+  return s;
+}
+
+std::string write_light(const std::string& dir) {
+  const std::string p = dir + "/light.json";
+  scenario::save_scenario(light_scenario(), p);
+  return p;
+}
+
+bool wait_until(const std::function<bool()>& f, double seconds) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  while (std::chrono::steady_clock::now() < end) {
+    if (f()) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return f();
+}
+
+/// fork + exec with extra environment variables; DISPLAY is removed unless given.
+pid_t spawn(const std::vector<std::string>& args, const std::vector<std::string>& env = {}) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    unsetenv("DISPLAY");
+    for (const auto& e : env) putenv(const_cast<char*>(e.c_str()));
+    std::vector<char*> argv;
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    execv(argv[0], argv.data());
+    _exit(127);
+  }
+  return pid;
+}
+
+int wait_exit(pid_t pid, double timeout_s) {
+  int status = 0;
+  if (!wait_until([&] { return waitpid(pid, &status, WNOHANG) == pid; }, timeout_s)) {
+    kill(pid, SIGKILL);
+    waitpid(pid, &status, 0);
+    return -1;
+  }
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -2;
+}
+
+int run_script(const std::string& script, const std::string& state,
+               const std::function<void(gui::AppState&)>& on_exit = {}) {
+  gui::GuiOptions o;
+  o.offscreen = true;
+  o.script = script;
+  o.width = 1280;
+  o.height = 760;
+  o.state_dir = state;
+  o.autosave_interval_s = 1000;
+  return gui::run_offscreen(o, on_exit);
+}
+
+}  // namespace
+
+TEST(GuiEdit, UndoRedoAndDirtyCoverEveryEdit) {
+  gui::AppState app;
+  gui::set_document(app, light_scenario(), "x.json", false);
+  EXPECT_FALSE(app.doc.dirty);
+  gui::apply_edit(app, [](scenario::Scenario& s) { s.ego.v_mps = 17.5; });
+  gui::apply_edit(app, [](scenario::Scenario& s) { s.vehicles.pop_back(); });
+  EXPECT_TRUE(app.doc.dirty);
+  EXPECT_EQ(app.doc.undo.size(), 2u);
+  // A widget gesture over several frames is one undo step.
+  for (int f = 0; f < 5; ++f) {
+    gui::begin_frame(app);
+    app.draft.ego.l_m = f + 1.0;
+    gui::commit_edits(app, /*gesture_active=*/f < 4);
+  }
+  EXPECT_EQ(app.doc.undo.size(), 3u);
+  EXPECT_DOUBLE_EQ(app.doc.scenario.ego.l_m, 5.0);
+  EXPECT_TRUE(gui::undo(app));
+  EXPECT_DOUBLE_EQ(app.doc.scenario.ego.l_m, 0.0);
+  EXPECT_TRUE(gui::undo(app));
+  EXPECT_EQ(app.doc.scenario.vehicles.size(), 3u);
+  EXPECT_TRUE(gui::undo(app));
+  EXPECT_FALSE(app.doc.dirty);  // back to the saved state
+  EXPECT_FALSE(gui::undo(app));
+  EXPECT_TRUE(gui::redo(app));
+  EXPECT_DOUBLE_EQ(app.doc.scenario.ego.v_mps, 17.5);
+  // An invalid edit is kept (the user is typing) but reported and not planned.
+  gui::apply_edit(app, [](scenario::Scenario& s) { s.road.lane_end_m = 10; });
+  EXPECT_FALSE(app.validation_error.empty());
+}
+
+TEST(GuiWorker, NewestGenerationWinsAndStaleResultsAreDropped) {
+  gui::AppState app;
+  gui::set_document(app, light_scenario(), "", false);
+  for (int i = 0; i < 4; ++i)
+    gui::apply_edit(app, [&](scenario::Scenario& s) { s.ego.v_mps = 18.0 + i; });
+  ASSERT_TRUE(wait_until([&] { gui::poll_worker(app); return gui::plan_idle(app); }, 120));
+  ASSERT_TRUE(app.result.has_value());
+  EXPECT_EQ(app.result->generation, app.generation);
+  EXPECT_TRUE(app.result->ok) << app.result->error;
+  EXPECT_DOUBLE_EQ(app.result->scenario.ego.v_mps, 21.0);
+  EXPECT_EQ(app.results_accepted, 1);
+  EXPECT_TRUE(app.result->has_estimate);
+  EXPECT_GT(app.result->estimate.states, 0);
+  // Above the memory budget: refused with a message, not frozen.
+  gui::apply_edit(app, [](scenario::Scenario& s) {
+    s.planner.lattice.memory_budget_bytes = 1 << 16;
+  });
+  ASSERT_TRUE(wait_until([&] { gui::poll_worker(app); return gui::plan_idle(app); }, 60));
+  EXPECT_FALSE(app.result->ok);
+  EXPECT_NE(app.result->error.find("Refused"), std::string::npos) << app.result->error;
+}
+
+TEST(GuiFiles, KilledWriterLeavesTheOldFileIntact) {
+  const std::string dir = temp_dir("atomic");
+  const std::string path = dir + "/scenario.json";
+  std::string err;
+  ASSERT_TRUE(gui::write_atomic(path, "old contents\n", &err)) << err;
+  const std::string marker = dir + "/started";
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const std::string huge(std::size_t{256} << 20, 'x');
+    gui::write_atomic(path, huge, nullptr, [&](std::size_t) {
+      if (!fs::exists(marker)) std::ofstream(marker) << "1";
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    });
+    _exit(0);
+  }
+  ASSERT_TRUE(wait_until([&] { return fs::exists(marker); }, 30));
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  kill(pid, SIGKILL);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  EXPECT_TRUE(WIFSIGNALED(status));
+  EXPECT_EQ(read_text(path), "old contents\n");
+  ASSERT_TRUE(gui::write_atomic(path, "new contents\n", &err)) << err;
+  EXPECT_EQ(read_text(path), "new contents\n");
+  fs::remove_all(dir);
+}
+
+TEST(GuiOffscreen, ScriptedEditingUndoSaveAndScreenshot) {
+  const std::string dir = temp_dir("script");
+  const std::string scn = write_light(dir);
+  const std::string out = dir + "/saved.json", shot = dir + "/shot.png";
+  const std::string script = dir + "/test.script";
+  write_text(script,
+             "open " + scn + "\n"
+             "wait_idle 120\n"
+             "assert_state plan_ok == true\n"
+             "assert_count /vehicles 3\n"
+             "click_item \"Add vehicle\"\n"
+             "assert_count /vehicles 4\n"
+             "assert_state dirty == true\n"
+             "assert_model /vehicles/3/id == v4\n"
+             "click_item \"tab:Speed limit\"\n"
+             "wait 2\n"
+             "# drag the only point from 100 km/h down to 60 km/h (data coordinates: m, km/h)\n"
+             "drag_data speed_limit 0 100.008 0 60 8\n"
+             "assert_model /speed_limit/0/v_mps < 17.0\n"
+             "assert_model /speed_limit/0/v_mps > 16.3\n"
+             "assert_state undo == 2\n"
+             "key ctrl+z\n"
+             "assert_model /speed_limit/0/v_mps == 27.78 1e-9\n"
+             "key ctrl+y\n"
+             "assert_model /speed_limit/0/v_mps < 17.0\n"
+             "key ctrl+z\n"
+             "dblclick_data speed_limit 300 50\n"
+             "assert_count /speed_limit 2\n"
+             "assert_model /speed_limit/1/l_m ~ 300 2\n"
+             "key ctrl+z\n"
+             "assert_count /speed_limit 1\n"
+             "wait_idle 120\n"
+             "assert_state stale_dropped >= 0\n"
+             "save " + out + "\n"
+             "assert_state dirty == false\n"
+             "assert_file " + out + " /vehicles/3/id == v4\n"
+             "click_item \"tab:Scenario\"\n"
+             "screenshot " + shot + "\n");
+  scenario::Scenario final_model;
+  const int rc = run_script(script, dir + "/state",
+                            [&](gui::AppState& app) { final_model = app.doc.scenario; });
+  ASSERT_EQ(rc, 0);
+  const scenario::Scenario saved = scenario::load_scenario(out);
+  EXPECT_EQ(saved.vehicles.size(), 4u);
+  ASSERT_EQ(saved.speed_limit.points.size(), 1u);
+  EXPECT_DOUBLE_EQ(saved.speed_limit.points[0].v_mps, 27.78);
+  EXPECT_TRUE(saved == final_model);
+  render::Image img;
+  std::string err;
+  ASSERT_TRUE(render::read_png(shot, &img, &err)) << err;
+  EXPECT_EQ(img.width, 1280);
+  EXPECT_EQ(img.height, 760);
+  // The bird's-eye view's grass and the DMDP ego's blue are on screen.
+  int grass = 0, blue = 0;
+  for (int y = 0; y < img.height; y += 2)
+    for (int x = 0; x < img.width; x += 2) {
+      const auto c = img.at(x, y);
+      if (render::colour_distance(c, {196, 214, 178, 255}) < 6) ++grass;
+      if (render::colour_distance(c, {0, 114, 178, 255}) < 10) ++blue;
+    }
+  EXPECT_GT(grass, 5000);
+  EXPECT_GT(blue, 50);
+  fs::remove_all(dir);
+}
+
+TEST(GuiOffscreen, BadFileIsAnErrorAndQuitAsksAboutUnsavedChanges) {
+  const std::string dir = temp_dir("bad");
+  write_text(dir + "/bad.json", "{ \"version\": 1, \"road\": ");
+  write_text(dir + "/wrong.json", "{ \"version\": 1, \"ego\": {\"v_mps\": -3} }");
+  const std::string script = dir + "/test.script";
+  write_text(script,
+             "open " + dir + "/bad.json\n"
+             "wait 3\n"
+             "assert_state modal == Error\n"
+             "assert_state error contains bad.json\n"
+             "click_item OK\n"
+             "wait 2\n"
+             "assert_state modal == \"\"\n"
+             "open " + dir + "/wrong.json\n"
+             "wait 3\n"
+             "assert_state modal == Error\n"
+             "click_item OK\n"
+             "set /ego/v_mps 19.5\n"
+             "assert_state dirty == true\n"
+             "quit\n"
+             "wait 3\n"
+             "assert_state modal == \"Unsaved changes\"\n"
+             "click_item \"Cancel##quit\"\n"
+             "wait 2\n"
+             "assert_state modal == \"\"\n"
+             "quit\n"
+             "wait 3\n"
+             "click_item \"Quit without saving\"\n"
+             "wait 5\n"
+             "echo not reached\n"
+             "assert_state dirty == false\n");
+  // The last assertion would fail: quitting must end the script first.
+  EXPECT_EQ(run_script(script, dir + "/state"), 0);
+  fs::remove_all(dir);
+}
+
+TEST(GuiOffscreen, AutosaveIsOfferedAfterACrash) {
+  const std::string dir = temp_dir("crash");
+  const std::string scn = write_light(dir);
+  const std::string state = dir + "/state";
+  write_text(dir + "/edit.script",
+             "open " + scn + "\nset /ego/v_mps 21\nwait 5\nsleep 600\n");
+  const pid_t pid = spawn({kBinary, "gui", "--offscreen", "--size", "800x600", "--script",
+                           dir + "/edit.script", "--state-dir", state, "--autosave-interval",
+                           "0"});
+  ASSERT_GT(pid, 0);
+  const bool saved = wait_until([&] { return fs::exists(state + "/autosave.json"); }, 60);
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  kill(pid, SIGKILL);
+  waitpid(pid, nullptr, 0);
+  ASSERT_TRUE(saved);
+  write_text(dir + "/recover.script",
+             "wait 3\n"
+             "assert_state modal == \"Recover unsaved work?\"\n"
+             "click_item Recover\n"
+             "wait 2\n"
+             "assert_model /ego/v_mps == 21\n"
+             "assert_state dirty == true\n"
+             "assert_state path contains light.json\n"
+             "quit force\n");
+  const pid_t p2 = spawn({kBinary, "gui", "--offscreen", "--size", "800x600", "--script",
+                          dir + "/recover.script", "--state-dir", state});
+  EXPECT_EQ(wait_exit(p2, 120), 0);
+  EXPECT_FALSE(fs::exists(state + "/autosave.json"));  // a clean exit removes it
+  fs::remove_all(dir);
+}
+
+TEST(GuiOffscreen, ExportsPresentationFrames) {
+  const std::string dir = temp_dir("export");
+  const std::string scn = write_light(dir);
+  write_text(dir + "/export.script",
+             "open " + scn + "\nwait_idle 120\nexport " + dir + "/frames 5 4\n"
+             "wait_export 120\nassert_state export_frames == 4\n");
+  ASSERT_EQ(run_script(dir + "/export.script", dir + "/state"), 0);
+  for (int i = 0; i < 4; ++i) {
+    char name[32];
+    std::snprintf(name, sizeof name, "/frame_%05d.png", i);
+    EXPECT_TRUE(fs::exists(dir + "/frames" + name)) << name;
+  }
+  EXPECT_FALSE(fs::exists(dir + "/frames/frame_00004.png"));
+  if (std::system("command -v ffmpeg >/dev/null 2>&1") == 0) {
+    EXPECT_TRUE(fs::exists(dir + "/frames/playback.mp4"));
+  }
+  fs::remove_all(dir);
+}
+
+TEST(GuiWindow, OpensAGlfwWindowUnderXvfb) {
+  const char* xvfb = "/usr/bin/Xvfb";
+  if (!fs::exists(xvfb)) GTEST_SKIP() << "Xvfb is not installed (/usr/bin/Xvfb): skipping the window test";
+  int display = 99;
+  auto socket_of = [](int d) { return std::string("/tmp/.X11-unix/X").append(std::to_string(d)); };
+  auto lock_of = [](int d) { return std::string("/tmp/.X").append(std::to_string(d)).append("-lock"); };
+  while (display < 140 && (fs::exists(lock_of(display)) || fs::exists(socket_of(display))))
+    ++display;
+  const std::string disp = std::string(":").append(std::to_string(display));
+  const pid_t x = spawn({xvfb, disp, "-screen", "0", "1600x900x24", "-nolisten", "tcp"});
+  ASSERT_GT(x, 0);
+  const bool up = wait_until(
+      [&] { return fs::exists(socket_of(display)); }, 20);
+  const std::string dir = temp_dir("window");
+  const std::string scn = write_light(dir);
+  int rc = -3;
+  if (up) {
+    write_text(dir + "/win.script", "wait_idle 120\nwait 5\nscreenshot " + dir +
+                                        "/window.png\nquit force\n");
+    const pid_t p = spawn({kBinary, "gui", "--script", dir + "/win.script", "--state-dir",
+                           dir + "/state", "--size", "1200x700", scn},
+                          {"DISPLAY=" + disp});
+    rc = wait_exit(p, 150);
+  }
+  kill(x, SIGTERM);
+  waitpid(x, nullptr, 0);
+  ASSERT_TRUE(up) << "Xvfb did not start";
+  ASSERT_EQ(rc, 0);
+  render::Image img;
+  std::string err;
+  ASSERT_TRUE(render::read_png(dir + "/window.png", &img, &err)) << err;
+  EXPECT_EQ(img.width, 1200);
+  EXPECT_EQ(img.height, 700);
+  int grass = 0;
+  for (int y = 0; y < img.height; y += 2)
+    for (int xx = 0; xx < img.width; xx += 2)
+      if (render::colour_distance(img.at(xx, y), {196, 214, 178, 255}) < 6) ++grass;
+  EXPECT_GT(grass, 2000);
+  fs::remove_all(dir);
+}
