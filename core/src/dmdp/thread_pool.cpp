@@ -2,50 +2,71 @@
 
 #include <algorithm>
 
+#if defined(__x86_64__) || defined(__i386__)
+#include <immintrin.h>
+#define MERGE_CPU_RELAX() _mm_pause()
+#else
+#define MERGE_CPU_RELAX() std::this_thread::yield()
+#endif
+
 namespace merge::dmdp::detail {
+namespace {
+// About 50 microseconds of spinning before a worker blocks on the condition variable.
+constexpr int kSpinsBeforeSleep = 2000;
+}  // namespace
 
 ThreadPool::~ThreadPool() { stop_all(); }
 
 void ThreadPool::stop_all() {
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    stopping_ = true;
+    stopping_.store(true, std::memory_order_release);
   }
   wake_.notify_all();
   for (auto& t : workers_) t.join();
   workers_.clear();
-  stopping_ = false;
+  stopping_.store(false, std::memory_order_release);
 }
 
 void ThreadPool::resize(int threads) {
   const int wanted = std::max(threads, 1) - 1;
   if (wanted == static_cast<int>(workers_.size())) return;
   stop_all();
-  for (int i = 0; i < wanted; ++i) workers_.emplace_back([this, i] { worker_loop(i + 1); });
+  // A new worker starts from the current generation, read here and not in the new thread, so
+  // that a job published before the thread runs is not missed.
+  const std::uint64_t start = generation_.load(std::memory_order_acquire);
+  for (int i = 0; i < wanted; ++i)
+    workers_.emplace_back([this, i, start] { worker_loop(i + 1, start); });
 }
 
 void ThreadPool::run_chunks(int worker) {
   for (;;) {
-    const std::size_t begin = next_.fetch_add(chunk_);
+    const std::size_t begin = next_.fetch_add(chunk_, std::memory_order_relaxed);
     if (begin >= n_) return;
     (*job_)(begin, std::min(n_, begin + chunk_), worker);
   }
 }
 
-void ThreadPool::worker_loop(int id) {
-  std::size_t seen = 0;
+void ThreadPool::worker_loop(int id, std::uint64_t seen) {
   for (;;) {
-    {
+    int spins = 0;
+    std::uint64_t g;
+    while ((g = generation_.load(std::memory_order_acquire)) == seen) {
+      if (stopping_.load(std::memory_order_acquire)) return;
+      if (++spins < kSpinsBeforeSleep) {
+        MERGE_CPU_RELAX();
+        continue;
+      }
       std::unique_lock<std::mutex> lock(mutex_);
-      wake_.wait(lock, [&] { return stopping_ || generation_ != seen; });
-      if (stopping_) return;
-      seen = generation_;
+      wake_.wait(lock, [&] {
+        return generation_.load(std::memory_order_acquire) != seen ||
+               stopping_.load(std::memory_order_acquire);
+      });
+      spins = 0;
     }
+    seen = g;
     run_chunks(id);
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      if (--busy_ == 0) done_.notify_one();
-    }
+    busy_.fetch_sub(1, std::memory_order_acq_rel);
   }
 }
 
@@ -57,19 +78,27 @@ void ThreadPool::parallel_for(std::size_t n, std::size_t chunk,
     for (std::size_t b = 0; b < n; b += chunk) fn(b, std::min(n, b + chunk), 0);
     return;
   }
+  job_ = &fn;
+  n_ = n;
+  chunk_ = chunk;
+  next_.store(0, std::memory_order_relaxed);
+  busy_.store(static_cast<int>(workers_.size()), std::memory_order_relaxed);
   {
+    // Under the lock, so that a worker about to block sees the new generation or is woken.
     std::lock_guard<std::mutex> lock(mutex_);
-    job_ = &fn;
-    n_ = n;
-    chunk_ = chunk;
-    next_.store(0);
-    busy_ = static_cast<int>(workers_.size());
-    ++generation_;
+    generation_.fetch_add(1, std::memory_order_acq_rel);
   }
   wake_.notify_all();
   run_chunks(0);
-  std::unique_lock<std::mutex> lock(mutex_);
-  done_.wait(lock, [&] { return busy_ == 0; });
+  // Spin for the last chunks of the others; past that, yield the core (a worker that lost its
+  // core to another process must get it back to finish).
+  for (int spins = 0; busy_.load(std::memory_order_acquire) != 0; ++spins) {
+    if (spins < kSpinsBeforeSleep) {
+      MERGE_CPU_RELAX();
+    } else {
+      std::this_thread::yield();
+    }
+  }
   job_ = nullptr;
 }
 

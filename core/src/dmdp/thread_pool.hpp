@@ -1,10 +1,15 @@
 #pragma once
-// A small persistent pool: parallel_for(n, fn) calls fn(item, worker) for item in [0, n), the
-// calling thread taking part. Items are handed out dynamically; results must not depend on
-// which worker ran an item (the sweep writes disjoint rows).
+// A small persistent pool: parallel_for(n, chunk, fn) calls fn(begin, end, worker) over chunks of
+// [0, n), the calling thread taking part. Items are handed out dynamically; results must not
+// depend on which worker ran an item (the sweep writes disjoint rows).
+//
+// A plan runs one parallel_for per time layer, a fraction of a millisecond each, so waking a
+// sleeping thread (tens of microseconds) would cost as much as the work: workers spin briefly on
+// an atomic generation counter before they block, and the caller spins until the layer is done.
 #include <atomic>
 #include <condition_variable>
 #include <cstddef>
+#include <cstdint>
 #include <functional>
 #include <mutex>
 #include <thread>
@@ -23,21 +28,21 @@ class ThreadPool {
   void resize(int threads);
   int size() const { return static_cast<int>(workers_.size()) + 1; }
 
-  /// fn(begin, end, worker) over chunks of `chunk` items.
+  /// fn(begin, end, worker) over chunks of `chunk` items; returns when all are done.
   void parallel_for(std::size_t n, std::size_t chunk,
                     const std::function<void(std::size_t, std::size_t, int)>& fn);
 
  private:
-  void worker_loop(int id);
+  void worker_loop(int id, std::uint64_t seen);
   void run_chunks(int worker);
   void stop_all();
 
   std::vector<std::thread> workers_;
   std::mutex mutex_;
-  std::condition_variable wake_, done_;
-  std::size_t generation_ = 0;
-  int busy_ = 0;
-  bool stopping_ = false;
+  std::condition_variable wake_;
+  std::atomic<std::uint64_t> generation_{0};  // one increment per parallel_for
+  std::atomic<int> busy_{0};                  // workers still in the current job
+  std::atomic<bool> stopping_{false};
   const std::function<void(std::size_t, std::size_t, int)>* job_ = nullptr;
   std::size_t n_ = 0, chunk_ = 1;
   std::atomic<std::size_t> next_{0};
