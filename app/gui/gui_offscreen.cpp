@@ -21,20 +21,6 @@ render::GlProc osmesa_proc(const char* name) {
   return reinterpret_cast<render::GlProc>(OSMesaGetProcAddress(name));
 }
 
-render::Image read_framebuffer(int w, int h) {
-  render::Image img;
-  img.width = w;
-  img.height = h;
-  const std::size_t row = static_cast<std::size_t>(w) * 4;
-  std::vector<unsigned char> gl(row * static_cast<std::size_t>(h));
-  render::gl_read_rgba(w, h, gl.data());
-  img.rgba.resize(gl.size());
-  for (int y = 0; y < h; ++y)
-    std::copy_n(gl.data() + static_cast<std::size_t>(h - 1 - y) * row, row,
-                img.rgba.data() + static_cast<std::size_t>(y) * row);
-  for (std::size_t i = 3; i < img.rgba.size(); i += 4) img.rgba[i] = 255;
-  return img;
-}
 }  // namespace
 
 void set_key_map(ImGuiIO& io) {
@@ -94,7 +80,7 @@ int run_offscreen(const GuiOptions& o, const std::function<void(AppState&)>& on_
     init_app(app, o);
     load_fonts(app);
     ImGui_ImplOpenGL3_Init("#version 330 core");
-    app.capture = [W, H] { return read_framebuffer(W, H); };
+    app.capture = [W, H] { return render::gl_read_image(W, H); };
     ScriptRunner script;
     if (!o.script.empty()) {
       std::string err;

@@ -72,20 +72,7 @@ int run_window(const GuiOptions& o) {
     ImGui_ImplGlfw_InitForOpenGL(window, true);
     ImGui_ImplOpenGL3_Init("#version 330 core");
     int fw = 0, fh = 0;
-    app.capture = [&fw, &fh] {
-      render::Image img;
-      img.width = fw;
-      img.height = fh;
-      const std::size_t row = static_cast<std::size_t>(fw) * 4;
-      std::vector<unsigned char> gl(row * static_cast<std::size_t>(fh));
-      render::gl_read_rgba(fw, fh, gl.data());
-      img.rgba.resize(gl.size());
-      for (int y = 0; y < fh; ++y)
-        std::copy_n(gl.data() + static_cast<std::size_t>(fh - 1 - y) * row, row,
-                    img.rgba.data() + static_cast<std::size_t>(y) * row);
-      for (std::size_t i = 3; i < img.rgba.size(); i += 4) img.rgba[i] = 255;
-      return img;
-    };
+    app.capture = [&fw, &fh] { return render::gl_read_image(fw, fh); };
     ScriptRunner script;
     if (!o.script.empty()) {
       std::string err;

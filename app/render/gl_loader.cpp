@@ -3,6 +3,9 @@
 // context, return dead pointers.
 #include "render/gl_loader.hpp"
 
+#include <algorithm>
+#include <vector>
+
 #define IMGL3W_IMPL
 #include "imgui_impl_opengl3_loader.h"
 
@@ -30,6 +33,21 @@ void gl_clear_color(float r, float g, float b, float a) {
 void gl_read_rgba(int w, int h, unsigned char* out) {
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
   glReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, out);
+}
+
+Image gl_read_image(int w, int h) {
+  Image image;
+  image.width = w;
+  image.height = h;
+  const std::size_t row = static_cast<std::size_t>(w) * 4;
+  std::vector<unsigned char> gl(row * static_cast<std::size_t>(h));
+  gl_read_rgba(w, h, gl.data());
+  image.rgba.resize(gl.size());
+  for (int y = 0; y < h; ++y)  // OpenGL's first row is the bottom one
+    std::copy_n(gl.data() + static_cast<std::size_t>(h - 1 - y) * row, row,
+                image.rgba.data() + static_cast<std::size_t>(y) * row);
+  for (std::size_t i = 3; i < image.rgba.size(); i += 4) image.rgba[i] = 255;  // opaque PNG
+  return image;
 }
 
 const char* gl_version_string() {

@@ -3,6 +3,8 @@
 // renderer and our own clear/viewport/read-back) goes through pointers obtained from the API
 // that owns the current context: OSMesaGetProcAddress offscreen, glfwGetProcAddress in a window.
 // Never link -lGL next to -lOSMesa: the gl* symbols would silently bind to one of them.
+#include "render/image.hpp"
+
 namespace merge::render {
 
 using GlProc = void (*)();
@@ -18,6 +20,8 @@ void gl_viewport(int x, int y, int w, int h);
 void gl_clear_color(float r, float g, float b, float a);
 /// Reads the RGBA8 pixels of the current framebuffer, bottom row first (OpenGL order).
 void gl_read_rgba(int w, int h, unsigned char* out);
+/// The current framebuffer's w x h pixels as an opaque image, top row first.
+Image gl_read_image(int w, int h);
 /// The GL_VERSION and GL_RENDERER strings of the current context ("" before load_gl).
 const char* gl_version_string();
 const char* gl_renderer_string();

@@ -156,17 +156,7 @@ Image OffscreenContext::render(const DrawFn& draw, int frames) {
     gl_clear_color(1.0f, 1.0f, 1.0f, 1.0f);
     ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
   }
-  Image image;
-  image.width = width_;
-  image.height = height_;
-  const std::size_t row = static_cast<std::size_t>(width_) * 4;
-  std::vector<unsigned char> gl(row * static_cast<std::size_t>(height_));
-  gl_read_rgba(width_, height_, gl.data());
-  image.rgba.resize(gl.size());
-  for (int y = 0; y < height_; ++y)  // OpenGL's first row is the bottom one
-    std::copy_n(gl.data() + static_cast<std::size_t>(height_ - 1 - y) * row, row,
-                image.rgba.data() + static_cast<std::size_t>(y) * row);
-  for (std::size_t i = 3; i < image.rgba.size(); i += 4) image.rgba[i] = 255;  // opaque PNG
+  Image image = gl_read_image(width_, height_);
   if (previous != nullptr && previous != impl.imgui) ImGui::SetCurrentContext(previous);
   return image;
 }

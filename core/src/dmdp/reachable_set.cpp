@@ -43,35 +43,36 @@ CellInfo cell_info(const PlanContext& ctx, int k, double l_m) {
   return info;
 }
 
-double grid_bytes_bound(const PlanContext& ctx) {
+namespace {
+
+// Upper bound of the (i_g, i_v) rows of layer k: every allowed i_g, and the allowed i_v within
+// the spread that k steps can reach (|i_v' - i_v| <= 2|i_g| + n_j per step).
+double rows_bound(const PlanContext& ctx, int k) {
   const double ng = static_cast<double>(ctx.accel.hi - ctx.accel.lo + 1);
   const double g_abs = std::max(std::abs(static_cast<double>(ctx.accel.lo)),
                                 std::abs(static_cast<double>(ctx.accel.hi)));
+  const IndexRange& s = ctx.speed[static_cast<std::size_t>(k)];
+  const double speeds = static_cast<double>(s.hi - s.lo + 1);
+  const double reach = 2.0 * k * (2.0 * g_abs + ctx.quanta.n_j) + 1.0;
+  return std::max(1.0, ng) * std::max(1.0, std::min(speeds, reach));
+}
+
+}  // namespace
+
+double grid_bytes_bound(const PlanContext& ctx) {
   double bytes = 0;
-  for (int k = 0; k <= ctx.params.horizon_steps; ++k) {
-    const IndexRange& s = ctx.speed[static_cast<std::size_t>(k)];
-    const double speeds = static_cast<double>(s.hi - s.lo + 1);
-    const double reach = 2.0 * k * (2.0 * g_abs + ctx.quanta.n_j) + 1.0;
-    bytes += std::max(1.0, ng) * std::max(1.0, std::min(speeds, reach)) *
-             static_cast<double>(sizeof(RowSpan));
-  }
+  for (int k = 0; k <= ctx.params.horizon_steps; ++k)
+    bytes += rows_bound(ctx, k) * static_cast<double>(sizeof(RowSpan));
   return bytes;
 }
 
 double states_bound(const PlanContext& ctx) {
-  // Rows as in grid_bytes_bound; positions of a row within the spread of v*t over [0, v_cap],
-  // on cells of `stride` quanta.
-  const double ng = static_cast<double>(ctx.accel.hi - ctx.accel.lo + 1);
-  const double g_abs = std::max(std::abs(static_cast<double>(ctx.accel.lo)),
-                                std::abs(static_cast<double>(ctx.accel.hi)));
+  // A row's positions lie within the spread of v*t over [0, v_cap], on cells of `stride` quanta.
   double states = 0;
   for (int k = 0; k <= ctx.params.horizon_steps; ++k) {
-    const IndexRange& s = ctx.speed[static_cast<std::size_t>(k)];
-    const double speeds = static_cast<double>(s.hi - s.lo + 1);
-    const double reach = 2.0 * k * (2.0 * g_abs + ctx.quanta.n_j) + 1.0;
     const double cells = ctx.params.v_cap_mps * ctx.frame.time(k) /
                              (ctx.frame.ql_m * static_cast<double>(ctx.stride)) + 1.0;
-    states += std::max(1.0, ng) * std::max(1.0, std::min(speeds, reach)) * cells;
+    states += rows_bound(ctx, k) * cells;
   }
   return states;
 }
