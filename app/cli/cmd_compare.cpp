@@ -31,12 +31,7 @@ int run_compare(const std::vector<std::string>& args) {
   const std::string format = p.get("format").value_or("markdown");
   if (format != "markdown" && format != "csv" && format != "json")
     throw UsageError("--format must be markdown, csv or json, got '" + format + "'");
-  std::vector<Override> ov;
-  for (const auto& s : p.all("set")) {
-    auto axis = parse_set(s);
-    if (axis.size() != 1) throw UsageError("compare: --set takes one value (use batch for sweeps)");
-    ov.push_back(axis.front());
-  }
+  const std::vector<Override> ov = single_overrides(p, "compare");
   std::vector<scenario::Scenario> scenarios;
   for (const auto& f : p.positional) scenarios.push_back(load_with_overrides(f, ov));
   std::vector<SummaryRow> rows;

@@ -29,12 +29,7 @@ const char* kHelp =
 int run_plan(const std::vector<std::string>& args) {
   const ParsedArgs p = parse_args(args, {"set", "out"});
   if (p.positional.size() != 1) throw UsageError("plan wants exactly one scenario FILE");
-  std::vector<Override> ov;
-  for (const auto& s : p.all("set")) {
-    auto axis = parse_set(s);
-    if (axis.size() != 1) throw UsageError("plan: --set takes one value, got '" + s + "'");
-    ov.push_back(axis.front());
-  }
+  const std::vector<Override> ov = single_overrides(p, "plan");
   const scenario::Scenario s = load_with_overrides(p.positional.front(), ov);
   std::vector<sim::VehicleSample> vehicles;
   for (const auto& v : s.vehicles) vehicles.push_back({v.l_m, v.v_mps, 0.0});

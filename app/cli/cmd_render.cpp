@@ -81,12 +81,7 @@ int run_render(const std::vector<std::string>& args) {
       throw UsageError("--value-at wants a time in seconds, got '" + *v + "'");
     }
   }
-  std::vector<Override> ov;
-  for (const auto& s : p.all("set")) {
-    auto axis = parse_set(s);
-    if (axis.size() != 1) throw UsageError("render: --set takes one value");
-    ov.push_back(axis.front());
-  }
+  const std::vector<Override> ov = single_overrides(p, "render");
   std::vector<scenario::Scenario> scenarios;
   for (const auto& f : p.positional) scenarios.push_back(load_with_overrides(f, ov));
 

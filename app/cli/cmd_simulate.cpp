@@ -35,12 +35,7 @@ int run_simulate(const std::vector<std::string>& args) {
   const bool csv = out.size() >= 4 && out.compare(out.size() - 4, 4, ".csv") == 0;
   const bool json = out.size() >= 5 && out.compare(out.size() - 5, 5, ".json") == 0;
   if (!out.empty() && !csv && !json) throw UsageError("--out must end in .json or .csv: " + out);
-  std::vector<Override> ov;
-  for (const auto& s : p.all("set")) {
-    auto axis = parse_set(s);
-    if (axis.size() != 1) throw UsageError("simulate: --set takes one value, got '" + s + "'");
-    ov.push_back(axis.front());
-  }
+  const std::vector<Override> ov = single_overrides(p, "simulate");
   const scenario::Scenario s = load_with_overrides(p.positional.front(), ov);
   sim::SimOptions opt;
   opt.planner = dmdp ? sim::PlannerKind::kDmdp : sim::PlannerKind::kIdm;

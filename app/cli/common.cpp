@@ -78,6 +78,22 @@ ParsedArgs parse_args(const std::vector<std::string>& args, const std::vector<st
 }
 
 namespace {
+/// The unescaped tokens of a JSON pointer ("/a/b~1c" -> {"a", "b/c"}).
+std::vector<std::string> split_pointer(const std::string& ptr) {
+  std::vector<std::string> out;
+  std::size_t i = 0;
+  while (i < ptr.size() && ptr[i] == '/') {
+    const std::size_t next = ptr.find('/', i + 1);
+    std::string tok = ptr.substr(i + 1, next == std::string::npos ? std::string::npos : next - i - 1);
+    for (std::size_t k = 0; (k = tok.find('~', k)) != std::string::npos; ++k)
+      if (k + 1 < tok.size()) tok.replace(k, 2, tok[k + 1] == '1' ? "/" : "~");
+    out.push_back(tok);
+    if (next == std::string::npos) break;
+    i = next;
+  }
+  return out;
+}
+
 nlohmann::json parse_value(const std::string& v) {
   try {
     return nlohmann::json::parse(v);
@@ -86,6 +102,17 @@ nlohmann::json parse_value(const std::string& v) {
   }
 }
 }  // namespace
+
+std::vector<Override> single_overrides(const ParsedArgs& p, const std::string& command) {
+  std::vector<Override> ov;
+  for (const auto& s : p.all("set")) {
+    auto axis = parse_set(s);
+    if (axis.size() != 1)
+      throw UsageError(command + ": --set takes one value, got '" + s + "' (use batch for sweeps)");
+    ov.push_back(axis.front());
+  }
+  return ov;
+}
 
 std::vector<Override> parse_set(const std::string& kv) {
   const auto eq = kv.find('=');
@@ -142,17 +169,31 @@ scenario::Scenario load_with_overrides(const std::filesystem::path& file,
                                        const std::vector<Override>& overrides) {
   if (overrides.empty()) return scenario::load_scenario(file);
   const std::string name = file.string();
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw scenario::ScenarioError(name, "", "cannot open the file for reading");
-  std::stringstream buf;
-  buf << in.rdbuf();
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(buf.str());
-  } catch (const nlohmann::json::parse_error& e) {
-    throw scenario::ScenarioError(name, "", std::string("not valid JSON: ") + e.what());
-  }
+  nlohmann::json j = scenario::load_scenario_json(file);
   for (const auto& o : overrides) {
+    // nlohmann fills an array with nulls up to a too large index: "vehicles.999999999.v_mps"
+    // would allocate gigabytes. An index may name an element or append one, nothing beyond.
+    {
+      const nlohmann::json* node = &j;
+      std::string walked;
+      for (const std::string& tok : split_pointer(o.pointer.to_string())) {
+        walked += "/" + tok;
+        if (node->is_array()) {
+          const bool digits = !tok.empty() && tok.size() <= 9 &&
+                              tok.find_first_not_of("0123456789") == std::string::npos;
+          if (!digits || std::stoul(tok) > node->size())
+            throw scenario::ScenarioError(name, walked, "cannot apply --set " + o.text +
+                                                            ": no such array element (size " +
+                                                            std::to_string(node->size()) + ")");
+          if (std::stoul(tok) == node->size()) break;
+          node = &(*node)[std::stoul(tok)];
+        } else if (node->is_object() && node->contains(tok)) {
+          node = &(*node)[tok];
+        } else {
+          break;
+        }
+      }
+    }
     try {
       j[o.pointer] = o.value;
     } catch (const nlohmann::json::exception& e) {

@@ -45,6 +45,10 @@ struct Override {
 /// JSON as a whole (e.g. "[1,2]") is not split.
 std::vector<Override> parse_set(const std::string& kv);
 
+/// The --set options of a command that runs one configuration: one value each (a sweep is
+/// refused with a UsageError naming `command`; batch is the command for sweeps).
+std::vector<Override> single_overrides(const ParsedArgs& p, const std::string& command);
+
 /// The cartesian product of the sweep axes (one empty combination when there are no axes).
 std::vector<std::vector<Override>> sweep(const std::vector<std::string>& sets);
 
