@@ -104,8 +104,13 @@ PlanResult Planner::plan(const Problem& problem, const LatticeParams& params,
     return result;
   }
   for (auto& L : layers) {
-    L.V.resize(static_cast<std::size_t>(L.slots));
-    L.W.resize(static_cast<std::size_t>(L.slots));
+    // Grow with 50 % headroom and touch the new memory here, at the first plan that needs it:
+    // the next plans of a closed loop (a little more or fewer states) then reuse memory whose
+    // pages are already mapped, instead of paying page faults (about 25 us each on this VM) in
+    // the middle of a control period. Only the first `slots` entries are used.
+    const auto slots = static_cast<std::size_t>(L.slots);
+    if (L.V.size() < slots) L.V.assign(slots + slots / 2, 0.0);
+    if (L.W.size() < slots) L.W.assign(slots + slots / 2, 0.0);
   }
   impl_->pool.resize(params.threads);
   const auto t1 = Clock::now();

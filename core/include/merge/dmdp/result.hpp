@@ -28,7 +28,8 @@ struct PlanStats {
   std::int64_t states = 0;              // states that received a value
   std::int64_t state_action_pairs = 0;  // available (state, action) pairs evaluated
   std::int64_t rows = 0;                // (k, i_g, i_v) rows
-  std::size_t bytes = 0;                // [bytes] memory of the value arrays and rows
+  std::size_t bytes = 0;                // [bytes] memory of the value arrays and rows (the
+                                        // planner keeps up to 50 % more for the next plans)
   double forward_ms = 0;                // [ms] reachable-set pass
   double sweep_ms = 0;                  // [ms] backward value sweep
   double extract_ms = 0;                // [ms] greedy plan extraction
