@@ -1,5 +1,7 @@
 #include "merge/sim/simulator.hpp"
 
+#include <Eigen/Core>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -32,7 +34,16 @@ EgoKinematics integrate_jerk(const EgoKinematics& s, double j, double T) {
     const double ts = -a / j;
     if (ts > 0 && ts < T && v_at(ts) < 0) stops = true;
   }
-  if (!stops) return {a + j * T, std::max(0.0, v_at(T)), l_at(T)};
+  if (!stops) {
+    // The exact discretisation of the triple integrator: x' = Phi(T) x + Gamma(T) j, x = (l, v, a).
+    Eigen::Matrix3d phi;
+    phi << 1.0, T, 0.5 * T * T,  //
+        0.0, 1.0, T,             //
+        0.0, 0.0, 1.0;
+    const Eigen::Vector3d gamma(T * T * T / 6.0, 0.5 * T * T, T);
+    const Eigen::Vector3d x = phi * Eigen::Vector3d(s.l_m, v0, a) + gamma * j;
+    return {x(2), std::max(0.0, x(1)), x(0)};
+  }
   // The first root of v0 + a t + j t^2 / 2 in [0, T].
   double tau;
   if (std::abs(j) < 1e-12) {
