@@ -19,7 +19,7 @@ namespace merge::cli {
 namespace {
 
 const char* kHelp =
-    "usage: merge-studio bench [--scenarios DIR] [--grids R1,R0] [--naive N] [--json FILE]\n"
+    "usage: merge-studio bench [--scenarios DIR] [--grids R1,R0|none] [--naive N] [--json FILE]\n"
     "                          [--scaling] [--thinning] [--threads N]\n"
     "\n"
     "Per-plan calculation time of the DMDP planner over every re-plan of closed-loop runs of\n"
@@ -35,7 +35,8 @@ const char* kHelp =
     "give the same value (exit 1 if not).\n"
     "\n"
     "  --scaling    also: states and time of one plan for dt in {1, 0.5, 0.25} s and dj in\n"
-    "               {1, 0.5, 0.25} m/s^3 (exact lattice, empty road), against dt^-7 dj^-4\n"
+    "               {1, 0.5, 0.25} m/s^3 (exact lattice, empty road, 8 GiB budget; the second\n"
+    "               plan of a Planner is timed), against dt^-7 dj^-4\n"
     "  --thinning   also: what 0.5 m cells cost against the exact lattice (dj 0.5): value and\n"
     "               trajectory of the first plan, and the closed-loop merge gaps\n"
     "  --threads N  threads of the sweep (default 2)\n"
@@ -171,10 +172,14 @@ nlohmann::json scaling(int threads) {
       p.dt_s = dt;
       p.dj_mps3 = dj;
       p.horizon_steps = static_cast<int>(std::lround(10.0 / dt));
+      p.memory_budget_bytes = std::size_t{8} << 30;  // this machine has 24 GiB
       dmdp::Planner planner;
       const dmdp::StateEstimate e = planner.estimate(pr, p);
       double ms = NAN;
-      if (e.status.ok()) ms = planner.plan(pr, p).stats.total_ms;
+      if (e.status.ok()) {
+        planner.plan(pr, p);  // warm: the first plan of a Planner pays for fresh memory
+        ms = planner.plan(pr, p).stats.total_ms;
+      }
       const auto states = static_cast<double>(e.states);
       if (dt == 1.0 && dj == 1.0) base = states;
       const double theory = std::pow(dt, -7) * std::pow(dj, -4);
@@ -210,8 +215,11 @@ nlohmann::json thinning(const std::vector<scenario::Scenario>& scenarios, int th
                                                  return v;
                                                }(),
                                                false);
-    const dmdp::PlanResult re = dmdp::plan(pr, exact.planner.lattice);
-    const dmdp::PlanResult rt = dmdp::plan(pr, thin.planner.lattice);
+    dmdp::Planner planner;  // each plan twice: the second is timed, on warm memory
+    planner.plan(pr, exact.planner.lattice);
+    const dmdp::PlanResult re = planner.plan(pr, exact.planner.lattice);
+    planner.plan(pr, thin.planner.lattice);
+    const dmdp::PlanResult rt = planner.plan(pr, thin.planner.lattice);
     double dl = 0, dv = 0;
     for (std::size_t i = 0; i < std::min(re.trajectory.size(), rt.trajectory.size()); ++i) {
       dl = std::max(dl, std::abs(re.trajectory[i].l_m - rt.trajectory[i].l_m));
@@ -241,7 +249,9 @@ int run_bench(const std::vector<std::string>& args) {
   {
     std::stringstream ss(p.get("grids").value_or("R1,R0"));
     for (std::string g; std::getline(ss, g, ',');) {
-      if (g != "R1" && g != "R0") throw UsageError("--grids takes R1 and/or R0, got '" + g + "'");
+      if (g == "none") continue;
+      if (g != "R1" && g != "R0")
+        throw UsageError("--grids takes R1 and/or R0 (or none), got '" + g + "'");
       grids.push_back(g);
     }
   }
