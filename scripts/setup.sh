@@ -6,8 +6,10 @@ PACKAGES=(
   cmake g++ make pkg-config git
   libimgui-dev libglfw3-dev libosmesa6-dev libeigen3-dev nlohmann-json3-dev
   libgtest-dev libbenchmark-dev libstb-dev fonts-dejavu-core xvfb
+  clang libclang-rt-14-dev
 )
-# Optional extras, asked for with MERGE_STUDIO_EXTRAS="clang libclang-rt-14-dev ffmpeg".
+# clang and libclang-rt-14-dev build the libFuzzer target (scripts/fuzz.sh, docs/hardening.md).
+# Optional extras, asked for with MERGE_STUDIO_EXTRAS="ffmpeg".
 read -r -a EXTRAS <<< "${MERGE_STUDIO_EXTRAS:-}"
 missing=()
 for p in "${PACKAGES[@]}" "${EXTRAS[@]}"; do

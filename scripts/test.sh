@@ -1,12 +1,56 @@
 #!/usr/bin/env bash
-# The test command: installs what is missing, builds (Release) and runs the whole suite through
-# ctest. Exits non-zero on any failure. Usage: scripts/test.sh   (from anywhere in the repo)
+# The test command (CI): installs what is missing, then
+#   1. Release build and the whole suite through ctest;
+#   2. the whole suite again under AddressSanitizer + UndefinedBehaviorSanitizer (build/asan);
+#   3. the libFuzzer target for a short fixed time (scripts/fuzz.sh, build/fuzz).
+# Exits non-zero on any failure; prints the time of each stage. Usage: scripts/test.sh
+# Environment: MERGE_BUILD_DIR (Release build dir, default build/release), MERGE_FUZZ_SECONDS
+# (default 60), MERGE_SKIP_ASAN=1 / MERGE_SKIP_FUZZ=1 to leave a stage out locally.
+# Budget: the whole script stays under 30 minutes from a clean checkout on the 2-core CI machine
+# (measured stage times in docs/hardening.md).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
+stage_start=$SECONDS
+stage() {
+  echo "test.sh: $1 took $((SECONDS - stage_start)) s (total $SECONDS s)"
+  stage_start=$SECONDS
+}
 scripts/setup.sh
+stage setup
+
 build=${MERGE_BUILD_DIR:-build/release}
 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release
 cmake --build "$build" -j2
+stage "release build"
 # Tests must not depend on a display: the figures and the offscreen GUI use OSMesa.
 env -u DISPLAY ctest --test-dir "$build" --output-on-failure -j2
+stage "release tests"
+
+if [ "${MERGE_SKIP_ASAN:-0}" != 1 ]; then
+  # The benchmarks are not tests. Excluded from this stage (they run in the Release stage):
+  # every test that creates an OpenGL context (RenderTest, RenderScenario, GuiOffscreen, GuiWindow,
+  # NoNaN.FiguresOfAnInfeasibleScenario), because UBSan stops them at a real out-of-bounds write
+  # in Debian's Dear ImGui 1.86 header /usr/include/imgui/backends/imgui_impl_opengl3_loader.h:751
+  # (load_procs stores 54 GL entry points into GL3WProcs::ptr[53]; reported, docs/hardening.md).
+  # Remove the exclusion when app/render no longer compiles that loader as is.
+  # Leaks inside Mesa/LLVM, if any, are suppressed by scripts/lsan.supp, nothing of ours.
+  cmake -S . -B build/asan -DMERGE_STUDIO_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    -DMERGE_STUDIO_BUILD_BENCH=OFF
+  cmake --build build/asan -j2
+  stage "asan build"
+  export ASAN_OPTIONS="halt_on_error=1:abort_on_error=1:detect_leaks=1:strict_string_checks=1:detect_stack_use_after_return=1"
+  export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1"
+  export LSAN_OPTIONS="suppressions=$root/scripts/lsan.supp:print_suppressions=0"
+  env -u DISPLAY ctest --test-dir build/asan --output-on-failure -j2 \
+    -E '^(RenderTest|RenderScenario|GuiOffscreen|GuiWindow)\.|^NoNaN\.FiguresOfAnInfeasibleScenario$' \
+    ${MERGE_ASAN_CTEST_ARGS:-}
+  stage "asan tests"
+  unset ASAN_OPTIONS UBSAN_OPTIONS LSAN_OPTIONS
+fi
+
+if [ "${MERGE_SKIP_FUZZ:-0}" != 1 ]; then
+  scripts/fuzz.sh "${MERGE_FUZZ_SECONDS:-60}"
+  stage "fuzz build and run"
+fi
+echo "test.sh: all stages passed in $SECONDS s"

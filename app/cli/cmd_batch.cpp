@@ -98,6 +98,17 @@ int run_batch(const std::vector<std::string>& args) {
   }
   progress(jobs.size(), jobs.size(), "done");
   std::cerr << "\n";
+  // The safety tally (docs/hardening.md): runs that entered a real prohibited zone, lane-end
+  // violations, runs that needed the fallback.
+  int prohibited = 0, lane_end = 0, fell_back = 0;
+  for (const auto& r : rows) {
+    prohibited += r.metrics.entered_prohibited;
+    lane_end += r.metrics.lane_end_violation;
+    fell_back += r.metrics.fallbacks > 0;
+  }
+  std::cerr << "batch: " << rows.size() << " runs, " << prohibited
+            << " entered a prohibited zone, " << lane_end << " lane-end violations, " << fell_back
+            << " used the fallback\n";
   write_output(out, json_out ? json_table(rows) : csv_table(rows));
   return failed ? kExitFailed : kExitOk;
 }

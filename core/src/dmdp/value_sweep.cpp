@@ -10,7 +10,9 @@
 // of the successor row: vectorised loops over blocks of cells (row_best).
 // GCC 12 reports a false -Wmaybe-uninitialized inside its own AVX-512 max intrinsic
 // (_mm512_undefined_pd) when Eigen vectorises max(); it is not about our data.
+#if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 #include <Eigen/Core>
 #include <algorithm>
 #include <atomic>

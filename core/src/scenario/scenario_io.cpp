@@ -1,7 +1,13 @@
 #include "merge/scenario/scenario_io.hpp"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <random>
 #include <set>
@@ -73,6 +79,9 @@ class Obj {
     if (!v) return;
     if (!v->is_number_integer())
       fail(key, std::string("must be an integer, got ") + (v->is_number() ? v->dump() : type_name(*v)));
+    // get<long long>() would wrap an unsigned value above LLONG_MAX to a negative number.
+    if (v->is_number_unsigned() && v->get<unsigned long long>() > 2000000000ULL)
+      fail(key, "integer out of range, got " + v->dump());
     const auto x = v->get<long long>();
     if (x < -2000000000LL || x > 2000000000LL) fail(key, "integer out of range");
     out = static_cast<int>(x);
@@ -308,6 +317,14 @@ void validate_scenario(const Scenario& s, const std::string& file) {
     c.finite(p + "/l_m", v.l_m);
     c.non_negative(p + "/v_mps", v.v_mps);
     c.positive(p + "/length_m", v.length_m);
+    // Inside the merge section the ego runs beside the target lane: a vehicle whose body overlaps
+    // the ego's there is a collision at t = 0, not a situation to plan from. (Before the merge
+    // section the lanes are apart and vehicles may start level with the ego.)
+    if (s.ego.l_m >= r.merge_start_m && v.l_m > s.ego.l_m - s.ego.length_m &&
+        v.l_m - v.length_m < s.ego.l_m)
+      c.fail(p + "/l_m", "overlaps the ego at the start inside the merge section (vehicle [" +
+                             fmt(v.l_m - v.length_m) + ", " + fmt(v.l_m) + "] m, ego [" +
+                             fmt(s.ego.l_m - s.ego.length_m) + ", " + fmt(s.ego.l_m) + "] m)");
     const std::string z = p + "/zones";
     if (v.zones.kind == ZoneKind::kOffsets) {
       const auto& o = v.zones.offsets;
@@ -499,44 +516,112 @@ json scenario_to_json(const Scenario& s) {
   return j;
 }
 
-Scenario load_scenario(const std::filesystem::path& path) {
+namespace {
+
+/// Non-printable and non-ASCII bytes as \xNN, so that an error message quoting a hostile file
+/// (nlohmann's "last read: '...'") is plain ASCII for terminals and the GUI.
+std::string printable(const std::string& text) {
+  std::string out;
+  for (const char ch : text) {
+    const auto u = static_cast<unsigned char>(ch);
+    if (u >= 0x20 && u < 0x7f) {
+      out += ch;
+    } else {
+      static const char* hex = "0123456789abcdef";
+      out += "\\x";
+      out += hex[u >> 4];
+      out += hex[u & 15];
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+nlohmann::json load_scenario_json(const std::filesystem::path& path) {
+  namespace fs = std::filesystem;
   const std::string file = path.string();
+  std::error_code ec;
+  const fs::file_status st = fs::status(path, ec);
+  if (ec || !fs::exists(st)) throw ScenarioError(file, "", "cannot open the file for reading");
+  if (!fs::is_regular_file(st)) throw ScenarioError(file, "", "not a regular file");
+  const auto size = fs::file_size(path, ec);
+  if (ec) throw ScenarioError(file, "", "cannot read the file size: " + ec.message());
+  if (size > kMaxScenarioFileBytes)
+    throw ScenarioError(file, "", "file too large: " + std::to_string(size) + " bytes (limit " +
+                                      std::to_string(kMaxScenarioFileBytes) + " bytes)");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ScenarioError(file, "", "cannot open the file for reading");
-  std::stringstream buf;
-  buf << in.rdbuf();
-  json j;
+  std::string text;
+  text.resize(static_cast<std::size_t>(size));
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  text.resize(static_cast<std::size_t>(in.gcount()));
+  // The file may have grown since file_size: refuse rather than read without bound.
+  if (in.peek() != std::char_traits<char>::eof())
+    throw ScenarioError(file, "", "file changed while it was read");
   try {
-    j = json::parse(buf.str());
-  } catch (const json::parse_error& e) {
-    throw ScenarioError(file, "", std::string("not valid JSON: ") + e.what());
+    return json::parse(text);
+  } catch (const json::exception& e) {
+    // parse_error, and out_of_range for a number that overflows a double ("1e400").
+    throw ScenarioError(file, "", "not valid JSON: " + printable(e.what()));
   }
-  return scenario_from_json(j, file);
+}
+
+Scenario load_scenario(const std::filesystem::path& path) {
+  return scenario_from_json(load_scenario_json(path), path.string());
 }
 
 void write_file_atomically(const std::filesystem::path& path, const std::string& text) {
   namespace fs = std::filesystem;
   const fs::path dir = path.has_parent_path() ? path.parent_path() : fs::path(".");
+  const std::string base = path.filename().string();
+  if (base.empty() || base == "." || base == "..")
+    throw std::runtime_error(path.string() + ": not a file name");
+  auto sys_error = [&](const std::string& what) {
+    return std::runtime_error(path.string() + ": " + what + ": " + std::strerror(errno));
+  };
+  // A new, exclusive temporary file next to the target (same file system, so rename is atomic).
   std::random_device rd;
-  const fs::path tmp = dir / ("." + path.filename().string() + ".tmp" + std::to_string(rd()));
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error(path.string() + ": cannot write (temporary file " + tmp.string() + ")");
-    out << text;
-    out.flush();
-    if (!out) {
-      out.close();
-      std::error_code ec;
-      fs::remove(tmp, ec);
-      throw std::runtime_error(path.string() + ": write failed");
-    }
+  std::string tmp;
+  int fd = -1;
+  for (int attempt = 0; attempt < 16 && fd < 0; ++attempt) {
+    tmp = (dir / ("." + base + ".tmp" + std::to_string(rd()))).string();
+    fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+    if (fd < 0 && errno != EEXIST) break;
   }
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) {
-    std::error_code ec2;
-    fs::remove(tmp, ec2);
-    throw std::runtime_error(path.string() + ": cannot rename the temporary file: " + ec.message());
+  if (fd < 0) throw sys_error("cannot create a temporary file in " + dir.string());
+  auto abandon = [&](const std::string& what) {
+    const auto err = sys_error(what);
+    ::close(fd);
+    ::unlink(tmp.c_str());
+    return err;
+  };
+  std::size_t off = 0;
+  while (off < text.size()) {
+    const ssize_t w = ::write(fd, text.data() + off, text.size() - off);
+    if (w < 0) {
+      if (errno == EINTR) continue;
+      throw abandon("write failed");
+    }
+    off += static_cast<std::size_t>(w);
+  }
+  // The data must be on disk before the rename makes it the target (else a power cut can leave
+  // an empty file under the target's name).
+  if (::fsync(fd) != 0) throw abandon("fsync failed");
+  if (::close(fd) != 0) {
+    const auto err = sys_error("close failed");
+    ::unlink(tmp.c_str());
+    throw err;
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    const auto err = sys_error("cannot rename the temporary file " + tmp);
+    ::unlink(tmp.c_str());
+    throw err;
+  }
+  const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (dfd >= 0) {
+    ::fsync(dfd);
+    ::close(dfd);
   }
 }
 
