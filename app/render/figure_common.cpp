@@ -123,5 +123,19 @@ void add_time_range(DataBounds& b, const FigureData& d) {
   for (const auto& v : d.vehicles) add_all_x(b, v.t_s);
 }
 
+double speed_at_merge(const EgoTrack& e) {
+  double v = e.v_mps.front();
+  for (std::size_t k = 0; k < e.t_s.size(); ++k)
+    if (e.t_s[k] <= e.merge_t_s + 1e-9) v = e.v_mps[k];
+  return v;
+}
+
+void merge_marker(PlotCanvas& c, const PlotStyle& st, const FigureData& d, std::size_t i, double x,
+                  double y) {
+  c.marker(x, y, Marker::kDiamond, st.text, 11.0f);
+  c.marker(x, y, Marker::kDiamond, ego_style(st, d, i).colour, 7.0f);
+}
+
 }  // namespace detail
+
 }  // namespace merge::render

@@ -20,5 +20,10 @@ void add_all_y(DataBounds& b, const std::vector<double>& ys);
 void add_all_x(DataBounds& b, const std::vector<double>& xs);
 /// The time range of all egos and vehicles.
 void add_time_range(DataBounds& b, const FigureData& d);
+/// The ego's speed at its merge step (the last sample at or before merge_t_s).
+double speed_at_merge(const EgoTrack& e);
+/// The merge point of ego i at (x, y): a diamond in the ego's colour with a dark outline.
+void merge_marker(PlotCanvas& c, const PlotStyle& st, const FigureData& d, std::size_t i, double x,
+                  double y);
 
 }  // namespace merge::render::detail

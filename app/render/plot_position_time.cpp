@@ -52,8 +52,7 @@ FigureLayout plot_position_time(ImDrawList* dl, ImVec2 min, ImVec2 max, const Fi
   for (std::size_t i = 0; i < d.egos.size(); ++i) {
     const EgoTrack& e = d.egos[i];
     if (!e.merged) continue;
-    c.marker(e.merge_t_s, e.merge_l_m, Marker::kDiamond, st.text, 11.0f);
-    c.marker(e.merge_t_s, e.merge_l_m, Marker::kDiamond, ego_style(st, d, i).colour, 7.0f);
+    detail::merge_marker(c, st, d, i, e.merge_t_s, e.merge_l_m);
     c.annotate(e.merge_t_s, e.merge_l_m,
                e.planner + " merges: " + detail::fmt(e.merge_t_s, 1) + " s, " +
                    detail::fmt(e.merge_l_m, 0) + " m",

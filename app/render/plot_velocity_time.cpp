@@ -42,12 +42,7 @@ FigureLayout plot_velocity_time(ImDrawList* dl, ImVec2 min, ImVec2 max, const Fi
   for (std::size_t i = 0; i < d.egos.size(); ++i) {
     const EgoTrack& e = d.egos[i];
     if (!e.merged || e.t_s.empty()) continue;
-    // the speed at the merge step
-    double v = e.v_mps.front();
-    for (std::size_t k = 0; k < e.t_s.size(); ++k)
-      if (e.t_s[k] <= e.merge_t_s + 1e-9) v = e.v_mps[k];
-    c.marker(e.merge_t_s, v, Marker::kDiamond, st.text, 11.0f);
-    c.marker(e.merge_t_s, v, Marker::kDiamond, ego_style(st, d, i).colour, 7.0f);
+    detail::merge_marker(c, st, d, i, e.merge_t_s, detail::speed_at_merge(e));
   }
   c.end();
   return {{c.map()}};
