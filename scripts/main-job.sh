@@ -20,8 +20,9 @@ for s in paper_scenario1 paper_scenario2; do
 done
 "$ms" compare scenarios/paper_scenario1.json scenarios/paper_scenario2.json | tee "$out/compare.md"
 env -u DISPLAY "$ms" render scenarios/paper_scenario1.json scenarios/paper_scenario2.json --out "$out/figures"
+out_abs=$(cd "$out" && pwd)
 echo
-echo "main job: outputs in $root/$out"
+echo "main job: outputs in $out_abs"
 echo "  plans:    $out/*.plan.json"
 echo "  runs:     $out/*.run.json"
 echo "  metrics:  $out/compare.md"
