@@ -51,6 +51,8 @@ class BruteForce {
         n_t_(params.horizon_steps),
         limit_(problem.speed_limit.points),
         zones_from_(problem.zones_from_m),
+        j_max_(params.j_max_mps3),
+        bands_(problem.terminal_bands),
         ego_{problem.ego.a_mps2, problem.ego.v_mps, problem.ego.l_m} {
     n_j_ = static_cast<int>(std::floor(params.j_max_mps3 / dj_));
     const double qa = dj_ * dt_;
@@ -79,6 +81,11 @@ class BruteForce {
   /// In S_Tp at step k: inside some [pr, pf] (where zones act) or above the speed limit.
   bool prohibited(int k, const Phys& s) const {
     if (s.v > vmax(s.l)) return true;
+    if (k == n_t_) {  // end-of-horizon bands: the settled speed v + a|a|/(2 j_max) in [lo, hi]
+      const double settled = s.v + s.a * std::fabs(s.a) / (2.0 * j_max_);
+      for (const merge::dmdp::TerminalBand& b : bands_)
+        if (s.l >= b.l_lo_m && s.l <= b.l_hi_m && (settled < b.v_lo_mps || settled > b.v_hi_mps)) return true;
+    }
     if (s.l < zones_from_) return false;
     for (const auto& z : zones_) {
       const ZoneBounds& b = z[static_cast<std::size_t>(k)];
@@ -193,6 +200,8 @@ class BruteForce {
   std::vector<SpeedLimitPoint> limit_;
   std::vector<std::vector<ZoneBounds>> zones_;
   double zones_from_;
+  double j_max_;
+  std::vector<merge::dmdp::TerminalBand> bands_;
   Phys ego_;
 };
 

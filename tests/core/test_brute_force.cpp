@@ -153,6 +153,35 @@ TEST(BruteForce, RandomSmallProblemsWithTwoThreads) {
   }
 }
 
+// End-of-horizon bands (Problem::terminal_bands) on other random problems: one to three bands
+// around the free-motion end position, asking for a settled speed near the initial speed.
+TEST(BruteForce, TerminalBandsMatchExhaustiveEnumeration) {
+  std::mt19937_64 rng(31337);
+  int counts[3] = {0, 0, 0};
+  for (int i = 0; i < 400; ++i) {
+    Case c = merge_test::random_small_case(rng);
+    const double t_end = c.params.horizon_steps * c.params.dt_s;
+    const double l_end = merge_test::free_position(c.problem.ego, t_end);
+    const int bands = merge_test::uni_int(rng, 1, 3);
+    for (int b = 0; b < bands; ++b) {
+      TerminalBand band;
+      band.l_lo_m = l_end + merge_test::uni(rng, -3.0, 1.0) * c.params.dt_s;
+      band.l_hi_m = band.l_lo_m + merge_test::uni(rng, 0.5, 6.0);
+      const double v = c.problem.ego.v_mps + c.problem.ego.a_mps2 * t_end;
+      band.v_lo_mps = v + merge_test::uni(rng, -2.0, 0.5);
+      band.v_hi_mps = band.v_lo_mps + merge_test::uni(rng, 0.2, 3.0);
+      c.problem.terminal_bands.push_back(band);
+    }
+    const int kind = check_case(c, rng, i);
+    if (kind >= 0) ++counts[kind];
+    if (HasFatalFailure()) return;
+  }
+  std::printf("[ brute force ] terminal bands: %d feasible, %d no safe sequence, %d initial prohibited\n",
+              counts[2], counts[1], counts[0]);
+  EXPECT_GE(counts[2], 100);
+  EXPECT_GE(counts[1], 40);
+}
+
 // ---- Hand-computed cases ------------------------------------------------------------------------
 
 double ra(double j, double norm) { return std::exp(-(j / norm) * (j / norm)); }

@@ -59,6 +59,14 @@ Status validate(const Problem& problem, int horizon_steps, double v_cap_mps) {
   if (std::isnan(problem.zones_from_m) || problem.zones_from_m == std::numeric_limits<double>::infinity())
     return err(E::kInvalidObstacle, "zones_from_m = ", problem.zones_from_m, ": must be a number or -infinity");
 
+  for (std::size_t i = 0; i < problem.terminal_bands.size(); ++i) {
+    const TerminalBand& b = problem.terminal_bands[i];
+    if (std::isnan(b.l_lo_m) || std::isnan(b.l_hi_m) || std::isnan(b.v_lo_mps) || std::isnan(b.v_hi_mps))
+      return err(E::kInvalidObstacle, "terminal_bands[", i, "]: bounds must not be NaN");
+    if (!(b.l_lo_m <= b.l_hi_m) || !(b.v_lo_mps <= b.v_hi_mps))
+      return err(E::kInvalidObstacle, "terminal_bands[", i, "]: needs l_lo_m <= l_hi_m and v_lo_mps <= v_hi_mps (got [",
+                 b.l_lo_m, ", ", b.l_hi_m, "] m, [", b.v_lo_mps, ", ", b.v_hi_mps, "] m/s)");
+  }
   for (std::size_t i = 0; i < problem.obstacles.size(); ++i) {
     const auto& steps = problem.obstacles[i].at_step;
     if (steps.size() < static_cast<std::size_t>(horizon_steps) + 1)

@@ -100,6 +100,15 @@ void finish_row(const PlanContext& ctx, WorkLayer& L, const RowSpan& r, int g, s
     i += run;
     t += run * t_step;
   }
+  // End-of-horizon conditions (Problem::terminal_bands): excluded end states are prohibited.
+  const auto& bands = ctx.problem->terminal_bands;
+  if (terminal && !bands.empty()) {
+    const double settled = settled_speed(ctx.frame.accel(g), speed, ctx.params.j_max_mps3);
+    for (std::int64_t c = 0; c < n; ++c) {
+      const double l = ctx.frame.position(L.k, ctx.position_index(L.k, g, r.lo + c));
+      if (terminal_excluded(bands, settled, l)) V[c] = W[c] = 0.0;
+    }
+  }
 }
 
 }  // namespace

@@ -58,6 +58,32 @@ struct Obstacle {
 Obstacle predict_constant_speed(double position_m, double speed_mps, const ZoneOffsets& offsets,
                                 double dt_s, int horizon_steps);
 
+/// A condition on the end of the horizon (k = n_t), the project's addition to the model page
+/// (README, "Decisions"): an end state whose position lies in [l_lo_m, l_hi_m] must have a
+/// settled speed within [v_lo_mps, v_hi_mps], else it is prohibited (value 0). The settled speed
+/// is v + a|a| / (2 j_max): the speed once the acceleration is brought to 0 at the largest jerk.
+/// Used to ask that a plan end where a safe continuation exists (docs/hardening.md).
+struct TerminalBand {
+  double l_lo_m = -std::numeric_limits<double>::infinity();  // [m]
+  double l_hi_m = std::numeric_limits<double>::infinity();   // [m]
+  double v_lo_mps = 0.0;                                     // [m/s]
+  double v_hi_mps = std::numeric_limits<double>::infinity();  // [m/s]
+};
+
+/// [m/s] v + a|a| / (2 j_max).
+inline double settled_speed(double a_mps2, double v_mps, double j_max_mps3) {
+  return v_mps + a_mps2 * (a_mps2 < 0 ? -a_mps2 : a_mps2) / (2.0 * j_max_mps3);
+}
+
+/// True if some band excludes an end state of settled speed v_settled_mps at position l_m.
+inline bool terminal_excluded(const std::vector<TerminalBand>& bands, double v_settled_mps,
+                              double l_m) {
+  for (const TerminalBand& b : bands)
+    if (l_m >= b.l_lo_m && l_m <= b.l_hi_m && !(v_settled_mps >= b.v_lo_mps && v_settled_mps <= b.v_hi_mps))
+      return true;
+  return false;
+}
+
 struct Problem {
   EgoState ego;
   SpeedLimit speed_limit = SpeedLimit::constant(30.0);
@@ -65,6 +91,8 @@ struct Problem {
   /// [m] zones act only at positions >= this (where the ramp runs beside the target lane);
   /// -infinity (the default) makes them act everywhere, as in the paper.
   double zones_from_m = -std::numeric_limits<double>::infinity();
+  /// End-of-horizon conditions (empty, the default: none, as in the paper).
+  std::vector<TerminalBand> terminal_bands;
 };
 
 /// Checks the problem against the parameters (initial state, speed limit, obstacle bounds).

@@ -19,7 +19,8 @@ enum class ErrorCode {
   kInvalidMemoryBudget,     // memory_budget_bytes == 0
   kInvalidInitialState,     // ego state not finite, speed < 0 or > v_cap
   kInvalidSpeedLimit,       // no points, unsorted/duplicate positions, negative or non-finite speeds
-  kInvalidObstacle,         // zone bounds out of order, not finite, or wrong number of steps
+  kInvalidObstacle,         // zone bounds out of order, not finite, or wrong number of steps;
+                            // a terminal band with NaN or reversed bounds
   kOverMemoryBudget,        // the estimated lattice does not fit in memory_budget_bytes
 };
 
