@@ -27,6 +27,11 @@ struct RowSpan {
   std::int64_t lo = std::numeric_limits<std::int64_t>::max();
   std::int64_t hi = std::numeric_limits<std::int64_t>::min();
   std::int64_t offset = 0;  // index of cell lo in the layer's value arrays
+  // A uniform row (set by the sweep): every cell has the same V and W, kept here only: its
+  // cells in the value arrays are not written (value_sweep.cpp, "uniform rows"). Read a stored
+  // value through WorkLayer::value_at.
+  double uniform_v = -1.0;  // V of every cell, or -1 if the row is not uniform
+  double uniform_w = 0.0;   // W of every cell of a uniform row
   bool empty() const { return lo > hi; }
   std::int64_t size() const { return empty() ? 0 : hi - lo + 1; }
 };
@@ -47,12 +52,18 @@ struct WorkLayer {
   std::vector<std::uint8_t> zone;  // 1 if inside some prohibited zone
   std::vector<double> open;        // 0 inside a prohibited zone, else 1 (a multiplier)
   std::vector<std::int64_t> run_end;  // last entry of the run of equal v_max containing entry t
-  // Values of the stored states, row after row, each row between kPad zeros.
+  std::vector<std::int64_t> uniform_end;  // last entry of the run of equal v_max, att and zone
+  // Values of the stored states, row after row, each row between its own kPad zeros before and
+  // after it (written with the row; a uniform row writes neither, nothing reads it densely).
   std::vector<double> V;  // V(s)
   std::vector<double> W;  // V(s) > 0 ? att * r_s(s) : 0, the reward factor of entering s
   std::int64_t states = 0;   // stored states
   std::int64_t slots = 0;    // array entries: states plus padding
 
+  /// V of cell `cell` of a stored row (uniform or not).
+  double value_at(const RowSpan& r, std::int64_t cell) const {
+    return r.uniform_v >= 0.0 ? r.uniform_v : V[static_cast<std::size_t>(r.offset + (cell - r.lo))];
+  }
   std::int64_t grid_index(int g, std::int64_t v) const {
     if (g < g_min || g > g_max || v < v_min || v > v_max) return -1;
     return static_cast<std::int64_t>(g - g_min) * (v_max - v_min + 1) + (v - v_min);
@@ -90,20 +101,38 @@ struct PlanContext {
     const std::int64_t r = a % b;
     return r < 0 ? r + b : r;
   }
-  std::int64_t residue(int k, int g) const {
+  std::int64_t residue_of(int k, int g) const {
     if (!exact) return 0;
     const LatticeIndex& s0 = frame.initial;
     const std::int64_t r3 = mod(s0.l + (g - s0.g), 3);
     const std::int64_t r2 = mod(s0.l + mod(k, 2) * mod(s0.v + s0.g, 2) + (g - s0.g), 2);
     return (r3 % 2 == r2) ? r3 : r3 + 3;
   }
+  // Tables of the two functions below (make_context): residue_of per (k mod 2, g), and
+  // nearest_cell(d, stride) per d; the functions compute what the tables do not hold.
+  std::vector<std::int64_t> residue_table;  // [(k & 1) * (accel.hi - accel.lo + 1) + g - accel.lo]
+  std::vector<std::int64_t> nearest_table;  // [d - nearest_min]
+  std::int64_t nearest_min = 0;
+  std::int64_t residue(int k, int g) const {
+    if (!exact) return 0;
+    if (g >= accel.lo && g <= accel.hi)
+      return residue_table[static_cast<std::size_t>((k & 1) * (accel.hi - accel.lo + 1) + (g - accel.lo))];
+    return residue_of(k, g);
+  }
   /// The cell shift of action ij from row (k, g, v): successor cell = cell + shift.
   std::int64_t shift(int k, int g, std::int64_t v, int ij) const {
     const std::int64_t d = 3 * v + 3 * std::int64_t{g} + ij;
-    if (!exact) return nearest_cell(d, stride);
+    if (!exact) {
+      const std::int64_t i = d - nearest_min;
+      if (i >= 0 && i < static_cast<std::int64_t>(nearest_table.size()))
+        return nearest_table[static_cast<std::size_t>(i)];
+      return nearest_cell(d, stride);
+    }
     // residue(k, g) + d - residue(k+1, g+ij) is a multiple of 6 (see above).
     return (residue(k, g) + d - residue(k + 1, g + ij)) / 6;
   }
+  std::vector<double> accel_factors;  // accel_factor of every allowed g: [g - accel.lo]
+  double accel_factor_of(int g) const;
   /// The cell holding position index l in a row of (k, g) (nearest cell when thinned).
   std::int64_t cell_of(int k, int g, std::int64_t l) const {
     if (!exact) return nearest_cell(l, stride);
@@ -116,6 +145,15 @@ struct PlanContext {
 };
 
 PlanContext make_context(const Problem& problem, const LatticeParams& params);
+
+/// r_s's speed factor of one worker's rows in one layer, computed once per (speed index, v_max):
+/// rows of the same speed and different accelerations share it.
+struct SpeedFactorMemo {
+  std::int64_t v_min = 0;
+  std::vector<double> vmax, value;  // per speed index; vmax NaN: not computed
+  void reset(std::int64_t v_lo, std::int64_t v_hi);
+  double get(std::int64_t v, double speed_mps, double vmax_mps);
+};
 
 /// Prohibited-zone and attenuation data of one position at layer k.
 struct CellInfo {

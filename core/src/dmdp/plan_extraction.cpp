@@ -14,7 +14,7 @@ namespace {
 double stored_value(const WorkLayer& L, int g, std::int64_t v, std::int64_t cell) {
   const RowSpan* r = L.row(g, v);
   if (r == nullptr || r->empty() || cell < r->lo || cell > r->hi) return 0.0;
-  return L.V[static_cast<std::size_t>(r->offset + (cell - r->lo))];
+  return L.value_at(*r, cell);
 }
 
 }  // namespace

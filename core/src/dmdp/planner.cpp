@@ -118,7 +118,8 @@ PlanResult Planner::plan(const Problem& problem, const LatticeParams& params,
   result.stats.sweep_ms = ms_since(t1);
 
   const detail::WorkLayer& first = layers[0];
-  result.value = first.V[static_cast<std::size_t>(first.grid[static_cast<std::size_t>(first.rows[0])].offset)];
+  const detail::RowSpan& row0 = first.grid[static_cast<std::size_t>(first.rows[0])];
+  result.value = first.value_at(row0, row0.lo);
   const auto t2 = Clock::now();
   if (result.value > 0.0) {
     result.feasibility = Feasibility::kFeasible;
@@ -146,8 +147,7 @@ PlanResult Planner::plan(const Problem& problem, const LatticeParams& params,
         const int g = L.row_g(gi);
         const auto offset = static_cast<std::int64_t>(out.value.size());
         out.rows.push_back({g, L.row_v(gi), r.lo, r.hi, offset, ctx.residue(L.k, g)});
-        const auto row_begin = L.V.begin() + r.offset;
-        out.value.insert(out.value.end(), row_begin, row_begin + r.size());
+        for (std::int64_t c = r.lo; c <= r.hi; ++c) out.value.push_back(L.value_at(r, c));
       }
     }
     result.values = std::move(table);

@@ -27,7 +27,50 @@ PlanContext make_context(const Problem& problem, const LatticeParams& params) {
     ctx.action_reward.push_back(action_reward(ij * params.dj_mps3, ctx.jerk_norm));
   ctx.exact = ctx.quanta.thinning == 1;
   ctx.stride = ctx.exact ? 6 : ctx.quanta.thinning;
+  const std::int64_t ng = std::max<std::int64_t>(0, ctx.accel.hi - ctx.accel.lo + 1);
+  for (std::int64_t g = ctx.accel.lo; g <= ctx.accel.hi; ++g)
+    ctx.accel_factors.push_back(accel_factor(ctx.frame.accel(static_cast<int>(g)), ctx.accel_norm));
+  if (ctx.exact) {
+    for (int parity = 0; parity < 2; ++parity)
+      for (std::int64_t g = ctx.accel.lo; g <= ctx.accel.hi; ++g)
+        ctx.residue_table.push_back(ctx.residue_of(parity, static_cast<int>(g)));
+  } else if (ng > 0) {
+    // d = 3v + 3g + j over the speed indices of all layers, the allowed g and the jerks.
+    std::int64_t v_lo = std::numeric_limits<std::int64_t>::max(), v_hi = std::numeric_limits<std::int64_t>::min();
+    for (const IndexRange& r : ctx.speed) {
+      if (r.empty()) continue;
+      v_lo = std::min(v_lo, r.lo);
+      v_hi = std::max(v_hi, r.hi);
+    }
+    if (v_lo <= v_hi && v_hi - v_lo < (std::int64_t{1} << 22)) {
+      ctx.nearest_min = 3 * v_lo + 3 * ctx.accel.lo - ctx.quanta.n_j;
+      const std::int64_t d_hi = 3 * v_hi + 3 * ctx.accel.hi + ctx.quanta.n_j;
+      for (std::int64_t d = ctx.nearest_min; d <= d_hi; ++d)
+        ctx.nearest_table.push_back(nearest_cell(d, ctx.stride));
+    }
+  }
   return ctx;
+}
+
+double PlanContext::accel_factor_of(int g) const {
+  if (g >= accel.lo && g <= accel.hi) return accel_factors[static_cast<std::size_t>(g - accel.lo)];
+  return accel_factor(frame.accel(g), accel_norm);
+}
+
+void SpeedFactorMemo::reset(std::int64_t v_lo, std::int64_t v_hi) {
+  v_min = v_lo;
+  const auto n = static_cast<std::size_t>(std::max<std::int64_t>(0, v_hi - v_lo + 1));
+  vmax.assign(n, std::numeric_limits<double>::quiet_NaN());
+  value.resize(n);
+}
+
+double SpeedFactorMemo::get(std::int64_t v, double speed_mps, double vmax_mps) {
+  const auto i = static_cast<std::size_t>(v - v_min);
+  if (!(vmax[i] == vmax_mps)) {
+    vmax[i] = vmax_mps;
+    value[i] = speed_factor(speed_mps, vmax_mps);
+  }
+  return value[i];
 }
 
 CellInfo cell_info(const PlanContext& ctx, int k, double l_m) {
@@ -97,7 +140,7 @@ void finalize_layer(const PlanContext& ctx, WorkLayer& L) {
     p_max = std::max(p_max, ctx.position_index(L.k, g, r.hi));
   }
   L.states = 0;
-  L.slots = kPad;
+  L.slots = 0;
   L.tab_step = ctx.exact ? 1 : ctx.stride;
   if (p_min > p_max) {
     L.tab_min = 0;
@@ -106,6 +149,7 @@ void finalize_layer(const PlanContext& ctx, WorkLayer& L) {
     L.zone.clear();
     L.open.clear();
     L.run_end.clear();
+    L.uniform_end.clear();
     return;
   }
   L.tab_min = p_min;
@@ -115,6 +159,7 @@ void finalize_layer(const PlanContext& ctx, WorkLayer& L) {
   L.zone.resize(entries);
   L.open.resize(entries);
   L.run_end.resize(entries);
+  L.uniform_end.resize(entries);
   for (std::size_t i = 0; i < entries; ++i) {
     const std::int64_t l = p_min + static_cast<std::int64_t>(i) * L.tab_step;
     const CellInfo info = cell_info(ctx, L.k, ctx.frame.position(L.k, l));
@@ -126,6 +171,8 @@ void finalize_layer(const PlanContext& ctx, WorkLayer& L) {
   for (std::size_t i = entries; i-- > 0;) {
     const bool same = i + 1 < entries && L.vmax_mps[i + 1] == L.vmax_mps[i];
     L.run_end[i] = same ? L.run_end[i + 1] : static_cast<std::int64_t>(i);
+    const bool alike = same && L.att[i + 1] == L.att[i] && L.zone[i + 1] == L.zone[i];
+    L.uniform_end[i] = alike ? L.uniform_end[i + 1] : static_cast<std::int64_t>(i);
   }
   for (std::size_t gi = 0; gi < L.grid.size(); ++gi) {
     RowSpan& r = L.grid[gi];
@@ -138,9 +185,9 @@ void finalize_layer(const PlanContext& ctx, WorkLayer& L) {
       r = RowSpan{};
       continue;
     }
-    r.offset = L.slots;
+    r.offset = L.slots + kPad;  // each row has its own padding before and after it
     L.states += r.size();
-    L.slots += r.size() + kPad;
+    L.slots += r.size() + 2 * kPad;
     L.rows.push_back(static_cast<std::int64_t>(gi));
   }
 }
@@ -226,7 +273,7 @@ std::size_t plan_bytes(const std::vector<WorkLayer>& layers) {
   for (const WorkLayer& L : layers) {
     bytes += static_cast<std::size_t>(L.slots) * 2 * sizeof(double);
     bytes += L.grid.size() * sizeof(RowSpan) + L.rows.size() * sizeof(std::int64_t);
-    bytes += L.vmax_mps.size() * (3 * sizeof(double) + sizeof(std::int64_t) + 1);
+    bytes += L.vmax_mps.size() * (3 * sizeof(double) + 2 * sizeof(std::int64_t) + 1);
   }
   return bytes;
 }

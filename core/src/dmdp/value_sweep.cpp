@@ -8,6 +8,15 @@
 // A row (k, g, v) and action j lead to the row (k+1, g+j, v+2g+j) with every cell shifted by the
 // same amount (PlanContext::shift), so a row's Q values for one action read one contiguous slice
 // of the successor row: vectorised loops over blocks of cells (row_best).
+//
+// Uniform rows. V depends on the position only through the per-position tables (v_max, att,
+// zones). A row whose cells all see the same table entries, and whose every action leads either
+// nowhere (Q = 0 for every cell) or to a whole slice of a uniform successor row (the same Q for
+// every cell), has the same V and W in every cell: they are computed once, with the same
+// arithmetic as the per-cell path (so bit for bit equal to it), and kept in its RowSpan; its
+// cells are not written. A predecessor reads a uniform successor as a constant slice (the same
+// Q on [c0, c1]). On an empty road with a flat limit every row is uniform; rows whose future
+// meets vehicles or a varying limit are computed per cell.
 // GCC 12 reports a false -Wmaybe-uninitialized inside its own AVX-512 max intrinsic
 // (_mm512_undefined_pd) when Eigen vectorises max(); it is not about our data.
 #if defined(__GNUC__) && !defined(__clang__)
@@ -29,6 +38,20 @@ struct ActionSlice {
   std::int64_t c0, c1, base;
   double ra;  // r_a(j)
 };
+// An action whose successors on [c0, c1] lie in a uniform row: the same Q for every cell.
+struct ConstantSlice {
+  std::int64_t c0, c1;
+  double q;
+};
+
+// best[c] = max(best[c], q) on each constant slice.
+void apply_constant_slices(const ConstantSlice* slices, int count, double* __restrict best) {
+  for (int a = 0; a < count; ++a) {
+    const ConstantSlice& s = slices[a];
+    const double q = s.q;
+    for (std::int64_t c = s.c0; c <= s.c1; ++c) best[c] = q > best[c] ? q : best[c];
+  }
+}
 
 // best[c] = max(0, max over slices of ra*W[base+c] + gamma*V[base+c]) for c in [0, n), and
 // garbage in best[n .. n + kBlock). Blocks of kBlock cells keep their running maximum in a
@@ -58,7 +81,7 @@ void row_best(const ActionSlice* slices, int count, const double* W, const doubl
 void finish_row(const PlanContext& ctx, WorkLayer& L, const RowSpan& r, int g, std::int64_t v,
                 const double* best, bool terminal) {
   const double speed = ctx.frame.speed(L.k, v);
-  const double fa = accel_factor(ctx.frame.accel(g), ctx.accel_norm);
+  const double fa = ctx.accel_factor_of(g);
   const double to_terminal = 1.0 / (1.0 - ctx.params.gamma);
   // Table entry of cell c: (c*stride + residue - tab_min) / tab_step, a fixed step per cell.
   const std::int64_t t_step = ctx.stride / L.tab_step;
@@ -67,8 +90,7 @@ void finish_row(const PlanContext& ctx, WorkLayer& L, const RowSpan& r, int g, s
   double* W = L.W.data() + r.offset;
   const std::int64_t n = r.size();
   for (std::int64_t p = 0; p < kPad; ++p) V[n + p] = W[n + p] = 0.0;  // padding after the row
-  if (r.offset == kPad)
-    for (std::int64_t p = 1; p <= kPad; ++p) V[-p] = W[-p] = 0.0;  // padding before row 0
+  for (std::int64_t p = 1; p <= kPad; ++p) V[-p] = W[-p] = 0.0;     // and before it
   for (std::int64_t i = 0; i < n;) {
     const auto ti = static_cast<std::size_t>(t);
     const std::int64_t run = std::min(n - i, (L.run_end[ti] - t) / t_step + 1);
@@ -100,15 +122,70 @@ void finish_row(const PlanContext& ctx, WorkLayer& L, const RowSpan& r, int g, s
     i += run;
     t += run * t_step;
   }
-  // End-of-horizon conditions (Problem::terminal_bands): excluded end states are prohibited.
-  const auto& bands = ctx.problem->terminal_bands;
-  if (terminal && !bands.empty()) {
-    const double settled = settled_speed(ctx.frame.accel(g), speed, ctx.params.j_max_mps3);
-    for (std::int64_t c = 0; c < n; ++c) {
-      const double l = ctx.frame.position(L.k, ctx.position_index(L.k, g, r.lo + c));
-      if (terminal_excluded(bands, settled, l)) V[c] = W[c] = 0.0;
-    }
+}
+
+// The V and W of a uniform row (value `best` before the table factors, see finish_row), kept in
+// its RowSpan. `t` is the row's first table entry.
+void finish_uniform_row(const PlanContext& ctx, WorkLayer& L, RowSpan& r, int g, std::int64_t v,
+                        double best, bool terminal, SpeedFactorMemo& sf) {
+  const double speed = ctx.frame.speed(L.k, v);
+  const std::int64_t t = (ctx.position_index(L.k, g, r.lo) - L.tab_min) / L.tab_step;
+  const auto ti = static_cast<std::size_t>(t);
+  const double vmax = L.vmax_mps[ti];
+  double value = 0.0, w = 0.0;
+  if (!(speed > vmax)) {
+    const double rs = state_reward(ctx.accel_factor_of(g), sf.get(v, speed, vmax));
+    const double to_terminal = 1.0 / (1.0 - ctx.params.gamma);
+    value = (terminal ? rs * to_terminal : best) * L.open[ti];
+    w = value > 0.0 ? L.att[ti] * rs : 0.0;
   }
+  // Its cells and padding are not written: nothing reads them (WorkLayer::value_at).
+  r.uniform_v = value;
+  r.uniform_w = w;
+}
+
+// The cells of an end-of-horizon row (k = n_t) that Problem::terminal_bands exclude: for each
+// band that the row's settled speed fails, the cells whose position lies in the band, found by
+// bisection (positions increase with the cell) with the same predicate as terminal_excluded.
+// Appends intervals [c0, c1] relative to r.lo; returns true if they cover the whole row.
+bool excluded_cells(const PlanContext& ctx, const WorkLayer& L, int g, std::int64_t v,
+                    const RowSpan& r, std::vector<std::pair<std::int64_t, std::int64_t>>& out) {
+  out.clear();
+  const double settled = settled_speed(ctx.frame.accel(g), ctx.frame.speed(L.k, v), ctx.params.j_max_mps3);
+  auto position = [&](std::int64_t c) {
+    return ctx.frame.position(L.k, ctx.position_index(L.k, g, c));
+  };
+  for (const TerminalBand& b : ctx.problem->terminal_bands) {
+    if (settled >= b.v_lo_mps && settled <= b.v_hi_mps) continue;  // the band allows this speed
+    // first cell with position >= l_lo, last cell with position <= l_hi
+    std::int64_t lo = r.lo, hi = r.hi + 1;
+    while (lo < hi) {
+      const std::int64_t mid = lo + (hi - lo) / 2;
+      if (position(mid) >= b.l_lo_m) hi = mid; else lo = mid + 1;
+    }
+    const std::int64_t first = lo;
+    lo = r.lo - 1, hi = r.hi;
+    while (lo < hi) {
+      const std::int64_t mid = hi - (hi - lo) / 2;
+      if (position(mid) <= b.l_hi_m) lo = mid; else hi = mid - 1;
+    }
+    const std::int64_t last = lo;
+    if (first <= last) out.push_back({first - r.lo, last - r.lo});
+  }
+  std::sort(out.begin(), out.end());
+  std::int64_t covered = 0;  // cells [0, covered) are excluded
+  for (const auto& [c0, c1] : out) {
+    if (c0 > covered) break;
+    covered = std::max(covered, c1 + 1);
+  }
+  return covered >= r.size();
+}
+
+// True if the cells [lo, hi] of a row of (k, g) all see the same table entries.
+bool uniform_tables(const PlanContext& ctx, const WorkLayer& L, int g, const RowSpan& r) {
+  const std::int64_t t0 = (ctx.position_index(L.k, g, r.lo) - L.tab_min) / L.tab_step;
+  const std::int64_t t1 = (ctx.position_index(L.k, g, r.hi) - L.tab_min) / L.tab_step;
+  return L.uniform_end[static_cast<std::size_t>(t0)] >= t1;
 }
 
 }  // namespace
@@ -118,6 +195,7 @@ std::int64_t value_sweep(const PlanContext& ctx, std::vector<WorkLayer>& layers,
   const int n_j = ctx.quanta.n_j;
   const double gamma = ctx.params.gamma;
   const int workers = pool.size();
+  const auto& bands = ctx.problem->terminal_bands;
 
   std::size_t longest = 1;
   for (const WorkLayer& L : layers)
@@ -125,6 +203,8 @@ std::int64_t value_sweep(const PlanContext& ctx, std::vector<WorkLayer>& layers,
       longest = std::max(longest, static_cast<std::size_t>(L.grid[static_cast<std::size_t>(gi)].size()));
   std::vector<std::vector<double>> best(static_cast<std::size_t>(workers),
                                        std::vector<double>(longest + kBlock));
+  std::vector<SpeedFactorMemo> memos(static_cast<std::size_t>(workers));
+  std::vector<std::vector<std::pair<std::int64_t, std::int64_t>>> cuts(static_cast<std::size_t>(workers));
   std::vector<std::int64_t> pairs(static_cast<std::size_t>(workers) * 8, 0);  // padded counters
 
   for (int k = n_t; k >= 0; --k) {
@@ -133,18 +213,32 @@ std::int64_t value_sweep(const PlanContext& ctx, std::vector<WorkLayer>& layers,
     const bool terminal = k == n_t;
     const WorkLayer* N = terminal ? nullptr : &layers[static_cast<std::size_t>(k) + 1];
     const IndexRange* S = terminal ? nullptr : &ctx.speed[static_cast<std::size_t>(k) + 1];
+    for (SpeedFactorMemo& m : memos) m.reset(L.v_min, L.v_max);
     auto job = [&](std::size_t begin, std::size_t end, int worker) {
       std::vector<double>& b = best[static_cast<std::size_t>(worker)];
       std::int64_t& count = pairs[static_cast<std::size_t>(worker) * 8];
       for (std::size_t i = begin; i < end; ++i) {
         const std::int64_t gi = L.rows[i];
-        const RowSpan& r = L.grid[static_cast<std::size_t>(gi)];
+        RowSpan& r = L.grid[static_cast<std::size_t>(gi)];
         const int g = L.row_g(gi);
         const std::int64_t v = L.row_v(gi);
         const std::int64_t n = r.size();
+        // Uniform so far: the row's table entries agree.
+        bool uniform = uniform_tables(ctx, L, g, r);
+        double uniform_best = 0.0;  // max(0, Q) over the actions, while the row is uniform
+        // End-of-horizon bands: a row they exclude whole is uniform with value 0 (terminal and
+        // prohibited); one they exclude in part is computed per cell and then zeroed there.
+        bool excluded_whole = false;
+        std::vector<std::pair<std::int64_t, std::int64_t>>& excluded = cuts[static_cast<std::size_t>(worker)];
+        excluded.clear();
+        if (terminal && !bands.empty()) {
+          excluded_whole = excluded_cells(ctx, L, g, v, r, excluded);
+          if (!excluded_whole && !excluded.empty()) uniform = false;
+        }
         if (!terminal) {
           ActionSlice slices[2 * kMaxJerkLevels + 1];
-          int count_slices = 0;
+          ConstantSlice constants[2 * kMaxJerkLevels + 1];
+          int count_slices = 0, count_constants = 0;
           for (int ij = -n_j; ij <= n_j; ++ij) {
             const int g2 = g + ij;
             const std::int64_t v2 = v + 2 * std::int64_t{g} + ij;
@@ -156,13 +250,36 @@ std::int64_t value_sweep(const PlanContext& ctx, std::vector<WorkLayer>& layers,
             const std::int64_t c0 = std::max(r.lo, r2->lo - off);
             const std::int64_t c1 = std::min(r.hi, r2->hi - off);
             if (c0 > c1) continue;
-            // successor of cell c (absolute) is at r2->offset + (c + off - r2->lo)
-            slices[count_slices++] = {c0 - r.lo, c1 - r.lo, r2->offset + (r.lo + off - r2->lo),
-                                      ctx.action_reward[static_cast<std::size_t>(ij + n_j)]};
+            const double ra = ctx.action_reward[static_cast<std::size_t>(ij + n_j)];
+            if (r2->uniform_v >= 0.0) {
+              const double q = ra * r2->uniform_w + gamma * r2->uniform_v;
+              if (c0 == r.lo && c1 == r.hi) uniform_best = uniform_best > q ? uniform_best : q;
+              else uniform = false;
+              constants[count_constants++] = {c0 - r.lo, c1 - r.lo, q};
+            } else {
+              uniform = false;
+              // successor of cell c (absolute) is at r2->offset + (c + off - r2->lo)
+              slices[count_slices++] = {c0 - r.lo, c1 - r.lo, r2->offset + (r.lo + off - r2->lo), ra};
+            }
           }
-          row_best(slices, count_slices, N->W.data(), N->V.data(), gamma, n, b.data());
+          if (!uniform) {
+            row_best(slices, count_slices, N->W.data(), N->V.data(), gamma, n, b.data());
+            apply_constant_slices(constants, count_constants, b.data());
+          }
         }
-        finish_row(ctx, L, r, g, v, b.data(), terminal);
+        SpeedFactorMemo& sf = memos[static_cast<std::size_t>(worker)];
+        if (excluded_whole) {
+          r.uniform_v = 0.0;
+          r.uniform_w = 0.0;
+        } else if (uniform) {
+          finish_uniform_row(ctx, L, r, g, v, uniform_best, terminal, sf);
+        } else {
+          finish_row(ctx, L, r, g, v, b.data(), terminal);
+          double* V = L.V.data() + r.offset;
+          double* W = L.W.data() + r.offset;
+          for (const auto& [c0, c1] : excluded)
+            for (std::int64_t c = c0; c <= c1; ++c) V[c] = W[c] = 0.0;
+        }
       }
     };
     pool.parallel_for(L.rows.size(), 16, job);
