@@ -54,6 +54,48 @@ TEST(NaiveSweep, EqualsThePlannerOnRandomProblems) {
   EXPECT_GE(positive, 8);
 }
 
+// Road-like problems on thinned cells (0.5 m, as the reference grid R1): flat limits (uniform
+// rows, computed W), a varying limit (stored W), vehicles (dense rows next to uniform ones) and
+// end-of-horizon bands (rows excluded whole or in part).
+TEST(NaiveSweep, EqualsThePlannerOnThinnedRoadProblems) {
+  std::mt19937_64 rng(99);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int positive = 0;
+  for (int i = 0; i < 12; ++i) {
+    LatticeParams p;
+    p.dt_s = 0.5;
+    p.dj_mps3 = 0.5;
+    p.j_max_mps3 = 2.0;
+    p.a_max_mps2 = 2.0;
+    p.v_cap_mps = 30.0;
+    p.horizon_steps = 4 + i % 3;
+    p.gamma = 0.95;
+    p.thinning = {1, 0.5};
+    p.threads = 1 + i % 2;
+    Problem pr;
+    pr.ego = {-0.6 + 1.2 * u(rng), 15.0 + 8 * u(rng), 5 * u(rng)};
+    pr.speed_limit = i % 4 == 3 ? SpeedLimit{{{0.0, 24.0}, {40.0, 18.0}}}
+                                : SpeedLimit::constant(22.0 + 6 * u(rng));
+    pr.zones_from_m = i % 2 == 0 ? -std::numeric_limits<double>::infinity() : 20.0 + 20 * u(rng);
+    for (int v = 0; v < i % 3; ++v)
+      pr.obstacles.push_back(predict_constant_speed(pr.ego.l_m + (v == 0 ? 45.0 : -40.0) + 10 * u(rng),
+                                                    15.0 + 6 * u(rng), {-25, -8, 8, 25}, p.dt_s,
+                                                    p.horizon_steps));
+    if (i % 3 == 1) {
+      const double l_end = pr.ego.l_m + pr.ego.v_mps * p.horizon_steps * p.dt_s;
+      pr.terminal_bands.push_back({l_end - 4 + 4 * u(rng), l_end + 6 * u(rng), 0.0, pr.ego.v_mps + u(rng)});
+      pr.terminal_bands.push_back({l_end + 5, l_end + 40, pr.ego.v_mps + 1.0, 40.0});
+    }
+    const PlanResult fast = plan(pr, p);
+    const NaiveResult slow = naive_sweep(pr, p);
+    ASSERT_TRUE(fast.status.ok()) << fast.status.message;
+    ASSERT_TRUE(slow.status.ok()) << slow.status.message;
+    if (fast.value > 0) ++positive;
+    EXPECT_EQ(fast.value, slow.value) << "problem " << i;
+  }
+  EXPECT_GE(positive, 8);
+}
+
 TEST(NaiveSweep, RefusesABoxOverTheBudget) {
   LatticeParams p;
   p.thinning = {1, 0.0};

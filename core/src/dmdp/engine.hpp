@@ -32,6 +32,9 @@ struct RowSpan {
   // value through WorkLayer::value_at.
   double uniform_v = -1.0;  // V of every cell, or -1 if the row is not uniform
   double uniform_w = 0.0;   // W of every cell of a uniform row
+  // W of a thinned row with one v_max over its cells is not stored: W = V > 0 ? att * rs : 0,
+  // from the layer's att table and this r_s (value_sweep.cpp, "computed W"). -1: W is stored.
+  double rs = -1.0;
   bool empty() const { return lo > hi; }
   std::int64_t size() const { return empty() ? 0 : hi - lo + 1; }
 };
@@ -49,6 +52,7 @@ struct WorkLayer {
   std::int64_t tab_step = 1;
   std::vector<double> vmax_mps;    // v_max(l) there
   std::vector<double> att;         // min_i att(s, i) there (1 with no vehicles)
+  std::vector<double> att_padded;  // thinned only: att with kPad zeros before and after
   std::vector<std::uint8_t> zone;  // 1 if inside some prohibited zone
   std::vector<double> open;        // 0 inside a prohibited zone, else 1 (a multiplier)
   std::vector<std::int64_t> run_end;  // last entry of the run of equal v_max containing entry t

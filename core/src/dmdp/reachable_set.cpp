@@ -150,6 +150,7 @@ void finalize_layer(const PlanContext& ctx, WorkLayer& L) {
     L.open.clear();
     L.run_end.clear();
     L.uniform_end.clear();
+    L.att_padded.clear();
     return;
   }
   L.tab_min = p_min;
@@ -167,6 +168,10 @@ void finalize_layer(const PlanContext& ctx, WorkLayer& L) {
     L.att[i] = info.att;
     L.zone[i] = info.zone ? 1 : 0;
     L.open[i] = info.zone ? 0.0 : 1.0;
+  }
+  if (!ctx.exact) {
+    L.att_padded.assign(entries + 2 * static_cast<std::size_t>(kPad), 0.0);
+    std::copy(L.att.begin(), L.att.end(), L.att_padded.begin() + kPad);
   }
   for (std::size_t i = entries; i-- > 0;) {
     const bool same = i + 1 < entries && L.vmax_mps[i + 1] == L.vmax_mps[i];
@@ -274,6 +279,7 @@ std::size_t plan_bytes(const std::vector<WorkLayer>& layers) {
     bytes += static_cast<std::size_t>(L.slots) * 2 * sizeof(double);
     bytes += L.grid.size() * sizeof(RowSpan) + L.rows.size() * sizeof(std::int64_t);
     bytes += L.vmax_mps.size() * (3 * sizeof(double) + 2 * sizeof(std::int64_t) + 1);
+    bytes += L.att_padded.size() * sizeof(double);
   }
   return bytes;
 }

@@ -23,6 +23,9 @@
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #endif
 #include <Eigen/Core>
+#if defined(__AVX512F__)
+#include <immintrin.h>
+#endif
 #include <algorithm>
 #include <atomic>
 
@@ -36,7 +39,10 @@ namespace {
 // successors are stored, and where they are: successor of cell c at W/V[base + c].
 struct ActionSlice {
   std::int64_t c0, c1, base;
-  double ra;  // r_a(j)
+  double ra;          // r_a(j)
+  const double* att;  // computed W (see "computed W"): att of the successor of cell c at att[c];
+                      // nullptr: W is stored, at W[base + c]
+  double rs;          // r_s of the successor row (computed W only)
 };
 // An action whose successors on [c0, c1] lie in a uniform row: the same Q for every cell.
 struct ConstantSlice {
@@ -62,6 +68,30 @@ void apply_constant_slices(const ConstantSlice* slices, int count, double* __res
 // action-by-action loop bit for bit.
 void row_best(const ActionSlice* slices, int count, const double* W, const double* V,
               double gamma, std::int64_t n, double* best) {
+#if defined(__AVX512F__)
+  // The same operations with AVX-512 intrinsics: Eigen 3.4's select() is not vectorised.
+  static_assert(kBlock == 8, "one AVX-512 register per block");
+  const __m512d g = _mm512_set1_pd(gamma);
+  const __m512d zero = _mm512_setzero_pd();
+  for (std::int64_t b0 = 0; b0 < n; b0 += kBlock) {
+    __m512d acc = zero;
+    for (int a = 0; a < count; ++a) {
+      const ActionSlice& s = slices[a];
+      if (b0 > s.c1 || b0 + kBlock - 1 < s.c0) continue;  // no successor stored: Q = 0
+      const __m512d v = _mm512_loadu_pd(V + s.base + b0);
+      __m512d w;
+      if (s.att == nullptr) {
+        w = _mm512_loadu_pd(W + s.base + b0);
+      } else {  // W = V > 0 ? att * rs : 0, as finish_row would have stored it
+        const __mmask8 positive = _mm512_cmp_pd_mask(v, zero, _CMP_GT_OQ);
+        w = _mm512_maskz_mul_pd(positive, _mm512_loadu_pd(s.att + b0), _mm512_set1_pd(s.rs));
+      }
+      const __m512d q = _mm512_add_pd(_mm512_mul_pd(_mm512_set1_pd(s.ra), w), _mm512_mul_pd(g, v));
+      acc = _mm512_max_pd(q, acc);  // acc if equal: the same value either way
+    }
+    _mm512_storeu_pd(best + b0, acc);
+  }
+#else
   using Block = Eigen::Array<double, kBlock, 1>;
   using BlockMap = Eigen::Map<const Block, Eigen::Unaligned>;
   for (std::int64_t b0 = 0; b0 < n; b0 += kBlock) {
@@ -69,16 +99,30 @@ void row_best(const ActionSlice* slices, int count, const double* W, const doubl
     for (int a = 0; a < count; ++a) {
       const ActionSlice& s = slices[a];
       if (b0 > s.c1 || b0 + kBlock - 1 < s.c0) continue;  // no successor stored: Q = 0
-      acc = acc.max(s.ra * BlockMap(W + s.base + b0) + gamma * BlockMap(V + s.base + b0));
+      const BlockMap v(V + s.base + b0);
+      if (s.att == nullptr) {
+        acc = acc.max(s.ra * BlockMap(W + s.base + b0) + gamma * v);
+      } else {  // W = V > 0 ? att * rs : 0, as finish_row would have stored it
+        const Block w = (v > 0.0).select(BlockMap(s.att + b0) * s.rs, Block::Zero());
+        acc = acc.max(s.ra * w + gamma * v);
+      }
     }
     Eigen::Map<Block, Eigen::Unaligned>(best + b0) = acc;
   }
+#endif
 }
 
 // V and W of one row from its best Q values. Prohibited cells get 0. The row is walked in runs
 // of constant v_max(l) (precomputed per layer), so r_s costs one exp per run, not per state:
 // on a flat speed limit one per row.
-void finish_row(const PlanContext& ctx, WorkLayer& L, const RowSpan& r, int g, std::int64_t v,
+//
+// Computed W. On a thinned lattice, a row whose cells all have the same v_max has one r_s, and
+// W = V > 0 ? att * r_s : 0 with att from the layer's table (contiguous along the row): W is then
+// not stored, the row keeps r_s (RowSpan::rs) and a predecessor computes W from V, the table and
+// r_s with the same operations, so the values are the same bit for bit. This halves the memory
+// written and read per state, which is what bounds the sweep (the value arrays of a plan, some
+// 40 MB on R1, do not fit in the cache).
+void finish_row(const PlanContext& ctx, WorkLayer& L, RowSpan& r, int g, std::int64_t v,
                 const double* best, bool terminal) {
   const double speed = ctx.frame.speed(L.k, v);
   const double fa = ctx.accel_factor_of(g);
@@ -89,8 +133,27 @@ void finish_row(const PlanContext& ctx, WorkLayer& L, const RowSpan& r, int g, s
   double* V = L.V.data() + r.offset;
   double* W = L.W.data() + r.offset;
   const std::int64_t n = r.size();
-  for (std::int64_t p = 0; p < kPad; ++p) V[n + p] = W[n + p] = 0.0;  // padding after the row
-  for (std::int64_t p = 1; p <= kPad; ++p) V[-p] = W[-p] = 0.0;     // and before it
+  const bool one_vmax = (L.run_end[static_cast<std::size_t>(t)] - t) / t_step + 1 >= n;
+  const bool store_w = ctx.exact || !one_vmax;
+  for (std::int64_t p = 0; p < kPad; ++p) V[n + p] = V[-1 - p] = 0.0;  // padding after and before
+  if (store_w)
+    for (std::int64_t p = 0; p < kPad; ++p) W[n + p] = W[-1 - p] = 0.0;
+  if (!store_w) {  // computed W: one run, V only
+    const auto ti = static_cast<std::size_t>(t);
+    const double vmax = L.vmax_mps[ti];
+    if (speed > vmax) {
+      for (std::int64_t c = 0; c < n; ++c) V[c] = 0.0;
+      r.rs = 0.0;
+    } else {
+      const double rs = state_reward(fa, speed_factor(speed, vmax));
+      const double end_value = rs * to_terminal;
+      const double* open = L.open.data() + ti;
+      for (std::int64_t c = 0; c < n; ++c) V[c] = (terminal ? end_value : best[c]) * open[c];
+      r.rs = rs;
+    }
+    return;
+  }
+  r.rs = -1.0;
   for (std::int64_t i = 0; i < n;) {
     const auto ti = static_cast<std::size_t>(t);
     const std::int64_t run = std::min(n - i, (L.run_end[ti] - t) / t_step + 1);
@@ -258,8 +321,13 @@ std::int64_t value_sweep(const PlanContext& ctx, std::vector<WorkLayer>& layers,
               constants[count_constants++] = {c0 - r.lo, c1 - r.lo, q};
             } else {
               uniform = false;
-              // successor of cell c (absolute) is at r2->offset + (c + off - r2->lo)
-              slices[count_slices++] = {c0 - r.lo, c1 - r.lo, r2->offset + (r.lo + off - r2->lo), ra};
+              // successor of cell c (absolute) is at r2->offset + (c + off - r2->lo), and its
+              // table entry (thinned) is c + off - tab_min / stride
+              const double* att = r2->rs >= 0.0
+                                      ? N->att_padded.data() + kPad + (r.lo + off - N->tab_min / ctx.stride)
+                                      : nullptr;
+              slices[count_slices++] = {c0 - r.lo, c1 - r.lo, r2->offset + (r.lo + off - r2->lo), ra,
+                                        att, r2->rs};
             }
           }
           if (!uniform) {
@@ -278,7 +346,7 @@ std::int64_t value_sweep(const PlanContext& ctx, std::vector<WorkLayer>& layers,
           double* V = L.V.data() + r.offset;
           double* W = L.W.data() + r.offset;
           for (const auto& [c0, c1] : excluded)
-            for (std::int64_t c = c0; c <= c1; ++c) V[c] = W[c] = 0.0;
+            for (std::int64_t c = c0; c <= c1; ++c) V[c] = W[c] = 0.0;  // (W unused if computed)
         }
       }
     };
