@@ -84,11 +84,15 @@ TEST(Infeasible, InitialStateProhibitedSaysWhyAndFallsBack) {
   ASSERT_GT(run.fallbacks, 0);
   EXPECT_EQ(run.first_fallback_t_s, 0.0);
   EXPECT_FALSE(run.steps.front().feasible);
+  // Nothing was committed before the first plan: the braking fallback.
+  EXPECT_TRUE(run.steps.front().braking);
+  EXPECT_GT(run.braking_fallbacks, 0);
   // The fallback: -j_max until a = -a_max (the last period's jerk lands on it exactly), then hold.
   const double T = s.planner.control_period_s, jmax = s.planner.lattice.j_max_mps3,
                amax = s.planner.lattice.a_max_mps2;
   for (const auto& r : run.steps) {
-    if (!r.planned || r.feasible) continue;
+    if (!r.planned || !r.braking) continue;
+    EXPECT_FALSE(r.feasible);  // braking only when no plan was feasible and none committed
     EXPECT_DOUBLE_EQ(r.j_mps3, merge::sim::fallback_jerk(r.a_mps2, jmax, amax, T));
     EXPECT_GE(r.j_mps3, -jmax - 1e-12);
     EXPECT_GE(r.a_mps2, -amax - 1e-9);

@@ -1,4 +1,4 @@
-// The safety property, measured (docs/hardening.md): over >= 1000 random feasible scenarios with
+// The safety property (docs/hardening.md): over >= 1000 random feasible scenarios with
 // constant-speed traffic (the planner's prediction is exact), the DMDP ego never enters a
 // prohibited zone of the real vehicles. With accelerating and braking traffic the prediction is
 // wrong; the test counts the runs with violations (the figure in docs/hardening.md).
@@ -73,7 +73,7 @@ bool initially_feasible(const Scenario& s, merge::dmdp::Planner& planner) {
 
 struct Tally {
   int runs = 0, rejected = 0, violating = 0, lane_end = 0, with_fallbacks = 0, fallbacks = 0,
-      merged = 0;
+      merged = 0, braking = 0, kept = 0;
   std::string first_violation;  // the scenario JSON of the smallest violating run
 };
 
@@ -103,6 +103,8 @@ Tally measure(int runs, bool scripted, unsigned seed,
     t.lane_end += m.lane_end_violation;
     t.fallbacks += m.fallbacks;
     t.with_fallbacks += m.fallbacks > 0;
+    t.braking += run.braking_fallbacks;
+    t.kept += run.kept_plans;
     if (m.entered_prohibited) {
       ++t.violating;
       const std::string text = merge::scenario::scenario_to_json(s).dump();
@@ -118,9 +120,10 @@ Tally measure(int runs, bool scripted, unsigned seed,
 void print(const char* what, const Tally& t) {
   std::printf("[ safety ] %s: %d runs (%d candidates rejected as invalid or initially infeasible), "
               "%d merged, %d entered a prohibited zone, %d lane-end violations, %d runs with "
-              "fallbacks (%d fallback steps)\n",
+              "fallbacks (%d fallback steps, %d of them braking; %d feasible plans set aside for "
+              "the committed one)\n",
               what, t.runs, t.rejected, t.merged, t.violating, t.lane_end, t.with_fallbacks,
-              t.fallbacks);
+              t.fallbacks, t.braking, t.kept);
   if (!t.first_violation.empty())
     std::printf("[ safety ] smallest violating scenario: %s\n", t.first_violation.c_str());
 }
@@ -132,27 +135,23 @@ int runs_for(int full) { return kSanitized ? full / 10 : full; }
 }  // namespace
 
 // The property as the issue states it, on the brief's coarse grid (dt 1 s, dj 1 m/s^3, 8 s
-// horizon, 0.1 s re-planning). It FAILS (about 12 % of the runs enter a prohibited zone, see
-// docs/hardening.md "Safety property"): a finite horizon without a terminal safe set gives no
-// recursive feasibility, the 0.1 s re-plans start between lattice points (the anchored lattice
-// then reaches only a0 + k dj dt, losing up to dj dt of acceleration authority), and the
-// fallback brakes, which is unsafe when the threat is a faster vehicle from behind. Kept
-// asserting the property, disabled, for the lead to decide; the measured rate is printed by
-// Safety.ConstantSpeedViolationRate. Run it with --gtest_also_run_disabled_tests.
-TEST(Safety, DISABLED_ConstantSpeedTrafficNeverEntersAProhibitedZone) {
+// horizon, 0.1 s re-planning). What makes it hold (docs/simulation.md, "Committed plan and safe
+// continuation"): the planner's zones cover the motion between lattice times and the entry into
+// the section, its end states must admit a safe continuation (terminal bands), and the simulator
+// executes a new plan only when it verifies (plan + continuation clear of the predicted zones at
+// every control step to the end of the run), else it keeps the committed plan.
+TEST(Safety, ConstantSpeedTrafficNeverEntersAProhibitedZone) {
   const Tally t = measure(runs_for(1000), false, 7);
   print("constant-speed traffic, 8 s horizon, 0.1 s re-plan", t);
+  EXPECT_EQ(t.runs, runs_for(1000));
   EXPECT_EQ(t.violating, 0);
   EXPECT_EQ(t.lane_end, 0);
 }
 
-// Measures (does not assert) the violation rate of the property on the brief's grid and on two
-// variants that isolate the causes: re-planning only at lattice points (control period = dt)
-// and a longer horizon (12 s).
-TEST(Safety, ConstantSpeedViolationRate) {
+// The same property on the two variants that isolated the causes before it held: re-planning
+// only at lattice points (control period = dt) and a longer horizon (12 s).
+TEST(Safety, ConstantSpeedVariantsNeverEnterAProhibitedZone) {
   const auto t0 = std::chrono::steady_clock::now();
-  const Tally base = measure(runs_for(1000), false, 7);
-  print("constant-speed traffic, 8 s horizon, 0.1 s re-plan", base);
   const Tally lattice_times = measure(runs_for(1000), false, 7, [](Scenario& s) {
     s.planner.control_period_s = s.planner.lattice.dt_s;
   });
@@ -163,7 +162,30 @@ TEST(Safety, ConstantSpeedViolationRate) {
   print("constant-speed traffic, 12 s horizon, 0.1 s re-plan", longer);
   std::printf("[ safety ] %.1f s\n",
               std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-  EXPECT_EQ(base.runs, runs_for(1000));
+  EXPECT_EQ(lattice_times.violating + lattice_times.lane_end, 0);
+  EXPECT_EQ(longer.violating + longer.lane_end, 0);
+}
+
+// The smallest reproducer of docs/hardening.md (one faster vehicle from behind; it used to enter
+// its zone from t = 11.3 s with 54 fallbacks): clean now, and never by braking.
+TEST(Safety, FasterVehicleFromBehindReproducerIsClean) {
+  Scenario s = coarse_scenario();
+  s.name = "repro";
+  s.road = {225.66784110653617, 259.88422758631316, 525.6314498133472, 27.825290308776868};
+  s.speed_limit = merge::dmdp::SpeedLimit::constant(28.212276080254405);
+  s.ego = {45.63090732914089, 12.100005876083769, 0.0, 5.0};
+  merge::scenario::Vehicle v;
+  v.id = "v0";
+  v.l_m = -91.19976658536156;
+  v.v_mps = 27.154298674893546;
+  s.vehicles = {v};
+  s.sim = {40.0, 1.0, 5.0};
+  merge::scenario::validate_scenario(s);
+  const auto run = merge::sim::simulate(s, {});
+  const auto m = merge::sim::compute_metrics(run, s);
+  EXPECT_TRUE(m.merged);
+  EXPECT_FALSE(m.entered_prohibited);
+  EXPECT_EQ(run.braking_fallbacks, 0);
 }
 
 TEST(Safety, AcceleratingAndBrakingTrafficIsCounted) {

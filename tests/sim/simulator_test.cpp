@@ -131,6 +131,45 @@ TEST(Simulator, ClosedLoopEgoFollowsItsPlannedJerkExactly) {
   }
 }
 
+// The end-of-horizon safe set (docs/simulation.md): behind a vehicle no faster than it, ahead of
+// it no slower (0.25 m/s tolerance); before the section also anything that can stop before it.
+TEST(Simulator, TerminalBandsAskForASafeContinuation) {
+  scenario::Scenario s;
+  s.road = {200.0, 250.0, 550.0, 27.78};
+  s.ego = {50.0, 20.0, 0.0, 5.0};
+  auto& lat = s.planner.lattice;
+  lat.dt_s = 1.0;
+  lat.dj_mps3 = 1.0;
+  lat.horizon_steps = 8;
+  lat.thinning = {1, 1.0};
+  scenario::Vehicle v;
+  v.id = "v";
+  v.l_m = 100.0;
+  v.v_mps = 20.0;
+  v.zones.offsets = {-35.0, -15.0, 15.0, 35.0};
+  s.vehicles = {v};
+  const auto bands = sim::terminal_bands(s, 50.0, {{100.0, 20.0, 0.0}});
+  auto ok = [&](double vs, double l) { return !dmdp::terminal_excluded(bands, vs, l); };
+  // At t = 8 s the vehicle's zone is [245, 275] (plus margins under a metre).
+  EXPECT_TRUE(ok(20.0, 230.0));   // behind it at its speed
+  EXPECT_TRUE(ok(0.0, 230.0));    // ... or slower
+  EXPECT_FALSE(ok(21.0, 230.0));  // faster: would run into it
+  EXPECT_TRUE(ok(20.0, 290.0));   // ahead of it at its speed
+  EXPECT_TRUE(ok(30.0, 290.0));
+  EXPECT_FALSE(ok(19.0, 290.0));  // slower: it would catch up
+  // Before the section, behind the zone: its speed or slower, or stopping before 200 m.
+  EXPECT_TRUE(ok(20.0, 199.0));
+  EXPECT_FALSE(ok(21.0, 199.0));  // too close to the section to stop, faster than the vehicle
+  // Beside the zone before the section (l = 250 is not in the section here, so a wider ramp
+  // start): only stopping counts. With the section at 300 m an end state at 250 m beside the
+  // zone can stop from 10 m/s (at most 41 m) but not from 20 m/s (at most 131 m).
+  s.road = {300.0, 350.0, 550.0, 27.78};
+  const auto b2 = sim::terminal_bands(s, 50.0, {{100.0, 20.0, 0.0}});
+  EXPECT_FALSE(dmdp::terminal_excluded(b2, 10.0, 250.0));
+  EXPECT_TRUE(dmdp::terminal_excluded(b2, 20.0, 250.0));
+  EXPECT_TRUE(dmdp::terminal_excluded(b2, 5.0, 299.0));  // no room to stop at all
+}
+
 TEST(Simulator, BlockedRampStopsBeforeTheMergeSection) {
   const auto s = load("blocked_ramp.json");
   const auto run = sim::simulate(s);

@@ -59,14 +59,16 @@ struct WorkLayer {
   std::vector<std::int64_t> uniform_end;  // last entry of the run of equal v_max, att and zone
   // Values of the stored states, row after row, each row between its own kPad zeros before and
   // after it (written with the row; a uniform row writes neither, nothing reads it densely).
-  std::vector<double> V;  // V(s)
-  std::vector<double> W;  // V(s) > 0 ? att * r_s(s) : 0, the reward factor of entering s
+  // In the plan's arena (Planner: one buffer for all layers, so that a closed loop whose layers
+  // change size does not reallocate): `slots` entries each.
+  double* V = nullptr;  // V(s)
+  double* W = nullptr;  // V(s) > 0 ? att * r_s(s) : 0, the reward factor of entering s
   std::int64_t states = 0;   // stored states
   std::int64_t slots = 0;    // array entries: states plus padding
 
   /// V of cell `cell` of a stored row (uniform or not).
   double value_at(const RowSpan& r, std::int64_t cell) const {
-    return r.uniform_v >= 0.0 ? r.uniform_v : V[static_cast<std::size_t>(r.offset + (cell - r.lo))];
+    return r.uniform_v >= 0.0 ? r.uniform_v : V[r.offset + (cell - r.lo)];
   }
   std::int64_t grid_index(int g, std::int64_t v) const {
     if (g < g_min || g > g_max || v < v_min || v > v_max) return -1;

@@ -35,6 +35,7 @@ Status over_budget(double states, double bytes, std::size_t budget, const char* 
 struct Planner::Impl {
   detail::ThreadPool pool;
   std::vector<detail::WorkLayer> layers;
+  std::vector<double> arena_v, arena_w;  // the values of all layers (WorkLayer::V, W)
 
   // Validation, context, the grid bound and the forward pass. Fills `estimate`.
   bool prepare(const Problem& problem, const LatticeParams& params, detail::PlanContext& ctx,
@@ -103,14 +104,23 @@ PlanResult Planner::plan(const Problem& problem, const LatticeParams& params,
     result.stats.total_ms = ms_since(t0);
     return result;
   }
+  // One arena for the values of all layers. Grown with 50 % headroom and touched here, at the
+  // first plan that needs it: the next plans of a closed loop (a little more or fewer states,
+  // moving between layers) then reuse memory whose pages are already mapped, instead of paying
+  // page faults (about 25 us each on this VM) in the middle of a control period.
+  std::size_t total = 0;
+  for (const auto& L : layers) total += static_cast<std::size_t>(L.slots);
+  auto& arena_v = impl_->arena_v;
+  auto& arena_w = impl_->arena_w;
+  if (arena_v.size() < total) {
+    arena_v.assign(total + total / 2, 0.0);
+    arena_w.assign(total + total / 2, 0.0);
+  }
+  std::size_t at = 0;
   for (auto& L : layers) {
-    // Grow with 50 % headroom and touch the new memory here, at the first plan that needs it:
-    // the next plans of a closed loop (a little more or fewer states) then reuse memory whose
-    // pages are already mapped, instead of paying page faults (about 25 us each on this VM) in
-    // the middle of a control period. Only the first `slots` entries are used.
-    const auto slots = static_cast<std::size_t>(L.slots);
-    if (L.V.size() < slots) L.V.assign(slots + slots / 2, 0.0);
-    if (L.W.size() < slots) L.W.assign(slots + slots / 2, 0.0);
+    L.V = arena_v.data() + at;
+    L.W = arena_w.data() + at;
+    at += static_cast<std::size_t>(L.slots);
   }
   impl_->pool.resize(params.threads);
   const auto t1 = Clock::now();

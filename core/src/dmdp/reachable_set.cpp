@@ -206,7 +206,7 @@ void reset_layer(WorkLayer& L, int k) {
   L.grid.clear();
   L.rows.clear();
   L.states = 0;
-  L.slots = 0;  // V and W keep their memory: every stored state is written by the sweep
+  L.slots = 0;  // V and W point into the planner's arena, set after the forward pass
 }
 
 }  // namespace

@@ -130,8 +130,8 @@ void finish_row(const PlanContext& ctx, WorkLayer& L, RowSpan& r, int g, std::in
   // Table entry of cell c: (c*stride + residue - tab_min) / tab_step, a fixed step per cell.
   const std::int64_t t_step = ctx.stride / L.tab_step;
   std::int64_t t = (ctx.position_index(L.k, g, r.lo) - L.tab_min) / L.tab_step;
-  double* V = L.V.data() + r.offset;
-  double* W = L.W.data() + r.offset;
+  double* V = L.V + r.offset;
+  double* W = L.W + r.offset;
   const std::int64_t n = r.size();
   const bool one_vmax = (L.run_end[static_cast<std::size_t>(t)] - t) / t_step + 1 >= n;
   const bool store_w = ctx.exact || !one_vmax;
@@ -331,7 +331,7 @@ std::int64_t value_sweep(const PlanContext& ctx, std::vector<WorkLayer>& layers,
             }
           }
           if (!uniform) {
-            row_best(slices, count_slices, N->W.data(), N->V.data(), gamma, n, b.data());
+            row_best(slices, count_slices, N->W, N->V, gamma, n, b.data());
             apply_constant_slices(constants, count_constants, b.data());
           }
         }
@@ -343,8 +343,8 @@ std::int64_t value_sweep(const PlanContext& ctx, std::vector<WorkLayer>& layers,
           finish_uniform_row(ctx, L, r, g, v, uniform_best, terminal, sf);
         } else {
           finish_row(ctx, L, r, g, v, b.data(), terminal);
-          double* V = L.V.data() + r.offset;
-          double* W = L.W.data() + r.offset;
+          double* V = L.V + r.offset;
+          double* W = L.W + r.offset;
           for (const auto& [c0, c1] : excluded)
             for (std::int64_t c = c0; c <= c1; ++c) V[c] = W[c] = 0.0;  // (W unused if computed)
         }

@@ -4,8 +4,10 @@
 //   1. the vehicles' states are measured (exact, from their behaviour);
 //   2. the merge rule and the stop rules are checked;
 //   3. the ego's planner decides: DMDP plans from the ego's exact state with every vehicle predicted
-//      at constant speed (its measured speed) and executes the first planned jerk for T; the IDM
-//      baseline commands an acceleration held for T;
+//      at constant speed (its measured speed) and executes, for T, the new plan if it verifies
+//      (plan + continuation clear of the predicted zones to the end of the run), else the
+//      committed plan (docs/simulation.md, "Which plan is executed"); the IDM baseline commands an
+//      acceleration held for T;
 //   4. the ego is integrated exactly over T (constant jerk, resp. constant acceleration), never
 //      below v = 0.
 #include <functional>
@@ -40,7 +42,11 @@ struct StepRecord {
   bool in_prohibited = false;  // inside a real vehicle's prohibited zone (only where l >= merge start)
   bool in_caution = false;     // inside a real vehicle's caution zone (idem), not prohibited
   bool planned = false;    // a decision was made at this step (false at the last record)
-  bool feasible = true;    // DMDP: the plan was feasible (false: the fallback was applied)
+  bool feasible = true;    // DMDP: the plan was feasible (false: a fallback was applied: the
+                           // committed plan, else braking)
+  bool adopted = true;     // DMDP: the new plan was executed (false: the committed plan, its
+                           // continuation or the braking fallback; docs/simulation.md)
+  bool braking = false;    // DMDP: the braking fallback was applied (nothing was committed)
   double plan_ms = 0;      // [ms] planner time (DMDP: PlanStats::total_ms; IDM: measured)
   std::int64_t states = 0; // DMDP: PlanStats::states
   std::vector<VehicleSample> vehicles;  // every vehicle, in scenario order
@@ -71,8 +77,11 @@ struct Run {
   MergeEvent merge;
   EndReason end = EndReason::kDuration;
   std::string error;               // planner refusal message (kPlannerError)
-  int fallbacks = 0;               // DMDP plans that were not feasible (fallback braking applied)
+  int fallbacks = 0;               // DMDP plans that were not feasible (a fallback was applied)
   double first_fallback_t_s = -1;  // [s] first of them, -1 none
+  int braking_fallbacks = 0;       // steps where the braking fallback was applied
+  int kept_plans = 0;              // feasible plans set aside for the committed plan (which
+                                   // still verified; the new one did not)
   bool failed() const { return end == EndReason::kPlannerError || end == EndReason::kLaneEnd; }
 };
 
@@ -101,7 +110,17 @@ ZoneRelation zone_relation(const dmdp::ZoneBounds& z, double l_m);
 std::vector<dmdp::ZoneBounds> real_zones(const scenario::Scenario& s,
                                          const std::vector<VehicleSample>& vehicles);
 
-/// The planner's problem at one step (exposed for tests and the plan command).
+/// The end-of-horizon safe set make_problem asks for (docs/simulation.md, "Committed plan and
+/// safe continuation"): at t = n_t dt, an end state between the predicted (inflated) prohibited
+/// zones must have a settled speed no faster than every vehicle ahead and no slower than every
+/// vehicle behind (+-0.25 m/s), so that holding that speed stays clear; before the merge section
+/// it may instead be able to stop (jerk-limited) before merge_start_m.
+std::vector<dmdp::TerminalBand> terminal_bands(const scenario::Scenario& s, double ego_l_m,
+                                               const std::vector<VehicleSample>& vehicles);
+
+/// The planner's problem at one step (exposed for tests and the plan command). Its zones are
+/// inflated to cover the motion between lattice times (see docs/simulation.md) and it carries
+/// terminal_bands().
 dmdp::Problem make_problem(const scenario::Scenario& s, const EgoKinematics& ego,
                            const std::vector<VehicleSample>& vehicles, bool merged);
 
