@@ -27,16 +27,22 @@ struct RowSpan {
   std::int64_t lo = std::numeric_limits<std::int64_t>::max();
   std::int64_t hi = std::numeric_limits<std::int64_t>::min();
   std::int64_t offset = 0;  // index of cell lo in the layer's value arrays
-  // A uniform row (set by the sweep): every cell has the same V and W, kept here only: its
-  // cells in the value arrays are not written (value_sweep.cpp, "uniform rows"). Read a stored
-  // value through WorkLayer::value_at.
+  std::int64_t index = -1;  // position in WorkLayer::rows and WorkLayer::row_values
+  bool empty() const { return lo > hi; }
+  std::int64_t size() const { return empty() ? 0 : hi - lo + 1; }
+};
+
+/// What the sweep learns about a row, kept apart from RowSpan so that the forward pass of the
+/// next plan, which rewrites the RowSpans, does not have to take back cache lines the other
+/// threads wrote.
+struct RowValue {
+  // A uniform row: every cell has the same V and W, kept here only: its cells in the value
+  // arrays are not written (value_sweep.cpp, "uniform rows"). Read values through value_at.
   double uniform_v = -1.0;  // V of every cell, or -1 if the row is not uniform
   double uniform_w = 0.0;   // W of every cell of a uniform row
   // W of a thinned row with one v_max over its cells is not stored: W = V > 0 ? att * rs : 0,
   // from the layer's att table and this r_s (value_sweep.cpp, "computed W"). -1: W is stored.
   double rs = -1.0;
-  bool empty() const { return lo > hi; }
-  std::int64_t size() const { return empty() ? 0 : hi - lo + 1; }
 };
 
 struct WorkLayer {
@@ -46,6 +52,7 @@ struct WorkLayer {
   std::int64_t v_min = 0, v_max = -1;
   std::vector<RowSpan> grid;
   std::vector<std::int64_t> rows;  // grid indices of the non-empty rows, in grid order
+  std::vector<RowValue> row_values;  // per row of `rows`: written by the sweep for every row
   // Per-position tables of the layer: entry t is position index tab_min + t*tab_step
   // (tab_step = 1 on the exact lattice, the thinning factor otherwise).
   std::int64_t tab_min = 0;
@@ -68,7 +75,8 @@ struct WorkLayer {
 
   /// V of cell `cell` of a stored row (uniform or not).
   double value_at(const RowSpan& r, std::int64_t cell) const {
-    return r.uniform_v >= 0.0 ? r.uniform_v : V[r.offset + (cell - r.lo)];
+    const RowValue& rv = row_values[static_cast<std::size_t>(r.index)];
+    return rv.uniform_v >= 0.0 ? rv.uniform_v : V[r.offset + (cell - r.lo)];
   }
   std::int64_t grid_index(int g, std::int64_t v) const {
     if (g < g_min || g > g_max || v < v_min || v > v_max) return -1;

@@ -191,10 +191,12 @@ void finalize_layer(const PlanContext& ctx, WorkLayer& L) {
       continue;
     }
     r.offset = L.slots + kPad;  // each row has its own padding before and after it
+    r.index = static_cast<std::int64_t>(L.rows.size());
     L.states += r.size();
     L.slots += r.size() + 2 * kPad;
     L.rows.push_back(static_cast<std::int64_t>(gi));
   }
+  L.row_values.resize(L.rows.size());  // (existing entries are not touched: the sweep writes them)
 }
 
 void reset_layer(WorkLayer& L, int k) {

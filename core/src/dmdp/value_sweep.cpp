@@ -122,7 +122,7 @@ void row_best(const ActionSlice* slices, int count, const double* W, const doubl
 // r_s with the same operations, so the values are the same bit for bit. This halves the memory
 // written and read per state, which is what bounds the sweep (the value arrays of a plan, some
 // 40 MB on R1, do not fit in the cache).
-void finish_row(const PlanContext& ctx, WorkLayer& L, RowSpan& r, int g, std::int64_t v,
+void finish_row(const PlanContext& ctx, WorkLayer& L, const RowSpan& r, int g, std::int64_t v,
                 const double* best, bool terminal) {
   const double speed = ctx.frame.speed(L.k, v);
   const double fa = ctx.accel_factor_of(g);
@@ -133,6 +133,8 @@ void finish_row(const PlanContext& ctx, WorkLayer& L, RowSpan& r, int g, std::in
   double* V = L.V + r.offset;
   double* W = L.W + r.offset;
   const std::int64_t n = r.size();
+  RowValue& rv = L.row_values[static_cast<std::size_t>(r.index)];
+  rv.uniform_v = -1.0;
   const bool one_vmax = (L.run_end[static_cast<std::size_t>(t)] - t) / t_step + 1 >= n;
   const bool store_w = ctx.exact || !one_vmax;
   for (std::int64_t p = 0; p < kPad; ++p) V[n + p] = V[-1 - p] = 0.0;  // padding after and before
@@ -143,17 +145,17 @@ void finish_row(const PlanContext& ctx, WorkLayer& L, RowSpan& r, int g, std::in
     const double vmax = L.vmax_mps[ti];
     if (speed > vmax) {
       for (std::int64_t c = 0; c < n; ++c) V[c] = 0.0;
-      r.rs = 0.0;
+      rv.rs = 0.0;
     } else {
       const double rs = state_reward(fa, speed_factor(speed, vmax));
       const double end_value = rs * to_terminal;
       const double* open = L.open.data() + ti;
       for (std::int64_t c = 0; c < n; ++c) V[c] = (terminal ? end_value : best[c]) * open[c];
-      r.rs = rs;
+      rv.rs = rs;
     }
     return;
   }
-  r.rs = -1.0;
+  rv.rs = -1.0;
   for (std::int64_t i = 0; i < n;) {
     const auto ti = static_cast<std::size_t>(t);
     const std::int64_t run = std::min(n - i, (L.run_end[ti] - t) / t_step + 1);
@@ -189,7 +191,7 @@ void finish_row(const PlanContext& ctx, WorkLayer& L, RowSpan& r, int g, std::in
 
 // The V and W of a uniform row (value `best` before the table factors, see finish_row), kept in
 // its RowSpan. `t` is the row's first table entry.
-void finish_uniform_row(const PlanContext& ctx, WorkLayer& L, RowSpan& r, int g, std::int64_t v,
+void finish_uniform_row(const PlanContext& ctx, WorkLayer& L, const RowSpan& r, int g, std::int64_t v,
                         double best, bool terminal, SpeedFactorMemo& sf) {
   const double speed = ctx.frame.speed(L.k, v);
   const std::int64_t t = (ctx.position_index(L.k, g, r.lo) - L.tab_min) / L.tab_step;
@@ -203,8 +205,10 @@ void finish_uniform_row(const PlanContext& ctx, WorkLayer& L, RowSpan& r, int g,
     w = value > 0.0 ? L.att[ti] * rs : 0.0;
   }
   // Its cells and padding are not written: nothing reads them (WorkLayer::value_at).
-  r.uniform_v = value;
-  r.uniform_w = w;
+  RowValue& rv = L.row_values[static_cast<std::size_t>(r.index)];
+  rv.uniform_v = value;
+  rv.uniform_w = w;
+  rv.rs = -1.0;
 }
 
 // The cells of an end-of-horizon row (k = n_t) that Problem::terminal_bands exclude: for each
@@ -282,7 +286,7 @@ std::int64_t value_sweep(const PlanContext& ctx, std::vector<WorkLayer>& layers,
       std::int64_t& count = pairs[static_cast<std::size_t>(worker) * 8];
       for (std::size_t i = begin; i < end; ++i) {
         const std::int64_t gi = L.rows[i];
-        RowSpan& r = L.grid[static_cast<std::size_t>(gi)];
+        const RowSpan& r = L.grid[static_cast<std::size_t>(gi)];
         const int g = L.row_g(gi);
         const std::int64_t v = L.row_v(gi);
         const std::int64_t n = r.size();
@@ -314,8 +318,9 @@ std::int64_t value_sweep(const PlanContext& ctx, std::vector<WorkLayer>& layers,
             const std::int64_t c1 = std::min(r.hi, r2->hi - off);
             if (c0 > c1) continue;
             const double ra = ctx.action_reward[static_cast<std::size_t>(ij + n_j)];
-            if (r2->uniform_v >= 0.0) {
-              const double q = ra * r2->uniform_w + gamma * r2->uniform_v;
+            const RowValue& rv2 = N->row_values[static_cast<std::size_t>(r2->index)];
+            if (rv2.uniform_v >= 0.0) {
+              const double q = ra * rv2.uniform_w + gamma * rv2.uniform_v;
               if (c0 == r.lo && c1 == r.hi) uniform_best = uniform_best > q ? uniform_best : q;
               else uniform = false;
               constants[count_constants++] = {c0 - r.lo, c1 - r.lo, q};
@@ -323,11 +328,11 @@ std::int64_t value_sweep(const PlanContext& ctx, std::vector<WorkLayer>& layers,
               uniform = false;
               // successor of cell c (absolute) is at r2->offset + (c + off - r2->lo), and its
               // table entry (thinned) is c + off - tab_min / stride
-              const double* att = r2->rs >= 0.0
+              const double* att = rv2.rs >= 0.0
                                       ? N->att_padded.data() + kPad + (r.lo + off - N->tab_min / ctx.stride)
                                       : nullptr;
               slices[count_slices++] = {c0 - r.lo, c1 - r.lo, r2->offset + (r.lo + off - r2->lo), ra,
-                                        att, r2->rs};
+                                        att, rv2.rs};
             }
           }
           if (!uniform) {
@@ -337,8 +342,10 @@ std::int64_t value_sweep(const PlanContext& ctx, std::vector<WorkLayer>& layers,
         }
         SpeedFactorMemo& sf = memos[static_cast<std::size_t>(worker)];
         if (excluded_whole) {
-          r.uniform_v = 0.0;
-          r.uniform_w = 0.0;
+          RowValue& rv = L.row_values[static_cast<std::size_t>(r.index)];
+          rv.uniform_v = 0.0;
+          rv.uniform_w = 0.0;
+          rv.rs = -1.0;
         } else if (uniform) {
           finish_uniform_row(ctx, L, r, g, v, uniform_best, terminal, sf);
         } else {
