@@ -57,6 +57,7 @@ struct WorkLayer {
   // (tab_step = 1 on the exact lattice, the thinning factor otherwise).
   std::int64_t tab_min = 0;
   std::int64_t tab_step = 1;
+  std::int64_t tab_min_cell = 0;  // thinned: tab_min / stride (entry of cell c: c - tab_min_cell)
   std::vector<double> vmax_mps;    // v_max(l) there
   std::vector<double> att;         // min_i att(s, i) there (1 with no vehicles)
   std::vector<double> att_padded;  // thinned only: att with kPad zeros before and after
@@ -159,6 +160,13 @@ struct PlanContext {
 };
 
 PlanContext make_context(const Problem& problem, const LatticeParams& params);
+
+/// The table entry of cell `cell` of a row of (L.k, g): (position index - tab_min) / tab_step,
+/// without a division.
+inline std::int64_t entry_of(const PlanContext& ctx, const WorkLayer& L, int g, std::int64_t cell) {
+  if (ctx.exact) return cell * 6 + ctx.residue(L.k, g) - L.tab_min;
+  return cell - L.tab_min_cell;
+}
 
 /// r_s's speed factor of one worker's rows in one layer, computed once per (speed index, v_max):
 /// rows of the same speed and different accelerations share it.

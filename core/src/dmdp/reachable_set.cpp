@@ -122,8 +122,8 @@ double states_bound(const PlanContext& ctx) {
 
 namespace {
 
-bool prohibited_cell(const WorkLayer& L, double speed_mps, std::int64_t position_index) {
-  const auto i = static_cast<std::size_t>((position_index - L.tab_min) / L.tab_step);
+bool prohibited_cell(const WorkLayer& L, double speed_mps, std::int64_t entry) {
+  const auto i = static_cast<std::size_t>(entry);
   return L.zone[i] != 0 || speed_mps > L.vmax_mps[i];
 }
 
@@ -154,6 +154,7 @@ void finalize_layer(const PlanContext& ctx, WorkLayer& L) {
     return;
   }
   L.tab_min = p_min;
+  L.tab_min_cell = ctx.exact ? 0 : p_min / ctx.stride;  // thinned: p_min is a cell's index
   const auto entries = static_cast<std::size_t>((p_max - p_min) / L.tab_step + 1);
   L.vmax_mps.resize(entries);
   L.att.resize(entries);
@@ -184,8 +185,8 @@ void finalize_layer(const PlanContext& ctx, WorkLayer& L) {
     if (r.empty()) continue;
     const int g = L.row_g(static_cast<std::int64_t>(gi));
     const double speed = ctx.frame.speed(L.k, L.row_v(static_cast<std::int64_t>(gi)));
-    while (r.lo <= r.hi && prohibited_cell(L, speed, ctx.position_index(L.k, g, r.lo))) ++r.lo;
-    while (r.lo <= r.hi && prohibited_cell(L, speed, ctx.position_index(L.k, g, r.hi))) --r.hi;
+    while (r.lo <= r.hi && prohibited_cell(L, speed, entry_of(ctx, L, g, r.lo))) ++r.lo;
+    while (r.lo <= r.hi && prohibited_cell(L, speed, entry_of(ctx, L, g, r.hi))) --r.hi;
     if (r.empty()) {
       r = RowSpan{};
       continue;
@@ -256,17 +257,23 @@ std::int64_t reachable_set(const PlanContext& ctx, std::vector<WorkLayer>& layer
     N.grid.assign(static_cast<std::size_t>(N.g_max - N.g_min + 1) *
                       static_cast<std::size_t>(N.v_max - N.v_min + 1),
                   RowSpan{});
+    // Action ij of row (g, v) reaches (g + ij, v + 2g + ij): grid index base + ij * (nv + 1).
+    const std::int64_t nv = N.v_max - N.v_min + 1;
     for (std::int64_t gi : L.rows) {
       const RowSpan& r = L.grid[static_cast<std::size_t>(gi)];
       const int g = L.row_g(gi);
       const std::int64_t v = L.row_v(gi);
-      for (int ij = -n_j; ij <= n_j; ++ij) {
-        const std::int64_t idx = N.grid_index(g + ij, v + 2 * std::int64_t{g} + ij);
-        if (idx < 0) continue;  // not available: |a| > a_max, v < 0 or v > v_cap
-        const std::int64_t off = ctx.shift(k, g, v, ij);
-        RowSpan& t = N.grid[static_cast<std::size_t>(idx)];
-        t.lo = std::min(t.lo, r.lo + off);
-        t.hi = std::max(t.hi, r.hi + off);
+      const std::int64_t v2 = v + 2 * std::int64_t{g};  // successor speed for ij = 0
+      // the actions that stay in the grid (the others are not available: |a| > a_max, v < 0
+      // or v > v_cap)
+      const std::int64_t ij_lo = std::max<std::int64_t>({-n_j, N.g_min - g, N.v_min - v2});
+      const std::int64_t ij_hi = std::min<std::int64_t>({n_j, N.g_max - g, N.v_max - v2});
+      if (ij_lo > ij_hi) continue;
+      RowSpan* t = N.grid.data() + (g + ij_lo - N.g_min) * nv + (v2 + ij_lo - N.v_min);
+      for (std::int64_t ij = ij_lo; ij <= ij_hi; ++ij, t += nv + 1) {
+        const std::int64_t off = ctx.shift(k, g, v, static_cast<int>(ij));
+        t->lo = std::min(t->lo, r.lo + off);
+        t->hi = std::max(t->hi, r.hi + off);
       }
     }
     finalize_layer(ctx, N);

@@ -128,8 +128,8 @@ void finish_row(const PlanContext& ctx, WorkLayer& L, const RowSpan& r, int g, s
   const double fa = ctx.accel_factor_of(g);
   const double to_terminal = 1.0 / (1.0 - ctx.params.gamma);
   // Table entry of cell c: (c*stride + residue - tab_min) / tab_step, a fixed step per cell.
-  const std::int64_t t_step = ctx.stride / L.tab_step;
-  std::int64_t t = (ctx.position_index(L.k, g, r.lo) - L.tab_min) / L.tab_step;
+  const std::int64_t t_step = ctx.exact ? ctx.stride : 1;  // = stride / tab_step
+  std::int64_t t = entry_of(ctx, L, g, r.lo);
   double* V = L.V + r.offset;
   double* W = L.W + r.offset;
   const std::int64_t n = r.size();
@@ -194,7 +194,7 @@ void finish_row(const PlanContext& ctx, WorkLayer& L, const RowSpan& r, int g, s
 void finish_uniform_row(const PlanContext& ctx, WorkLayer& L, const RowSpan& r, int g, std::int64_t v,
                         double best, bool terminal, SpeedFactorMemo& sf) {
   const double speed = ctx.frame.speed(L.k, v);
-  const std::int64_t t = (ctx.position_index(L.k, g, r.lo) - L.tab_min) / L.tab_step;
+  const std::int64_t t = entry_of(ctx, L, g, r.lo);
   const auto ti = static_cast<std::size_t>(t);
   const double vmax = L.vmax_mps[ti];
   double value = 0.0, w = 0.0;
@@ -250,8 +250,8 @@ bool excluded_cells(const PlanContext& ctx, const WorkLayer& L, int g, std::int6
 
 // True if the cells [lo, hi] of a row of (k, g) all see the same table entries.
 bool uniform_tables(const PlanContext& ctx, const WorkLayer& L, int g, const RowSpan& r) {
-  const std::int64_t t0 = (ctx.position_index(L.k, g, r.lo) - L.tab_min) / L.tab_step;
-  const std::int64_t t1 = (ctx.position_index(L.k, g, r.hi) - L.tab_min) / L.tab_step;
+  const std::int64_t t0 = entry_of(ctx, L, g, r.lo);
+  const std::int64_t t1 = entry_of(ctx, L, g, r.hi);
   return L.uniform_end[static_cast<std::size_t>(t0)] >= t1;
 }
 
@@ -329,7 +329,7 @@ std::int64_t value_sweep(const PlanContext& ctx, std::vector<WorkLayer>& layers,
               // successor of cell c (absolute) is at r2->offset + (c + off - r2->lo), and its
               // table entry (thinned) is c + off - tab_min / stride
               const double* att = rv2.rs >= 0.0
-                                      ? N->att_padded.data() + kPad + (r.lo + off - N->tab_min / ctx.stride)
+                                      ? N->att_padded.data() + kPad + (r.lo + off - N->tab_min_cell)
                                       : nullptr;
               slices[count_slices++] = {c0 - r.lo, c1 - r.lo, r2->offset + (r.lo + off - r2->lo), ra,
                                         att, rv2.rs};
