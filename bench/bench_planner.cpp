@@ -47,7 +47,9 @@ Problem two_vehicles(const LatticeParams& p) {
 
 void run(benchmark::State& state, const Problem& pr, const LatticeParams& p) {
   Planner planner;
-  PlanResult r;
+  // One plan before timing: the first plan of a Planner allocates and touches its buffers (page
+  // faults, some 0.2 s on this VM), which a vehicle pays once at start-up, not per plan.
+  PlanResult r = planner.plan(pr, p);
   for (auto _ : state) {
     r = planner.plan(pr, p);
     benchmark::DoNotOptimize(r.value);
