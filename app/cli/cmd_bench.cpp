@@ -208,13 +208,7 @@ nlohmann::json thinning(const std::vector<scenario::Scenario>& scenarios, int th
     exact.planner.lattice.thinning = {1, 0.0};
     thin.planner.lattice = reference_grid("R1", threads);
     const dmdp::Problem pr = sim::make_problem(s0, {s0.ego.a_mps2, s0.ego.v_mps, s0.ego.l_m},
-                                               [&] {
-                                                 std::vector<sim::VehicleSample> v;
-                                                 for (const auto& veh : s0.vehicles)
-                                                   v.push_back({veh.l_m, veh.v_mps, 0.0});
-                                                 return v;
-                                               }(),
-                                               false);
+                                               sim::initial_samples(s0), false);
     dmdp::Planner planner;  // each plan twice: the second is timed, on warm memory
     planner.plan(pr, exact.planner.lattice);
     const dmdp::PlanResult re = planner.plan(pr, exact.planner.lattice);

@@ -1,5 +1,6 @@
 // The edit API: every change of the document goes through here (undo/redo, dirty, re-planning).
 #include <algorithm>
+#include <vector>
 
 #include "app_state.hpp"
 #include "merge/scenario/scenario_io.hpp"
@@ -67,30 +68,27 @@ void apply_edit(AppState& app, const std::function<void(scenario::Scenario&)>& f
   after_change(app);
 }
 
-bool undo(AppState& app) {
-  if (app.doc.undo.empty()) return false;
-  app.doc.redo.push_back(app.doc.scenario);
-  app.doc.scenario = app.doc.undo.back();
-  app.doc.undo.pop_back();
+namespace {
+/// Undo and redo: the document moves from one stack to the other. Any gesture in progress
+/// (an open undo step, a dragged speed-limit point) is dropped.
+bool step_history(AppState& app, std::vector<scenario::Scenario>& from,
+                  std::vector<scenario::Scenario>& to, const char* label) {
+  if (from.empty()) return false;
+  to.push_back(app.doc.scenario);
+  app.doc.scenario = from.back();
+  from.pop_back();
   app.draft = app.doc.scenario;
   app.gesture_open = false;
   app.drag_point = -1;
   after_change(app);
-  app.status = "Undo";
+  app.status = label;
   return true;
 }
+}  // namespace
 
-bool redo(AppState& app) {
-  if (app.doc.redo.empty()) return false;
-  app.doc.undo.push_back(app.doc.scenario);
-  app.doc.scenario = app.doc.redo.back();
-  app.doc.redo.pop_back();
-  app.draft = app.doc.scenario;
-  app.gesture_open = false;
-  after_change(app);
-  app.status = "Redo";
-  return true;
-}
+bool undo(AppState& app) { return step_history(app, app.doc.undo, app.doc.redo, "Undo"); }
+
+bool redo(AppState& app) { return step_history(app, app.doc.redo, app.doc.undo, "Redo"); }
 
 void set_document(AppState& app, const scenario::Scenario& s, const std::string& path,
                   bool dirty) {

@@ -83,12 +83,7 @@ int run_offscreen(const GuiOptions& o, const std::function<void(AppState&)>& on_
     app.capture = [W, H] { return render::gl_read_image(W, H); };
     ScriptRunner script;
     if (!o.script.empty()) {
-      std::string err;
-      if (!script.load(o.script, &err)) {
-        std::cerr << "merge-studio: " << err << "\n";
-        rc = 2;
-        app.quit_now = true;
-      }
+      rc = load_script_option(script, o.script, app);
     } else if (o.screenshot.empty()) {
       // Without a script: run until the plans are ready, then leave.
       script.load_text("wait_idle 300\nwait 2\n", "<offscreen>");

@@ -74,14 +74,7 @@ int run_window(const GuiOptions& o) {
     int fw = 0, fh = 0;
     app.capture = [&fw, &fh] { return render::gl_read_image(fw, fh); };
     ScriptRunner script;
-    if (!o.script.empty()) {
-      std::string err;
-      if (!script.load(o.script, &err)) {
-        std::cerr << "merge-studio: " << err << "\n";
-        rc = 2;
-        app.quit_now = true;
-      }
-    }
+    rc = load_script_option(script, o.script, app);
     std::string title;
     bool fullscreen = false;
     int saved_x = 0, saved_y = 0, saved_w = o.width, saved_h = o.height;

@@ -137,6 +137,15 @@ bool ScriptRunner::load(const std::string& path, std::string* error) {
   return true;
 }
 
+int load_script_option(ScriptRunner& script, const std::string& path, AppState& app) {
+  if (path.empty()) return 0;
+  std::string err;
+  if (script.load(path, &err)) return 0;
+  std::cerr << "merge-studio: " << err << "\n";
+  app.quit_now = true;
+  return 2;
+}
+
 void ScriptRunner::load_text(const std::string& text, const std::string& name) {
   lines_.clear();
   std::stringstream ss(text);

@@ -66,4 +66,9 @@ class ScriptRunner {
   double wait_started_ = -1;
 };
 
+/// Loads the script given on the command line (--script) into `script`; an empty path loads
+/// nothing. A script that cannot be read is reported on stderr and makes the app quit. Returns
+/// the exit code so far: 0, or 2 when the script cannot be read.
+int load_script_option(ScriptRunner& script, const std::string& path, AppState& app);
+
 }  // namespace merge::gui

@@ -123,6 +123,24 @@ void add_time_range(DataBounds& b, const FigureData& d) {
   for (const auto& v : d.vehicles) add_all_x(b, v.t_s);
 }
 
+void set_up_figure(PlotCanvas& c, FigureKind kind, const FigureData& d, const PlotStyle& st,
+                   const std::string& x_label, const std::string& y_label) {
+  c.set_title(std::string(figure_title(kind)) +
+              (d.scenario.empty() ? "" : " \xE2\x80\x94 " + d.scenario));
+  c.set_x_label(x_label);
+  c.set_y_label(y_label);
+  for (std::size_t i = 0; i < d.egos.size(); ++i)
+    c.add_legend_line("ego (" + d.egos[i].planner + ")", ego_style(st, d, i));
+}
+
+void add_merge_legend(PlotCanvas& c, const PlotStyle& st, const FigureData& d) {
+  bool any_merge = false;
+  for (const auto& e : d.egos) any_merge = any_merge || e.merged;
+  if (any_merge)
+    c.add_legend_line("merge (lane change)",
+                      SeriesStyle{st.text, 0.0f, LineStyle::kSolid, Marker::kDiamond, 10.0f});
+}
+
 double speed_at_merge(const EgoTrack& e) {
   double v = e.v_mps.front();
   for (std::size_t k = 0; k < e.t_s.size(); ++k)

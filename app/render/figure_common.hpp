@@ -20,6 +20,12 @@ void add_all_y(DataBounds& b, const std::vector<double>& ys);
 void add_all_x(DataBounds& b, const std::vector<double>& xs);
 /// The time range of all egos and vehicles.
 void add_time_range(DataBounds& b, const FigureData& d);
+/// The usual head of a single-panel figure: the title (with the scenario's name), the axis
+/// labels and one legend line per ego, in track order.
+void set_up_figure(PlotCanvas& c, FigureKind kind, const FigureData& d, const PlotStyle& st,
+                   const std::string& x_label, const std::string& y_label);
+/// The legend entry of the merge markers (merge_marker), when any ego merged.
+void add_merge_legend(PlotCanvas& c, const PlotStyle& st, const FigureData& d);
 /// The ego's speed at its merge step (the last sample at or before merge_t_s).
 double speed_at_merge(const EgoTrack& e);
 /// The merge point of ego i at (x, y): a diamond in the ego's colour with a dark outline.

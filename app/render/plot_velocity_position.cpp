@@ -11,12 +11,8 @@ using detail::ego_style;
 FigureLayout plot_velocity_position(ImDrawList* dl, ImVec2 min, ImVec2 max, const FigureData& d,
                                     const PlotStyle& st, const FigureView& view) {
   PlotCanvas c(dl, min, max, st);
-  c.set_title(std::string(figure_title(FigureKind::kVelocityPosition)) +
-              (d.scenario.empty() ? "" : " \xE2\x80\x94 " + d.scenario));
-  c.set_x_label("position l [m]");
-  c.set_y_label("velocity v [m/s]");
-  for (std::size_t i = 0; i < d.egos.size(); ++i)
-    c.add_legend_line("ego (" + d.egos[i].planner + ")", ego_style(st, d, i));
+  detail::set_up_figure(c, FigureKind::kVelocityPosition, d, st, "position l [m]",
+                        "velocity v [m/s]");
   const bool has_limit = !d.speed_limit.empty();
   if (has_limit) {
     c.add_legend_line("ramp speed limit v_max(l)", st.limit);
@@ -31,11 +27,7 @@ FigureLayout plot_velocity_position(ImDrawList* dl, ImVec2 min, ImVec2 max, cons
   SeriesStyle lane_end = st.statistic;
   lane_end.line = LineStyle::kDashed;
   if (std::isfinite(d.lane_end_m)) c.add_legend_line("ramp end", lane_end);
-  bool any_merge = false;
-  for (const auto& e : d.egos) any_merge = any_merge || e.merged;
-  if (any_merge)
-    c.add_legend_line("merge (lane change)",
-                      SeriesStyle{st.text, 0.0f, LineStyle::kSolid, Marker::kDiamond, 10.0f});
+  detail::add_merge_legend(c, st, d);
 
   DataBounds b;
   for (const auto& e : d.egos) b.add(e.l_m, e.v_mps);

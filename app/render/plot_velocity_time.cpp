@@ -8,23 +8,14 @@ using detail::ego_style;
 FigureLayout plot_velocity_time(ImDrawList* dl, ImVec2 min, ImVec2 max, const FigureData& d,
                                 const PlotStyle& st, const FigureView& view) {
   PlotCanvas c(dl, min, max, st);
-  c.set_title(std::string(figure_title(FigureKind::kVelocityTime)) +
-              (d.scenario.empty() ? "" : " \xE2\x80\x94 " + d.scenario));
-  c.set_x_label("time t [s]");
-  c.set_y_label("velocity v [m/s]");
-  for (std::size_t i = 0; i < d.egos.size(); ++i)
-    c.add_legend_line("ego (" + d.egos[i].planner + ")", ego_style(st, d, i));
+  detail::set_up_figure(c, FigureKind::kVelocityTime, d, st, "time t [s]", "velocity v [m/s]");
   for (std::size_t i = 0; i < d.vehicles.size(); ++i)
     c.add_legend_line(d.vehicles[i].name, st.vehicle_line(static_cast<int>(i)));
   const bool has_vmax = !d.egos.empty() && !d.egos.front().v_max_mps.empty();
   SeriesStyle vmax = st.limit;
   vmax.width_px = 2.0f;
   if (has_vmax) c.add_legend_line("v_max at the ego (" + d.egos.front().planner + ")", vmax);
-  bool any_merge = false;
-  for (const auto& e : d.egos) any_merge = any_merge || e.merged;
-  if (any_merge)
-    c.add_legend_line("merge (lane change)",
-                      SeriesStyle{st.text, 0.0f, LineStyle::kSolid, Marker::kDiamond, 10.0f});
+  detail::add_merge_legend(c, st, d);
 
   DataBounds b;
   detail::add_time_range(b, d);

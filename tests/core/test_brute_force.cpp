@@ -3,8 +3,10 @@
 // and against values derived by hand.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <random>
 #include <vector>
 
@@ -115,20 +117,32 @@ int check_case(const Case& c, std::mt19937_64& rng, int id) {
   return 2;
 }
 
+/// Checks `n` random small problems drawn from `rng` (each changed by `adjust` first, which may
+/// draw from `rng` too) and counts their outcomes, indexed as check_case returns them. Stops at
+/// a fatal failure.
+std::array<int, 3> check_random_cases(std::mt19937_64& rng, int n,
+                                      const std::function<void(Case&)>& adjust = {}) {
+  std::array<int, 3> counts{0, 0, 0};
+  for (int i = 0; i < n; ++i) {
+    Case c = merge_test::random_small_case(rng);
+    if (adjust) adjust(c);
+    const int kind = check_case(c, rng, i);
+    if (kind >= 0) ++counts[static_cast<std::size_t>(kind)];
+    if (::testing::Test::HasFatalFailure()) break;
+  }
+  return counts;
+}
+
 TEST(BruteForce, RandomSmallProblemsMatchExhaustiveEnumeration) {
   std::mt19937_64 rng(20240601);
-  int counts[3] = {0, 0, 0};
   int with_zones_from = 0, with_vehicles = 0;
   constexpr int kProblems = 1500;
   g_clear_first_actions = 0;
-  for (int i = 0; i < kProblems; ++i) {
-    const Case c = merge_test::random_small_case(rng);
+  const std::array<int, 3> counts = check_random_cases(rng, kProblems, [&](Case& c) {
     if (std::isfinite(c.problem.zones_from_m)) ++with_zones_from;
     if (!c.problem.obstacles.empty()) ++with_vehicles;
-    const int kind = check_case(c, rng, i);
-    if (kind >= 0) ++counts[kind];
-    if (HasFatalFailure()) return;
-  }
+  });
+  if (HasFatalFailure()) return;
   std::printf("[ brute force ] %d problems: %d feasible (%d with a clear first action), %d no safe "
               "sequence, %d initial prohibited; %d with vehicles, %d with finite zones_from\n",
               kProblems, counts[2], g_clear_first_actions, counts[1], counts[0], with_vehicles,
@@ -145,21 +159,14 @@ TEST(BruteForce, RandomSmallProblemsMatchExhaustiveEnumeration) {
 // Other random problems, solved with 2 worker threads.
 TEST(BruteForce, RandomSmallProblemsWithTwoThreads) {
   std::mt19937_64 rng(77);
-  for (int i = 0; i < 60; ++i) {
-    Case c = merge_test::random_small_case(rng);
-    c.params.threads = 2;
-    check_case(c, rng, i);
-    if (HasFatalFailure()) return;
-  }
+  check_random_cases(rng, 60, [](Case& c) { c.params.threads = 2; });
 }
 
 // End-of-horizon bands (Problem::terminal_bands) on other random problems: one to three bands
 // around the free-motion end position, asking for a settled speed near the initial speed.
 TEST(BruteForce, TerminalBandsMatchExhaustiveEnumeration) {
   std::mt19937_64 rng(31337);
-  int counts[3] = {0, 0, 0};
-  for (int i = 0; i < 400; ++i) {
-    Case c = merge_test::random_small_case(rng);
+  const std::array<int, 3> counts = check_random_cases(rng, 400, [&rng](Case& c) {
     const double t_end = c.params.horizon_steps * c.params.dt_s;
     const double l_end = merge_test::free_position(c.problem.ego, t_end);
     const int bands = merge_test::uni_int(rng, 1, 3);
@@ -172,10 +179,8 @@ TEST(BruteForce, TerminalBandsMatchExhaustiveEnumeration) {
       band.v_hi_mps = band.v_lo_mps + merge_test::uni(rng, 0.2, 3.0);
       c.problem.terminal_bands.push_back(band);
     }
-    const int kind = check_case(c, rng, i);
-    if (kind >= 0) ++counts[kind];
-    if (HasFatalFailure()) return;
-  }
+  });
+  if (HasFatalFailure()) return;
   std::printf("[ brute force ] terminal bands: %d feasible, %d no safe sequence, %d initial prohibited\n",
               counts[2], counts[1], counts[0]);
   EXPECT_GE(counts[2], 100);

@@ -136,6 +136,26 @@ TEST(GuiEdit, UndoRedoAndDirtyCoverEveryEdit) {
   EXPECT_FALSE(app.validation_error.empty());
 }
 
+TEST(GuiEdit, UndoAndRedoBothDropADragInProgress) {
+  gui::AppState app;
+  gui::set_document(app, light_scenario(), "x.json", false);
+  gui::apply_edit(app, [](scenario::Scenario& s) { s.ego.v_mps = 17.5; });
+  // A speed-limit point is being dragged (its gesture is open) when undo is pressed.
+  app.drag_point = 0;
+  app.gesture_open = true;
+  EXPECT_TRUE(gui::undo(app));
+  EXPECT_EQ(app.drag_point, -1);
+  EXPECT_FALSE(app.gesture_open);
+  // The same for redo: the dragged point must not keep editing the redone document.
+  app.drag_point = 0;
+  app.gesture_open = true;
+  EXPECT_TRUE(gui::redo(app));
+  EXPECT_DOUBLE_EQ(app.doc.scenario.ego.v_mps, 17.5);
+  EXPECT_EQ(app.drag_point, -1);
+  EXPECT_FALSE(app.gesture_open);
+  EXPECT_EQ(app.status, "Redo");
+}
+
 TEST(GuiWorker, NewestGenerationWinsAndStaleResultsAreDropped) {
   gui::AppState app;
   gui::set_document(app, light_scenario(), "", false);

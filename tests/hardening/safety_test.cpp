@@ -63,11 +63,9 @@ Scenario random_scenario(std::mt19937& rng, bool scripted) {
 
 /// The initial plan is feasible (the planner has a safe sequence from the start).
 bool initially_feasible(const Scenario& s, merge::dmdp::Planner& planner) {
-  std::vector<merge::sim::VehicleSample> at0;
-  for (const auto& v : s.vehicles) at0.push_back({v.l_m, v.v_mps, 0.0});
-  const auto r = planner.plan(
-      merge::sim::make_problem(s, {s.ego.a_mps2, s.ego.v_mps, s.ego.l_m}, at0, false),
-      s.planner.lattice);
+  const auto r = planner.plan(merge::sim::make_problem(s, {s.ego.a_mps2, s.ego.v_mps, s.ego.l_m},
+                                                       merge::sim::initial_samples(s), false),
+                              s.planner.lattice);
   return r.status.ok() && r.feasible();
 }
 

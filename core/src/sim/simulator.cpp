@@ -68,6 +68,25 @@ ZoneRelation zone_relation(const dmdp::ZoneBounds& z, double l_m) {
   return ZoneRelation::kFree;
 }
 
+namespace {
+/// Every vehicle's exact state at t_s (scenario order).
+std::vector<VehicleSample> samples_at(const std::vector<VehicleMotion>& motions, double t_s) {
+  std::vector<VehicleSample> out;
+  out.reserve(motions.size());
+  for (const auto& m : motions) {
+    const MotionState st = m.at(t_s);
+    out.push_back({st.l_m, st.v_mps, st.a_mps2});
+  }
+  return out;
+}
+}  // namespace
+
+std::vector<VehicleSample> initial_samples(const scenario::Scenario& s) {
+  std::vector<VehicleMotion> motions;
+  for (const auto& v : s.vehicles) motions.emplace_back(v);
+  return samples_at(motions, 0.0);
+}
+
 std::vector<dmdp::ZoneBounds> real_zones(const scenario::Scenario& s,
                                          const std::vector<VehicleSample>& vehicles) {
   std::vector<dmdp::ZoneBounds> z;
@@ -354,12 +373,7 @@ Run simulate(const scenario::Scenario& s, const SimOptions& options) {
     // Warm-up, not timed and not used: the planner allocates and touches its buffers once, as a
     // vehicle's planner does at start-up, so the first control period is not charged with the
     // page faults of fresh memory (0.1-0.2 s for the ~40 MB of the reference grid on this VM).
-    std::vector<VehicleSample> at_start;
-    for (const auto& m : motions) {
-      const MotionState st = m.at(0.0);
-      at_start.push_back({st.l_m, st.v_mps, st.a_mps2});
-    }
-    planner.plan(make_problem(s, ego, at_start, false), lat);
+    planner.plan(make_problem(s, ego, samples_at(motions, 0.0), false), lat);
   }
   bool merged = false;
   Committed committed;  // DMDP: the last adopted plan and its continuation
@@ -372,10 +386,7 @@ Run simulate(const scenario::Scenario& s, const SimOptions& options) {
     r.a_mps2 = ego.a_mps2;
     r.v_mps = ego.v_mps;
     r.l_m = ego.l_m;
-    for (const auto& m : motions) {
-      const MotionState st = m.at(r.t_s);
-      r.vehicles.push_back({st.l_m, st.v_mps, st.a_mps2});
-    }
+    r.vehicles = samples_at(motions, r.t_s);
     const auto zones = real_zones(s, r.vehicles);
     bool any_prohibited = false, all_free = true;
     for (const auto& z : zones) {

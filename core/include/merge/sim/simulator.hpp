@@ -106,6 +106,10 @@ double fallback_jerk(double a_mps2, double j_max_mps3, double a_max_mps2, double
 enum class ZoneRelation { kFree, kCaution, kProhibited };
 ZoneRelation zone_relation(const dmdp::ZoneBounds& z, double l_m);
 
+/// Every vehicle's state at t = 0, from its behaviour (scenario order): what the planner is
+/// given at the first control step.
+std::vector<VehicleSample> initial_samples(const scenario::Scenario& s);
+
 /// The bounds around every vehicle at its measured state (scenario order).
 std::vector<dmdp::ZoneBounds> real_zones(const scenario::Scenario& s,
                                          const std::vector<VehicleSample>& vehicles);
