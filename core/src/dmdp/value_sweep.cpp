@@ -13,7 +13,7 @@
 // zones). A row whose cells all see the same table entries, and whose every action leads either
 // nowhere (Q = 0 for every cell) or to a whole slice of a uniform successor row (the same Q for
 // every cell), has the same V and W in every cell: they are computed once, with the same
-// arithmetic as the per-cell path (so bit for bit equal to it), and kept in its RowSpan; its
+// arithmetic as the per-cell path (so bit for bit equal to it), and kept in its RowValue; its
 // cells are not written. A predecessor reads a uniform successor as a constant slice (the same
 // Q on [c0, c1]). On an empty road with a flat limit every row is uniform; rows whose future
 // meets vehicles or a varying limit are computed per cell.
@@ -27,7 +27,6 @@
 #include <immintrin.h>
 #endif
 #include <algorithm>
-#include <atomic>
 
 #include "engine.hpp"
 #include "merge/dmdp/rewards.hpp"
@@ -190,7 +189,7 @@ void finish_row(const PlanContext& ctx, WorkLayer& L, const RowSpan& r, int g, s
 }
 
 // The V and W of a uniform row (value `best` before the table factors, see finish_row), kept in
-// its RowSpan. `t` is the row's first table entry.
+// its RowValue.
 void finish_uniform_row(const PlanContext& ctx, WorkLayer& L, const RowSpan& r, int g, std::int64_t v,
                         double best, bool terminal, SpeedFactorMemo& sf) {
   const double speed = ctx.frame.speed(L.k, v);
