@@ -222,8 +222,8 @@ bool excluded_cells(const PlanContext& ctx, const WorkLayer& L, int g, std::int6
     return ctx.frame.position(L.k, ctx.position_index(L.k, g, c));
   };
   for (const TerminalBand& b : ctx.problem->terminal_bands) {
-    if (settled >= b.v_lo_mps && settled <= b.v_hi_mps) continue;  // the band allows this speed
-    // first cell with position >= l_lo, last cell with position <= l_hi
+    if (b.allows(settled)) continue;
+    // first cell with position >= l_lo, last cell with position <= l_hi (TerminalBand::covers)
     std::int64_t lo = r.lo, hi = r.hi + 1;
     while (lo < hi) {
       const std::int64_t mid = lo + (hi - lo) / 2;

@@ -68,6 +68,9 @@ struct TerminalBand {
   double l_hi_m = std::numeric_limits<double>::infinity();   // [m]
   double v_lo_mps = 0.0;                                     // [m/s]
   double v_hi_mps = std::numeric_limits<double>::infinity();  // [m/s]
+
+  bool covers(double l_m) const { return l_m >= l_lo_m && l_m <= l_hi_m; }
+  bool allows(double v_settled_mps) const { return v_settled_mps >= v_lo_mps && v_settled_mps <= v_hi_mps; }
 };
 
 /// [m/s] v + a|a| / (2 j_max).
@@ -79,8 +82,7 @@ inline double settled_speed(double a_mps2, double v_mps, double j_max_mps3) {
 inline bool terminal_excluded(const std::vector<TerminalBand>& bands, double v_settled_mps,
                               double l_m) {
   for (const TerminalBand& b : bands)
-    if (l_m >= b.l_lo_m && l_m <= b.l_hi_m && !(v_settled_mps >= b.v_lo_mps && v_settled_mps <= b.v_hi_mps))
-      return true;
+    if (b.covers(l_m) && !b.allows(v_settled_mps)) return true;
   return false;
 }
 
