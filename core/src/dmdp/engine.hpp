@@ -43,6 +43,11 @@ struct RowValue {
   // W of a thinned row with one v_max over its cells is not stored: W = V > 0 ? att * rs : 0,
   // from the layer's att table and this r_s (value_sweep.cpp, "computed W"). -1: W is stored.
   double rs = -1.0;
+  // The cells, relative to the row's first cell, outside which V = 0 (and so W = 0): a stored
+  // row's cells are written on [nz_lo - kPad, nz_hi + kPad] only (the rest is not read), a
+  // predecessor clips its slices to this range (value_sweep.cpp, "zero cells"). Empty
+  // (nz_lo > nz_hi) for a row of zeros, which is then also uniform with V = 0.
+  std::int64_t nz_lo = 0, nz_hi = -1;
 };
 
 struct WorkLayer {
@@ -77,7 +82,9 @@ struct WorkLayer {
   /// V of cell `cell` of a stored row (uniform or not).
   double value_at(const RowSpan& r, std::int64_t cell) const {
     const RowValue& rv = row_values[static_cast<std::size_t>(r.index)];
-    return rv.uniform_v >= 0.0 ? rv.uniform_v : V[r.offset + (cell - r.lo)];
+    if (rv.uniform_v >= 0.0) return rv.uniform_v;
+    const std::int64_t c = cell - r.lo;
+    return c < rv.nz_lo || c > rv.nz_hi ? 0.0 : V[r.offset + c];
   }
   std::int64_t grid_index(int g, std::int64_t v) const {
     if (g < g_min || g > g_max || v < v_min || v > v_max) return -1;

@@ -17,6 +17,14 @@
 // cells are not written. A predecessor reads a uniform successor as a constant slice (the same
 // Q on [c0, c1]). On an empty road with a flat limit every row is uniform; rows whose future
 // meets vehicles or a varying limit are computed per cell.
+//
+// Zero cells. Where V(s') = 0, W(s') = 0 and Q = 0 through s', as through a successor that is not
+// stored. Every row keeps the range [nz_lo, nz_hi] outside which its V is 0 (RowValue); a
+// predecessor clips each action's slice to it and computes only the hull of its clipped slices,
+// its other cells being 0. A row whose every action reaches zero cells only is a row of zeros:
+// uniform, with V = 0, whatever its tables (near the vehicles, many states cannot avoid a
+// prohibited one: on the paper's scenario 2 about two thirds of the states). The arithmetic of
+// the cells that are computed does not change, so the values stay equal to the naive sweep's.
 // GCC 12 reports a false -Wmaybe-uninitialized inside its own AVX-512 max intrinsic
 // (_mm512_undefined_pd) when Eigen vectorises max(); it is not about our data.
 #if defined(__GNUC__) && !defined(__clang__)
@@ -121,17 +129,21 @@ void row_best(const ActionSlice* slices, int count, const double* W, const doubl
 // r_s with the same operations, so the values are the same bit for bit. This halves the memory
 // written and read per state, which is what bounds the sweep (the value arrays of a plan, some
 // 40 MB on R1, do not fit in the cache).
+//
+// Only the cells [h0, h1] of the row (relative to its first cell) are computed, from best[0 ..
+// h1 - h0]: V = 0 on the others (zero cells). The kPad cells before h0 and after h1 are written
+// with zeros, as the row's padding would be.
 void finish_row(const PlanContext& ctx, WorkLayer& L, const RowSpan& r, int g, std::int64_t v,
-                const double* best, bool terminal) {
+                const double* best, bool terminal, std::int64_t h0, std::int64_t h1) {
   const double speed = ctx.frame.speed(L.k, v);
   const double fa = ctx.accel_factor_of(g);
   const double to_terminal = 1.0 / (1.0 - ctx.params.gamma);
   // Table entry of cell c: (c*stride + residue - tab_min) / tab_step, a fixed step per cell.
   const std::int64_t t_step = ctx.exact ? ctx.stride : 1;  // = stride / tab_step
-  std::int64_t t = entry_of(ctx, L, g, r.lo);
-  double* V = L.V + r.offset;
-  double* W = L.W + r.offset;
-  const std::int64_t n = r.size();
+  std::int64_t t = entry_of(ctx, L, g, r.lo + h0);
+  double* V = L.V + r.offset + h0;
+  double* W = L.W + r.offset + h0;
+  const std::int64_t n = h1 - h0 + 1;
   RowValue& rv = L.row_values[static_cast<std::size_t>(r.index)];
   rv.uniform_v = -1.0;
   const bool one_vmax = (L.run_end[static_cast<std::size_t>(t)] - t) / t_step + 1 >= n;
@@ -208,6 +220,18 @@ void finish_uniform_row(const PlanContext& ctx, WorkLayer& L, const RowSpan& r, 
   rv.uniform_v = value;
   rv.uniform_w = w;
   rv.rs = -1.0;
+  rv.nz_lo = 0;
+  rv.nz_hi = value > 0.0 ? r.size() - 1 : -1;
+}
+
+// A row of zeros (V = W = 0 in every cell): uniform, nothing written.
+void set_zero_row(WorkLayer& L, const RowSpan& r) {
+  RowValue& rv = L.row_values[static_cast<std::size_t>(r.index)];
+  rv.uniform_v = 0.0;
+  rv.uniform_w = 0.0;
+  rv.rs = -1.0;
+  rv.nz_lo = 0;
+  rv.nz_hi = -1;
 }
 
 // The cells of an end-of-horizon row (k = n_t) that Problem::terminal_bands exclude: for each
@@ -294,6 +318,9 @@ std::int64_t value_sweep(const PlanContext& ctx, std::vector<WorkLayer>& layers,
         double uniform_best = 0.0;  // max(0, Q) over the actions, while the row is uniform
         // End-of-horizon bands: a row they exclude whole is uniform with value 0 (terminal and
         // prohibited); one they exclude in part is computed per cell and then zeroed there.
+        // Cells computed per cell (relative): all of a terminal row, the hull of the actions'
+        // slices otherwise (below).
+        std::int64_t h0 = terminal ? 0 : n, h1 = terminal ? n - 1 : -1;
         bool excluded_whole = false;
         std::vector<std::pair<std::int64_t, std::int64_t>>& excluded = cuts[static_cast<std::size_t>(worker)];
         excluded.clear();
@@ -312,47 +339,70 @@ std::int64_t value_sweep(const PlanContext& ctx, std::vector<WorkLayer>& layers,
             count += n;
             const RowSpan* r2 = N->row(g2, v2);
             if (r2 == nullptr || r2->empty()) continue;  // every successor prohibited: Q = 0
-            const std::int64_t off = ctx.shift(k, g, v, ij);
-            const std::int64_t c0 = std::max(r.lo, r2->lo - off);
-            const std::int64_t c1 = std::min(r.hi, r2->hi - off);
-            if (c0 > c1) continue;
-            const double ra = ctx.action_reward[static_cast<std::size_t>(ij + n_j)];
             const RowValue& rv2 = N->row_values[static_cast<std::size_t>(r2->index)];
-            if (rv2.uniform_v >= 0.0) {
+            if (rv2.nz_lo > rv2.nz_hi) continue;  // a row of zeros: Q = 0
+            // Cell c of this row (relative) has its successor at cell c + d of r2 (relative).
+            const std::int64_t d = r.lo + ctx.shift(k, g, v, ij) - r2->lo;
+            const std::int64_t c0 = std::max<std::int64_t>(0, rv2.nz_lo - d);
+            const std::int64_t c1 = std::min(n - 1, rv2.nz_hi - d);
+            if (c0 > c1) continue;  // only zero cells reached: Q = 0
+            const double ra = ctx.action_reward[static_cast<std::size_t>(ij + n_j)];
+            if (rv2.uniform_v >= 0.0) {  // (> 0: a zero row was skipped above)
               const double q = ra * rv2.uniform_w + gamma * rv2.uniform_v;
-              if (c0 == r.lo && c1 == r.hi) uniform_best = uniform_best > q ? uniform_best : q;
+              if (c0 == 0 && c1 == n - 1) uniform_best = uniform_best > q ? uniform_best : q;
               else uniform = false;
-              constants[count_constants++] = {c0 - r.lo, c1 - r.lo, q};
+              constants[count_constants++] = {c0, c1, q};
             } else {
               uniform = false;
-              // successor of cell c (absolute) is at r2->offset + (c + off - r2->lo), and its
-              // table entry (thinned) is c + off - tab_min / stride
+              // successor of cell c (relative) at r2->offset + c + d, its table entry (thinned)
+              // at c + r.lo + off - tab_min_cell = c + d + r2->lo - tab_min_cell
               const double* att = rv2.rs >= 0.0
-                                      ? N->att_padded.data() + kPad + (r.lo + off - N->tab_min_cell)
+                                      ? N->att_padded.data() + kPad + (d + r2->lo - N->tab_min_cell)
                                       : nullptr;
-              slices[count_slices++] = {c0 - r.lo, c1 - r.lo, r2->offset + (r.lo + off - r2->lo), ra,
-                                        att, rv2.rs};
+              slices[count_slices++] = {c0, c1, r2->offset + d, ra, att, rv2.rs};
             }
           }
+          if (count_slices == 0 && count_constants == 0) {  // Q = 0 for every action and cell
+            set_zero_row(L, r);
+            continue;
+          }
           if (!uniform) {
-            row_best(slices, count_slices, N->W, N->V, gamma, n, b.data());
+            // Zero cells: best = 0 outside the hull [h0, h1] of the slices, so V = 0 there.
+            for (int a = 0; a < count_slices; ++a) h0 = std::min(h0, slices[a].c0), h1 = std::max(h1, slices[a].c1);
+            for (int a = 0; a < count_constants; ++a)
+              h0 = std::min(h0, constants[a].c0), h1 = std::max(h1, constants[a].c1);
+            for (int a = 0; a < count_slices; ++a) {
+              ActionSlice& sl = slices[a];
+              sl.c0 -= h0, sl.c1 -= h0, sl.base += h0;
+              if (sl.att != nullptr) sl.att += h0;
+            }
+            for (int a = 0; a < count_constants; ++a) constants[a].c0 -= h0, constants[a].c1 -= h0;
+            row_best(slices, count_slices, N->W, N->V, gamma, h1 - h0 + 1, b.data());
             apply_constant_slices(constants, count_constants, b.data());
           }
         }
         SpeedFactorMemo& sf = memos[static_cast<std::size_t>(worker)];
         if (excluded_whole) {
-          RowValue& rv = L.row_values[static_cast<std::size_t>(r.index)];
-          rv.uniform_v = 0.0;
-          rv.uniform_w = 0.0;
-          rv.rs = -1.0;
+          set_zero_row(L, r);
         } else if (uniform) {
           finish_uniform_row(ctx, L, r, g, v, uniform_best, terminal, sf);
         } else {
-          finish_row(ctx, L, r, g, v, b.data(), terminal);
+          finish_row(ctx, L, r, g, v, b.data(), terminal, h0, h1);
           double* V = L.V + r.offset;
           double* W = L.W + r.offset;
           for (const auto& [c0, c1] : excluded)
             for (std::int64_t c = c0; c <= c1; ++c) V[c] = W[c] = 0.0;  // (W unused if computed)
+          // The cells where V > 0 (W = 0 wherever V = 0).
+          std::int64_t lo = h0, hi = h1;
+          while (lo <= hi && !(V[lo] > 0.0)) ++lo;
+          while (hi >= lo && !(V[hi] > 0.0)) --hi;
+          if (lo > hi) {
+            set_zero_row(L, r);
+          } else {
+            RowValue& rv = L.row_values[static_cast<std::size_t>(r.index)];
+            rv.nz_lo = lo;
+            rv.nz_hi = hi;
+          }
         }
       }
     };
