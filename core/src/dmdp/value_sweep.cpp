@@ -302,7 +302,6 @@ std::int64_t value_sweep(const PlanContext& ctx, std::vector<WorkLayer>& layers,
     if (L.rows.empty()) continue;
     const bool terminal = k == n_t;
     const WorkLayer* N = terminal ? nullptr : &layers[static_cast<std::size_t>(k) + 1];
-    const IndexRange* S = terminal ? nullptr : &ctx.speed[static_cast<std::size_t>(k) + 1];
     for (SpeedFactorMemo& m : memos) m.reset(L.v_min, L.v_max);
     auto job = [&](std::size_t begin, std::size_t end, int worker) {
       std::vector<double>& b = best[static_cast<std::size_t>(worker)];
@@ -332,13 +331,16 @@ std::int64_t value_sweep(const PlanContext& ctx, std::vector<WorkLayer>& layers,
           ActionSlice slices[2 * kMaxJerkLevels + 1];
           ConstantSlice constants[2 * kMaxJerkLevels + 1];
           int count_slices = 0, count_constants = 0;
-          for (int ij = -n_j; ij <= n_j; ++ij) {
-            const int g2 = g + ij;
-            const std::int64_t v2 = v + 2 * std::int64_t{g} + ij;
-            if (!ctx.accel.contains(g2) || !S->contains(v2)) continue;  // not available
-            count += n;
-            const RowSpan* r2 = N->row(g2, v2);
-            if (r2 == nullptr || r2->empty()) continue;  // every successor prohibited: Q = 0
+          // The available actions are those whose successor row lies in N's grid: the forward
+          // pass bounded it by the allowed accelerations and speeds (reachable_set).
+          const std::int64_t v2_0 = v + 2 * std::int64_t{g};  // successor speed for ij = 0
+          const int ij_lo = static_cast<int>(std::max<std::int64_t>({-n_j, N->g_min - g, N->v_min - v2_0}));
+          const int ij_hi = static_cast<int>(std::min<std::int64_t>({n_j, N->g_max - g, N->v_max - v2_0}));
+          if (ij_lo <= ij_hi) count += n * (ij_hi - ij_lo + 1);
+          const std::int64_t nv2 = N->v_max - N->v_min + 1;
+          const RowSpan* r2 = ij_lo <= ij_hi ? N->grid.data() + N->grid_index(g + ij_lo, v2_0 + ij_lo) : nullptr;
+          for (int ij = ij_lo; ij <= ij_hi; ++ij, r2 += nv2 + 1) {
+            if (r2->empty()) continue;  // every successor prohibited: Q = 0
             const RowValue& rv2 = N->row_values[static_cast<std::size_t>(r2->index)];
             if (rv2.nz_lo > rv2.nz_hi) continue;  // a row of zeros: Q = 0
             // Cell c of this row (relative) has its successor at cell c + d of r2 (relative).
