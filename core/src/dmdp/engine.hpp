@@ -58,6 +58,9 @@ struct WorkLayer {
   std::vector<RowSpan> grid;
   std::vector<std::int64_t> rows;  // grid indices of the non-empty rows, in grid order
   std::vector<RowValue> row_values;  // per row of `rows`: written by the sweep for every row
+  // rows[g_rows[g - g_min] .. g_rows[g - g_min + 1]) are the rows of acceleration index g (in
+  // speed order: `rows` is in grid order).
+  std::vector<std::int64_t> g_rows;
   // Per-position tables of the layer: entry t is position index tab_min + t*tab_step
   // (tab_step = 1 on the exact lattice, the thinning factor otherwise).
   std::int64_t tab_min = 0;

@@ -142,6 +142,7 @@ void finalize_layer(const PlanContext& ctx, WorkLayer& L) {
   L.states = 0;
   L.slots = 0;
   L.tab_step = ctx.exact ? 1 : ctx.stride;
+  L.g_rows.assign(static_cast<std::size_t>(std::max(0, L.g_max - L.g_min + 1)) + 1, 0);
   if (p_min > p_max) {
     L.tab_min = 0;
     L.vmax_mps.clear();
@@ -196,7 +197,9 @@ void finalize_layer(const PlanContext& ctx, WorkLayer& L) {
     L.states += r.size();
     L.slots += r.size() + 2 * kPad;
     L.rows.push_back(static_cast<std::int64_t>(gi));
+    ++L.g_rows[static_cast<std::size_t>(g - L.g_min) + 1];
   }
+  for (std::size_t i = 1; i < L.g_rows.size(); ++i) L.g_rows[i] += L.g_rows[i - 1];
   L.row_values.resize(L.rows.size());  // (existing entries are not touched: the sweep writes them)
 }
 

@@ -40,6 +40,20 @@ void ThreadPool::resize(int threads) {
 }
 
 void ThreadPool::run_chunks(int worker) {
+  if (two_ended_) {
+    const bool from_back = worker == 1;
+    std::uint64_t ends = ends_.load(std::memory_order_relaxed);
+    for (;;) {
+      const std::uint64_t front = ends >> 32, back = ends & 0xffffffffu;
+      if (front >= back) return;
+      const std::uint64_t chunk = from_back ? back - 1 : front;
+      const std::uint64_t next = from_back ? (front << 32) | (back - 1) : ((front + 1) << 32) | back;
+      if (!ends_.compare_exchange_weak(ends, next, std::memory_order_relaxed)) continue;
+      const std::size_t begin = static_cast<std::size_t>(chunk) * chunk_;
+      (*job_)(begin, std::min(n_, begin + chunk_), worker);
+      ends = ends_.load(std::memory_order_relaxed);
+    }
+  }
   for (;;) {
     const std::size_t begin = next_.fetch_add(chunk_, std::memory_order_relaxed);
     if (begin >= n_) return;
@@ -71,17 +85,21 @@ void ThreadPool::worker_loop(int id, std::uint64_t seen) {
 }
 
 void ThreadPool::parallel_for(std::size_t n, std::size_t chunk,
-                              const std::function<void(std::size_t, std::size_t, int)>& fn) {
+                              const std::function<void(std::size_t, std::size_t, int)>& fn,
+                              bool two_ended) {
   if (n == 0) return;
   chunk = std::max<std::size_t>(chunk, 1);
-  if (workers_.empty() || n <= chunk) {
+  const std::size_t chunks = (n + chunk - 1) / chunk;
+  if (workers_.empty() || chunks == 1) {
     for (std::size_t b = 0; b < n; b += chunk) fn(b, std::min(n, b + chunk), 0);
     return;
   }
   job_ = &fn;
   n_ = n;
   chunk_ = chunk;
+  two_ended_ = two_ended && chunks < (std::size_t{1} << 32);
   next_.store(0, std::memory_order_relaxed);
+  ends_.store(static_cast<std::uint64_t>(chunks), std::memory_order_relaxed);  // front 0, back chunks
   busy_.store(static_cast<int>(workers_.size()), std::memory_order_relaxed);
   {
     // Under the lock, so that a worker about to block sees the new generation or is woken.

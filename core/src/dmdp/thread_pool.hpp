@@ -1,7 +1,7 @@
 #pragma once
 // A small persistent pool: parallel_for(n, chunk, fn) calls fn(begin, end, worker) over chunks of
 // [0, n), the calling thread taking part. Items are handed out dynamically; results must not
-// depend on which worker ran an item (the sweep writes disjoint rows).
+// depend on which worker ran an item (the passes write disjoint rows).
 //
 // A plan runs one parallel_for per time layer, a fraction of a millisecond each, so waking a
 // sleeping thread (tens of microseconds) would cost as much as the work: workers spin briefly on
@@ -29,8 +29,13 @@ class ThreadPool {
   int size() const { return static_cast<int>(workers_.size()) + 1; }
 
   /// fn(begin, end, worker) over chunks of `chunk` items; returns when all are done.
+  /// two_ended: the caller (worker 0) takes chunks from the front and worker 1 from the back
+  /// (further workers from the front), so that with two threads each works through one
+  /// contiguous end of [0, n) and they meet where their speeds put them: neighbouring items
+  /// stay on one thread, and a thread slowed by its host takes fewer of them.
   void parallel_for(std::size_t n, std::size_t chunk,
-                    const std::function<void(std::size_t, std::size_t, int)>& fn);
+                    const std::function<void(std::size_t, std::size_t, int)>& fn,
+                    bool two_ended = false);
 
  private:
   void worker_loop(int id, std::uint64_t seen);
@@ -45,7 +50,10 @@ class ThreadPool {
   std::atomic<bool> stopping_{false};
   const std::function<void(std::size_t, std::size_t, int)>* job_ = nullptr;
   std::size_t n_ = 0, chunk_ = 1;
+  bool two_ended_ = false;
   std::atomic<std::size_t> next_{0};
+  // two-ended: the unclaimed chunks [front, back) as (front << 32) | back
+  std::atomic<std::uint64_t> ends_{0};
 };
 
 }  // namespace merge::dmdp::detail

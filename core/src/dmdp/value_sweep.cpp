@@ -2,8 +2,12 @@
 // prohibited); below, V(s) = max over available actions of r_a(j)*W(s') + gamma*V(s'), where
 // W(s') = att(s')*r_s(s') if V(s') > 0, else 0 (so Q = 0 through a zero-value successor), and
 // V = 0 on prohibited states and where no action is available. A layer depends only on the next
-// one, so its rows are computed in parallel; each row is written by exactly one thread and in
-// the same order whatever the thread count, so the results do not depend on it.
+// one, so its rows are computed in parallel; each row is written by exactly one thread, with the
+// same arithmetic whatever the thread count, so the results do not depend on it. The threads
+// take blocks of speeds from the two ends of the layer (kSpeedBlock): a row's successors have
+// nearly its speed, so a thread mostly reads values it wrote itself, from its own cache. On this
+// VM, where a value written by the other core costs a transfer between cores, this made the
+// 2-thread sweep 1.5 to 2 times faster than handing out rows in turn.
 //
 // A row (k, g, v) and action j lead to the row (k+1, g+j, v+2g+j) with every cell shifted by the
 // same amount (PlanContext::shift), so a row's Q values for one action read one contiguous slice
@@ -41,6 +45,11 @@
 
 namespace merge::dmdp::detail {
 namespace {
+
+// The threads take the rows of a layer in blocks of kSpeedBlock speeds (every acceleration), two
+// ended (ThreadPool): a row's successors have nearly its speed, so they were mostly computed by
+// the same thread, in its cache.
+constexpr std::int64_t kSpeedBlock = 16;
 
 // One available action of a row: the cells [c0, c1] (relative to the row's first cell) whose
 // successors are stored, and where they are: successor of cell c at W/V[base + c].
@@ -278,6 +287,22 @@ bool uniform_tables(const PlanContext& ctx, const WorkLayer& L, int g, const Row
   return L.uniform_end[static_cast<std::size_t>(t0)] >= t1;
 }
 
+// Calls fn(gi) for the rows of L with a speed index in [v_min + block*kSpeedBlock, v_min +
+// (block+1)*kSpeedBlock), acceleration after acceleration.
+template <class Fn>
+void for_rows_in_block(const WorkLayer& L, std::size_t block, Fn&& fn) {
+  const std::int64_t nv = L.v_max - L.v_min + 1;
+  const auto v0 = static_cast<std::int64_t>(block) * kSpeedBlock;  // relative to v_min
+  for (int g = L.g_min; g <= L.g_max; ++g) {
+    const std::int64_t* first = L.rows.data() + L.g_rows[static_cast<std::size_t>(g - L.g_min)];
+    const std::int64_t* last = L.rows.data() + L.g_rows[static_cast<std::size_t>(g - L.g_min) + 1];
+    const std::int64_t base = static_cast<std::int64_t>(g - L.g_min) * nv;  // grid index of v_min
+    const std::int64_t end = base + std::min(nv, v0 + kSpeedBlock);
+    for (const std::int64_t* it = std::lower_bound(first, last, base + v0); it != last && *it < end; ++it)
+      fn(*it);
+  }
+}
+
 }  // namespace
 
 std::int64_t value_sweep(const PlanContext& ctx, std::vector<WorkLayer>& layers, ThreadPool& pool) {
@@ -303,112 +328,115 @@ std::int64_t value_sweep(const PlanContext& ctx, std::vector<WorkLayer>& layers,
     const bool terminal = k == n_t;
     const WorkLayer* N = terminal ? nullptr : &layers[static_cast<std::size_t>(k) + 1];
     for (SpeedFactorMemo& m : memos) m.reset(L.v_min, L.v_max);
-    auto job = [&](std::size_t begin, std::size_t end, int worker) {
+    // One row, by one worker.
+    auto compute_row = [&](std::int64_t gi, int worker) {
       std::vector<double>& b = best[static_cast<std::size_t>(worker)];
       std::int64_t& count = pairs[static_cast<std::size_t>(worker) * 8];
-      for (std::size_t i = begin; i < end; ++i) {
-        const std::int64_t gi = L.rows[i];
-        const RowSpan& r = L.grid[static_cast<std::size_t>(gi)];
-        const int g = L.row_g(gi);
-        const std::int64_t v = L.row_v(gi);
-        const std::int64_t n = r.size();
-        // Uniform so far: the row's table entries agree.
-        bool uniform = uniform_tables(ctx, L, g, r);
-        double uniform_best = 0.0;  // max(0, Q) over the actions, while the row is uniform
-        // End-of-horizon bands: a row they exclude whole is uniform with value 0 (terminal and
-        // prohibited); one they exclude in part is computed per cell and then zeroed there.
-        // Cells computed per cell (relative): all of a terminal row, the hull of the actions'
-        // slices otherwise (below).
-        std::int64_t h0 = terminal ? 0 : n, h1 = terminal ? n - 1 : -1;
-        bool excluded_whole = false;
-        std::vector<std::pair<std::int64_t, std::int64_t>>& excluded = cuts[static_cast<std::size_t>(worker)];
-        excluded.clear();
-        if (terminal && !bands.empty()) {
-          excluded_whole = excluded_cells(ctx, L, g, v, r, excluded);
-          if (!excluded_whole && !excluded.empty()) uniform = false;
-        }
-        if (!terminal) {
-          ActionSlice slices[2 * kMaxJerkLevels + 1];
-          ConstantSlice constants[2 * kMaxJerkLevels + 1];
-          int count_slices = 0, count_constants = 0;
-          // The available actions are those whose successor row lies in N's grid: the forward
-          // pass bounded it by the allowed accelerations and speeds (reachable_set).
-          const std::int64_t v2_0 = v + 2 * std::int64_t{g};  // successor speed for ij = 0
-          const int ij_lo = static_cast<int>(std::max<std::int64_t>({-n_j, N->g_min - g, N->v_min - v2_0}));
-          const int ij_hi = static_cast<int>(std::min<std::int64_t>({n_j, N->g_max - g, N->v_max - v2_0}));
-          if (ij_lo <= ij_hi) count += n * (ij_hi - ij_lo + 1);
-          const std::int64_t nv2 = N->v_max - N->v_min + 1;
-          const RowSpan* r2 = ij_lo <= ij_hi ? N->grid.data() + N->grid_index(g + ij_lo, v2_0 + ij_lo) : nullptr;
-          for (int ij = ij_lo; ij <= ij_hi; ++ij, r2 += nv2 + 1) {
-            if (r2->empty()) continue;  // every successor prohibited: Q = 0
-            const RowValue& rv2 = N->row_values[static_cast<std::size_t>(r2->index)];
-            if (rv2.nz_lo > rv2.nz_hi) continue;  // a row of zeros: Q = 0
-            // Cell c of this row (relative) has its successor at cell c + d of r2 (relative).
-            const std::int64_t d = r.lo + ctx.shift(k, g, v, ij) - r2->lo;
-            const std::int64_t c0 = std::max<std::int64_t>(0, rv2.nz_lo - d);
-            const std::int64_t c1 = std::min(n - 1, rv2.nz_hi - d);
-            if (c0 > c1) continue;  // only zero cells reached: Q = 0
-            const double ra = ctx.action_reward[static_cast<std::size_t>(ij + n_j)];
-            if (rv2.uniform_v >= 0.0) {  // (> 0: a zero row was skipped above)
-              const double q = ra * rv2.uniform_w + gamma * rv2.uniform_v;
-              if (c0 == 0 && c1 == n - 1) uniform_best = uniform_best > q ? uniform_best : q;
-              else uniform = false;
-              constants[count_constants++] = {c0, c1, q};
-            } else {
-              uniform = false;
-              // successor of cell c (relative) at r2->offset + c + d, its table entry (thinned)
-              // at c + r.lo + off - tab_min_cell = c + d + r2->lo - tab_min_cell
-              const double* att = rv2.rs >= 0.0
-                                      ? N->att_padded.data() + kPad + (d + r2->lo - N->tab_min_cell)
-                                      : nullptr;
-              slices[count_slices++] = {c0, c1, r2->offset + d, ra, att, rv2.rs};
-            }
-          }
-          if (count_slices == 0 && count_constants == 0) {  // Q = 0 for every action and cell
-            set_zero_row(L, r);
-            continue;
-          }
-          if (!uniform) {
-            // Zero cells: best = 0 outside the hull [h0, h1] of the slices, so V = 0 there.
-            for (int a = 0; a < count_slices; ++a) h0 = std::min(h0, slices[a].c0), h1 = std::max(h1, slices[a].c1);
-            for (int a = 0; a < count_constants; ++a)
-              h0 = std::min(h0, constants[a].c0), h1 = std::max(h1, constants[a].c1);
-            for (int a = 0; a < count_slices; ++a) {
-              ActionSlice& sl = slices[a];
-              sl.c0 -= h0, sl.c1 -= h0, sl.base += h0;
-              if (sl.att != nullptr) sl.att += h0;
-            }
-            for (int a = 0; a < count_constants; ++a) constants[a].c0 -= h0, constants[a].c1 -= h0;
-            row_best(slices, count_slices, N->W, N->V, gamma, h1 - h0 + 1, b.data());
-            apply_constant_slices(constants, count_constants, b.data());
-          }
-        }
-        SpeedFactorMemo& sf = memos[static_cast<std::size_t>(worker)];
-        if (excluded_whole) {
-          set_zero_row(L, r);
-        } else if (uniform) {
-          finish_uniform_row(ctx, L, r, g, v, uniform_best, terminal, sf);
-        } else {
-          finish_row(ctx, L, r, g, v, b.data(), terminal, h0, h1);
-          double* V = L.V + r.offset;
-          double* W = L.W + r.offset;
-          for (const auto& [c0, c1] : excluded)
-            for (std::int64_t c = c0; c <= c1; ++c) V[c] = W[c] = 0.0;  // (W unused if computed)
-          // The cells where V > 0 (W = 0 wherever V = 0).
-          std::int64_t lo = h0, hi = h1;
-          while (lo <= hi && !(V[lo] > 0.0)) ++lo;
-          while (hi >= lo && !(V[hi] > 0.0)) --hi;
-          if (lo > hi) {
-            set_zero_row(L, r);
+      const RowSpan& r = L.grid[static_cast<std::size_t>(gi)];
+      const int g = L.row_g(gi);
+      const std::int64_t v = L.row_v(gi);
+      const std::int64_t n = r.size();
+      // Uniform so far: the row's table entries agree.
+      bool uniform = uniform_tables(ctx, L, g, r);
+      double uniform_best = 0.0;  // max(0, Q) over the actions, while the row is uniform
+      // Cells computed per cell (relative): all of a terminal row, the hull of the actions'
+      // slices otherwise (below).
+      std::int64_t h0 = terminal ? 0 : n, h1 = terminal ? n - 1 : -1;
+      // End-of-horizon bands: a row they exclude whole is uniform with value 0 (terminal and
+      // prohibited); one they exclude in part is computed per cell and then zeroed there.
+      bool excluded_whole = false;
+      std::vector<std::pair<std::int64_t, std::int64_t>>& excluded = cuts[static_cast<std::size_t>(worker)];
+      excluded.clear();
+      if (terminal && !bands.empty()) {
+        excluded_whole = excluded_cells(ctx, L, g, v, r, excluded);
+        if (!excluded_whole && !excluded.empty()) uniform = false;
+      }
+      if (!terminal) {
+        ActionSlice slices[2 * kMaxJerkLevels + 1];
+        ConstantSlice constants[2 * kMaxJerkLevels + 1];
+        int count_slices = 0, count_constants = 0;
+        // The available actions are those whose successor row lies in N's grid: the forward
+        // pass bounded it by the allowed accelerations and speeds (reachable_set).
+        const std::int64_t v2_0 = v + 2 * std::int64_t{g};  // successor speed for ij = 0
+        const int ij_lo = static_cast<int>(std::max<std::int64_t>({-n_j, N->g_min - g, N->v_min - v2_0}));
+        const int ij_hi = static_cast<int>(std::min<std::int64_t>({n_j, N->g_max - g, N->v_max - v2_0}));
+        if (ij_lo <= ij_hi) count += n * (ij_hi - ij_lo + 1);
+        const std::int64_t nv2 = N->v_max - N->v_min + 1;
+        const RowSpan* r2 = ij_lo <= ij_hi ? N->grid.data() + N->grid_index(g + ij_lo, v2_0 + ij_lo) : nullptr;
+        for (int ij = ij_lo; ij <= ij_hi; ++ij, r2 += nv2 + 1) {
+          if (r2->empty()) continue;  // every successor prohibited: Q = 0
+          const RowValue& rv2 = N->row_values[static_cast<std::size_t>(r2->index)];
+          if (rv2.nz_lo > rv2.nz_hi) continue;  // a row of zeros: Q = 0
+          // Cell c of this row (relative) has its successor at cell c + d of r2 (relative).
+          const std::int64_t d = r.lo + ctx.shift(k, g, v, ij) - r2->lo;
+          const std::int64_t c0 = std::max<std::int64_t>(0, rv2.nz_lo - d);
+          const std::int64_t c1 = std::min(n - 1, rv2.nz_hi - d);
+          if (c0 > c1) continue;  // only zero cells reached: Q = 0
+          const double ra = ctx.action_reward[static_cast<std::size_t>(ij + n_j)];
+          if (rv2.uniform_v >= 0.0) {  // (> 0: a zero row was skipped above)
+            const double q = ra * rv2.uniform_w + gamma * rv2.uniform_v;
+            if (c0 == 0 && c1 == n - 1) uniform_best = uniform_best > q ? uniform_best : q;
+            else uniform = false;
+            constants[count_constants++] = {c0, c1, q};
           } else {
-            RowValue& rv = L.row_values[static_cast<std::size_t>(r.index)];
-            rv.nz_lo = lo;
-            rv.nz_hi = hi;
+            uniform = false;
+            // successor of cell c (relative) at r2->offset + c + d, its table entry (thinned)
+            // at c + r.lo + off - tab_min_cell = c + d + r2->lo - tab_min_cell
+            const double* att = rv2.rs >= 0.0
+                                    ? N->att_padded.data() + kPad + (d + r2->lo - N->tab_min_cell)
+                                    : nullptr;
+            slices[count_slices++] = {c0, c1, r2->offset + d, ra, att, rv2.rs};
           }
+        }
+        if (count_slices == 0 && count_constants == 0) {  // Q = 0 for every action and cell
+          set_zero_row(L, r);
+          return;
+        }
+        if (!uniform) {
+          // Zero cells: best = 0 outside the hull [h0, h1] of the slices, so V = 0 there.
+          for (int a = 0; a < count_slices; ++a) h0 = std::min(h0, slices[a].c0), h1 = std::max(h1, slices[a].c1);
+          for (int a = 0; a < count_constants; ++a)
+            h0 = std::min(h0, constants[a].c0), h1 = std::max(h1, constants[a].c1);
+          for (int a = 0; a < count_slices; ++a) {
+            ActionSlice& sl = slices[a];
+            sl.c0 -= h0, sl.c1 -= h0, sl.base += h0;
+            if (sl.att != nullptr) sl.att += h0;
+          }
+          for (int a = 0; a < count_constants; ++a) constants[a].c0 -= h0, constants[a].c1 -= h0;
+          row_best(slices, count_slices, N->W, N->V, gamma, h1 - h0 + 1, b.data());
+          apply_constant_slices(constants, count_constants, b.data());
+        }
+      }
+      SpeedFactorMemo& sf = memos[static_cast<std::size_t>(worker)];
+      if (excluded_whole) {
+        set_zero_row(L, r);
+      } else if (uniform) {
+        finish_uniform_row(ctx, L, r, g, v, uniform_best, terminal, sf);
+      } else {
+        finish_row(ctx, L, r, g, v, b.data(), terminal, h0, h1);
+        double* V = L.V + r.offset;
+        double* W = L.W + r.offset;
+        for (const auto& [c0, c1] : excluded)
+          for (std::int64_t c = c0; c <= c1; ++c) V[c] = W[c] = 0.0;  // (W unused if computed)
+        // The cells where V > 0 (W = 0 wherever V = 0).
+        std::int64_t lo = h0, hi = h1;
+        while (lo <= hi && !(V[lo] > 0.0)) ++lo;
+        while (hi >= lo && !(V[hi] > 0.0)) --hi;
+        if (lo > hi) {
+          set_zero_row(L, r);
+        } else {
+          RowValue& rv = L.row_values[static_cast<std::size_t>(r.index)];
+          rv.nz_lo = lo;
+          rv.nz_hi = hi;
         }
       }
     };
-    pool.parallel_for(L.rows.size(), 16, job);
+    auto job = [&](std::size_t begin, std::size_t end, int worker) {
+      for (std::size_t block = begin; block < end; ++block)
+        for_rows_in_block(L, block, [&](std::int64_t gi) { compute_row(gi, worker); });
+    };
+    const auto blocks = static_cast<std::size_t>((L.v_max - L.v_min + kSpeedBlock) / kSpeedBlock);
+    pool.parallel_for(blocks, 1, job, /*two_ended=*/true);
   }
   std::int64_t total = 0;
   for (int w = 0; w < workers; ++w) total += pairs[static_cast<std::size_t>(w) * 8];
