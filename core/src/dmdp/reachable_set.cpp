@@ -27,6 +27,7 @@ PlanContext make_context(const Problem& problem, const LatticeParams& params) {
     ctx.action_reward.push_back(action_reward(ij * params.dj_mps3, ctx.jerk_norm));
   ctx.exact = ctx.quanta.thinning == 1;
   ctx.stride = ctx.exact ? 6 : ctx.quanta.thinning;
+  ctx.inverse_2stride = 1.0 / (2.0 * static_cast<double>(ctx.stride));
   const std::int64_t ng = std::max<std::int64_t>(0, ctx.accel.hi - ctx.accel.lo + 1);
   for (std::int64_t g = ctx.accel.lo; g <= ctx.accel.hi; ++g)
     ctx.accel_factors.push_back(accel_factor(ctx.frame.accel(static_cast<int>(g)), ctx.accel_norm));
@@ -127,42 +128,19 @@ bool prohibited_cell(const WorkLayer& L, double speed_mps, std::int64_t entry) {
   return L.zone[i] != 0 || speed_mps > L.vmax_mps[i];
 }
 
-// Computes the per-cell tables, trims prohibited ends, lists non-empty rows and their offsets.
-void finalize_layer(const PlanContext& ctx, WorkLayer& L) {
-  L.rows.clear();
-  std::int64_t p_min = std::numeric_limits<std::int64_t>::max();
-  std::int64_t p_max = std::numeric_limits<std::int64_t>::min();
-  for (std::size_t gi = 0; gi < L.grid.size(); ++gi) {
-    const RowSpan& r = L.grid[gi];
-    if (r.empty()) continue;
-    const int g = L.row_g(static_cast<std::int64_t>(gi));
-    p_min = std::min(p_min, ctx.position_index(L.k, g, r.lo));
-    p_max = std::max(p_max, ctx.position_index(L.k, g, r.hi));
-  }
-  L.states = 0;
-  L.slots = 0;
+// The per-position tables of layer L for the position indices [p_min, p_max] (a superset of the
+// positions of its rows; thinned: multiples of the stride).
+void compute_tables(const PlanContext& ctx, WorkLayer& L, std::int64_t p_min, std::int64_t p_max) {
   L.tab_step = ctx.exact ? 1 : ctx.stride;
-  L.g_rows.assign(static_cast<std::size_t>(std::max(0, L.g_max - L.g_min + 1)) + 1, 0);
-  if (p_min > p_max) {
-    L.tab_min = 0;
-    L.vmax_mps.clear();
-    L.att.clear();
-    L.zone.clear();
-    L.open.clear();
-    L.run_end.clear();
-    L.uniform_end.clear();
-    L.att_padded.clear();
-    return;
-  }
   L.tab_min = p_min;
   L.tab_min_cell = ctx.exact ? 0 : p_min / ctx.stride;  // thinned: p_min is a cell's index
   const auto entries = static_cast<std::size_t>((p_max - p_min) / L.tab_step + 1);
-  L.vmax_mps.resize(entries);
-  L.att.resize(entries);
-  L.zone.resize(entries);
-  L.open.resize(entries);
-  L.run_end.resize(entries);
-  L.uniform_end.resize(entries);
+  resize_with_headroom(L.vmax_mps, entries);
+  resize_with_headroom(L.att, entries);
+  resize_with_headroom(L.zone, entries);
+  resize_with_headroom(L.open, entries);
+  resize_with_headroom(L.run_end, entries);
+  resize_with_headroom(L.uniform_end, entries);
   for (std::size_t i = 0; i < entries; ++i) {
     const std::int64_t l = p_min + static_cast<std::int64_t>(i) * L.tab_step;
     const CellInfo info = cell_info(ctx, L.k, ctx.frame.position(L.k, l));
@@ -172,7 +150,8 @@ void finalize_layer(const PlanContext& ctx, WorkLayer& L) {
     L.open[i] = info.zone ? 0.0 : 1.0;
   }
   if (!ctx.exact) {
-    L.att_padded.assign(entries + 2 * static_cast<std::size_t>(kPad), 0.0);
+    resize_with_headroom(L.att_padded, entries + 2 * static_cast<std::size_t>(kPad));
+    std::fill(L.att_padded.begin(), L.att_padded.end(), 0.0);
     std::copy(L.att.begin(), L.att.end(), L.att_padded.begin() + kPad);
   }
   for (std::size_t i = entries; i-- > 0;) {
@@ -181,105 +160,205 @@ void finalize_layer(const PlanContext& ctx, WorkLayer& L) {
     const bool alike = same && L.att[i + 1] == L.att[i] && L.zone[i + 1] == L.zone[i];
     L.uniform_end[i] = alike ? L.uniform_end[i + 1] : static_cast<std::int64_t>(i);
   }
-  for (std::size_t gi = 0; gi < L.grid.size(); ++gi) {
-    RowSpan& r = L.grid[gi];
-    if (r.empty()) continue;
-    const int g = L.row_g(static_cast<std::int64_t>(gi));
-    const double speed = ctx.frame.speed(L.k, L.row_v(static_cast<std::int64_t>(gi)));
-    while (r.lo <= r.hi && prohibited_cell(L, speed, entry_of(ctx, L, g, r.lo))) ++r.lo;
-    while (r.lo <= r.hi && prohibited_cell(L, speed, entry_of(ctx, L, g, r.hi))) --r.hi;
-    if (r.empty()) {
-      r = RowSpan{};
-      continue;
-    }
-    r.offset = L.slots + kPad;  // each row has its own padding before and after it
-    r.index = static_cast<std::int64_t>(L.rows.size());
-    L.states += r.size();
-    L.slots += r.size() + 2 * kPad;
-    L.rows.push_back(static_cast<std::int64_t>(gi));
-    ++L.g_rows[static_cast<std::size_t>(g - L.g_min) + 1];
-  }
-  for (std::size_t i = 1; i < L.g_rows.size(); ++i) L.g_rows[i] += L.g_rows[i - 1];
-  L.row_values.resize(L.rows.size());  // (existing entries are not touched: the sweep writes them)
 }
 
-void reset_layer(WorkLayer& L, int k) {
+// Trims the prohibited cells at both ends of row (g, speed) (the tables must cover it). Returns
+// false if none is left.
+bool trim_row(const PlanContext& ctx, const WorkLayer& L, RowSpan& r, int g, double speed_mps) {
+  while (r.lo <= r.hi && prohibited_cell(L, speed_mps, entry_of(ctx, L, g, r.lo))) ++r.lo;
+  while (r.lo <= r.hi && prohibited_cell(L, speed_mps, entry_of(ctx, L, g, r.hi))) --r.hi;
+  return !r.empty();
+}
+
+// Sets grid entry gi of L to row r of (g, v) (trimmed; empty or not), with its next_lo/next_hi;
+// a non-empty row is added to `reach`.
+void set_row(const PlanContext& ctx, WorkLayer& L, std::int64_t gi, int g, std::int64_t v,
+             const RowSpan& r, LayerReach& reach) {
+  const auto i = static_cast<std::size_t>(gi);
+  if (r.empty()) {
+    L.grid[i] = RowSpan{};
+    L.next_lo[i] = kNoNextLo;
+    L.next_hi[i] = kNoNextHi;
+    return;
+  }
+  L.grid[i] = RowSpan{r.lo, r.hi, 0, -1};
+  // the position moves by 3v + 3g + ij quanta in a step (engine.hpp, PlanContext)
+  const std::int64_t step = 3 * v + 3 * std::int64_t{g};
+  L.next_lo[i] = ctx.position_index(L.k, g, r.lo) + step;
+  L.next_hi[i] = ctx.position_index(L.k, g, r.hi) + step;
+  reach.add(g, v, L.next_lo[i], L.next_hi[i]);
+}
+
+// Appends the non-empty row at grid index gi to L.rows, with its offset in the value arrays.
+void append_row(WorkLayer& L, std::int64_t gi) {
+  RowSpan& r = L.grid[static_cast<std::size_t>(gi)];
+  r.offset = L.slots + kPad;  // each row has its own padding before and after it
+  r.index = static_cast<std::int64_t>(L.rows.size());
+  L.states += r.size();
+  L.slots += r.size() + 2 * kPad;
+  L.rows.push_back(gi);
+}
+
+void clear_layer(WorkLayer& L, int k) {
   L.k = k;
   L.g_min = 0;
   L.g_max = -1;
   L.v_min = 0;
   L.v_max = -1;
-  L.grid.clear();
-  L.rows.clear();
+  L.rows.clear();  // (the grid keeps its memory: the forward pass overwrites what it uses)
+  L.row_values.clear();
+  L.g_rows.assign(1, 0);
+  L.reach = LayerReach{};
   L.states = 0;
   L.slots = 0;  // V and W point into the planner's arena, set after the forward pass
 }
 
+// Successor speeds per item of a step: a block of speeds, for every acceleration.
+constexpr std::int64_t kSpeedBlock = 32;
+
+
+// One step k -> k+1 of the forward pass. The row (k+1, g2, v2) is reached from the rows
+// (k, g2 - ij, v2 - 2(g2 - ij) - ij) by jerk ij: its positions are the hull over them of
+// [next_lo + ij, next_hi + ij] (the nearest cells when thinned: rounding is monotone, so the
+// hull of the rounded positions is the rounding of the hull). So every successor entry is a
+// minimum and a maximum over at most 2 n_j + 1 source entries, and for a fixed ij the sources
+// of consecutive speeds v2 are consecutive entries of one source row of the grid: a vectorised
+// loop. Items are blocks of successor speeds taken from both ends (ThreadPool): each sets, trims
+// and lists the entries of its speeds for every acceleration, reading the source layer only.
+// The tables of layer k+1 are computed first, on a superset of its positions. The rows are then
+// listed in grid order: the result does not depend on the thread count.
+void forward_step(const PlanContext& ctx, const WorkLayer& L, WorkLayer& N, ThreadPool& pool,
+                  ForwardScratch& fs) {
+  const int k = L.k;
+  const int n_j = ctx.quanta.n_j;
+  const IndexRange& S = ctx.speed[static_cast<std::size_t>(k) + 1];
+  const LayerReach& from = L.reach;
+  N.g_min = static_cast<int>(std::max<std::int64_t>(std::int64_t{from.g_first} - n_j, ctx.accel.lo));
+  N.g_max = static_cast<int>(std::min<std::int64_t>(std::int64_t{from.g_last} + n_j, ctx.accel.hi));
+  N.v_min = std::max(from.key_min - n_j, S.lo);
+  N.v_max = std::min(from.key_max + n_j, S.hi);
+  if (N.g_min > N.g_max || N.v_min > N.v_max) {
+    clear_layer(N, N.k);
+    return;
+  }
+  const int ng = N.g_max - N.g_min + 1;
+  const std::int64_t nv = N.v_max - N.v_min + 1, nv_l = L.v_max - L.v_min + 1;
+  const auto entries = static_cast<std::size_t>(ng) * static_cast<std::size_t>(nv);
+  resize_with_headroom(N.grid, entries);
+  resize_with_headroom(N.next_lo, entries);
+  resize_with_headroom(N.next_hi, entries);
+  if (ctx.exact) {
+    compute_tables(ctx, N, from.next_min - n_j, from.next_max + n_j);
+  } else {
+    compute_tables(ctx, N, nearest_cell(from.next_min - n_j, ctx.stride) * ctx.stride,
+                   nearest_cell(from.next_max + n_j, ctx.stride) * ctx.stride);
+  }
+
+  const auto items = static_cast<std::size_t>((nv + kSpeedBlock - 1) / kSpeedBlock);
+  fs.found.resize(items);
+  fs.found_begin.resize(items);
+  fs.reach.assign(items, LayerReach{});
+  auto job = [&](std::size_t begin, std::size_t end, int /*worker*/) {
+    for (std::size_t item = begin; item < end; ++item) {
+      const std::int64_t t0 = N.v_min + static_cast<std::int64_t>(item) * kSpeedBlock;
+      const std::int64_t width = std::min(kSpeedBlock, N.v_max + 1 - t0);
+      std::vector<std::int64_t>& found = fs.found[item];
+      std::vector<std::int64_t>& found_begin = fs.found_begin[item];
+      LayerReach& reach = fs.reach[item];
+      found.clear();
+      found_begin.assign(static_cast<std::size_t>(ng) + 1, 0);
+      for (int g2i = 0; g2i < ng; ++g2i) {
+        const int g2 = N.g_min + g2i;
+        std::int64_t lo[kSpeedBlock], hi[kSpeedBlock];  // positions of speeds t0 + i
+        for (std::int64_t i = 0; i < width; ++i) lo[i] = kNoNextLo, hi[i] = kNoNextHi;
+        for (int ij = -n_j; ij <= n_j; ++ij) {
+          const int g = g2 - ij;
+          if (g < L.g_min || g > L.g_max) continue;
+          const std::int64_t dv = 2 * std::int64_t{g} + ij;  // v2 = v + dv
+          const std::int64_t a = std::max(t0, L.v_min + dv), b = std::min(t0 + width - 1, L.v_max + dv);
+          if (a > b) continue;
+          const std::size_t src = static_cast<std::size_t>(static_cast<std::int64_t>(g - L.g_min) * nv_l + (a - dv - L.v_min));
+          const std::int64_t* __restrict s_lo = L.next_lo.data() + src;
+          const std::int64_t* __restrict s_hi = L.next_hi.data() + src;
+          std::int64_t* __restrict d_lo = lo + (a - t0);
+          std::int64_t* __restrict d_hi = hi + (a - t0);
+          for (std::int64_t i = 0; i <= b - a; ++i) {
+            d_lo[i] = std::min(d_lo[i], s_lo[i] + ij);
+            d_hi[i] = std::max(d_hi[i], s_hi[i] + ij);
+          }
+        }
+        found_begin[static_cast<std::size_t>(g2i)] = static_cast<std::int64_t>(found.size());
+        const std::int64_t base = static_cast<std::int64_t>(g2i) * nv - N.v_min;  // grid index of v2 = 0
+        for (std::int64_t i = 0; i < width; ++i) {
+          const std::int64_t v2 = t0 + i;
+          RowSpan r;
+          if (lo[i] <= hi[i]) {
+            r.lo = ctx.cell_of(N.k, g2, lo[i]);
+            r.hi = ctx.cell_of(N.k, g2, hi[i]);
+            if (trim_row(ctx, N, r, g2, ctx.frame.speed(N.k, v2))) found.push_back(base + v2);
+          }
+          set_row(ctx, N, base + v2, g2, v2, r, reach);
+        }
+      }
+      found_begin[static_cast<std::size_t>(ng)] = static_cast<std::int64_t>(found.size());
+    }
+  };
+  pool.parallel_for(items, 1, job, /*two_ended=*/true);
+
+  // The rows in grid order: per acceleration, the items' rows in speed order.
+  std::size_t found_total = 0;
+  for (const auto& found : fs.found) found_total += found.size();
+  resize_with_headroom(N.rows, found_total);  // (its pages touched once)
+  N.rows.clear();
+  N.states = 0;
+  N.slots = 0;
+  N.reach = LayerReach{};
+  N.g_rows.assign(static_cast<std::size_t>(ng) + 1, 0);
+  for (int g2i = 0; g2i < ng; ++g2i) {
+    for (std::size_t item = 0; item < items; ++item) {
+      const auto& found = fs.found[item];
+      const auto& fb = fs.found_begin[item];
+      for (std::int64_t i = fb[static_cast<std::size_t>(g2i)]; i < fb[static_cast<std::size_t>(g2i) + 1]; ++i)
+        append_row(N, found[static_cast<std::size_t>(i)]);
+    }
+    N.g_rows[static_cast<std::size_t>(g2i) + 1] = static_cast<std::int64_t>(N.rows.size());
+  }
+  for (const LayerReach& r : fs.reach) N.reach.merge(r);
+  resize_with_headroom(N.row_values, N.rows.size());  // (the sweep writes every entry)
+}
+
 }  // namespace
 
-std::int64_t reachable_set(const PlanContext& ctx, std::vector<WorkLayer>& layers) {
+std::int64_t reachable_set(const PlanContext& ctx, std::vector<WorkLayer>& layers, ThreadPool& pool,
+                           ForwardScratch& scratch) {
   const int n_t = ctx.params.horizon_steps;
-  const int n_j = ctx.quanta.n_j;
   layers.resize(static_cast<std::size_t>(n_t) + 1);
-  for (int k = 0; k <= n_t; ++k) reset_layer(layers[static_cast<std::size_t>(k)], k);
+  for (int k = 0; k <= n_t; ++k) clear_layer(layers[static_cast<std::size_t>(k)], k);
 
+  // Layer 0: the initial state's row, with tables on its one cell.
   WorkLayer& first = layers[0];
   const LatticeIndex& s0 = ctx.frame.initial;
   first.g_min = first.g_max = s0.g;
   first.v_min = first.v_max = s0.v;
-  first.grid.assign(1, RowSpan{});
-  first.grid[0].lo = first.grid[0].hi = ctx.cell_of(0, s0.g, s0.l);
-  finalize_layer(ctx, first);
+  first.grid.resize(1);
+  first.next_lo.resize(1);
+  first.next_hi.resize(1);
+  RowSpan r0;
+  r0.lo = r0.hi = ctx.cell_of(0, s0.g, s0.l);
+  const std::int64_t p0 = ctx.position_index(0, s0.g, r0.lo);
+  compute_tables(ctx, first, p0, p0);
+  if (!trim_row(ctx, first, r0, s0.g, ctx.frame.speed(0, s0.v))) r0 = RowSpan{};
+  set_row(ctx, first, 0, s0.g, s0.v, r0, first.reach);
+  if (!r0.empty()) append_row(first, 0);
+  first.g_rows = {0, static_cast<std::int64_t>(first.rows.size())};
+  first.row_values.resize(first.rows.size());
   std::int64_t total = first.states;
 
   for (int k = 0; k < n_t; ++k) {
     const WorkLayer& L = layers[static_cast<std::size_t>(k)];
     WorkLayer& N = layers[static_cast<std::size_t>(k) + 1];
     if (L.rows.empty()) break;
-    const IndexRange& S = ctx.speed[static_cast<std::size_t>(k) + 1];
-    // Bounding grid of the successor rows.
-    int g_lo = std::numeric_limits<int>::max(), g_hi = std::numeric_limits<int>::min();
-    std::int64_t v_lo = std::numeric_limits<std::int64_t>::max();
-    std::int64_t v_hi = std::numeric_limits<std::int64_t>::min();
-    for (std::int64_t gi : L.rows) {
-      const int g = L.row_g(gi);
-      const std::int64_t v = L.row_v(gi);
-      g_lo = std::min(g_lo, g - n_j);
-      g_hi = std::max(g_hi, g + n_j);
-      v_lo = std::min(v_lo, v + 2 * std::int64_t{g} - n_j);
-      v_hi = std::max(v_hi, v + 2 * std::int64_t{g} + n_j);
-    }
-    N.g_min = static_cast<int>(std::max<std::int64_t>(g_lo, ctx.accel.lo));
-    N.g_max = static_cast<int>(std::min<std::int64_t>(g_hi, ctx.accel.hi));
-    N.v_min = std::max(v_lo, S.lo);
-    N.v_max = std::min(v_hi, S.hi);
-    if (N.g_min > N.g_max || N.v_min > N.v_max) {
-      N.g_min = 0, N.g_max = -1, N.v_min = 0, N.v_max = -1;
-      break;
-    }
-    N.grid.assign(static_cast<std::size_t>(N.g_max - N.g_min + 1) *
-                      static_cast<std::size_t>(N.v_max - N.v_min + 1),
-                  RowSpan{});
-    // Action ij of row (g, v) reaches (g + ij, v + 2g + ij): grid index base + ij * (nv + 1).
-    const std::int64_t nv = N.v_max - N.v_min + 1;
-    for (std::int64_t gi : L.rows) {
-      const RowSpan& r = L.grid[static_cast<std::size_t>(gi)];
-      const int g = L.row_g(gi);
-      const std::int64_t v = L.row_v(gi);
-      const std::int64_t v2 = v + 2 * std::int64_t{g};  // successor speed for ij = 0
-      // the actions that stay in the grid (the others are not available: |a| > a_max, v < 0
-      // or v > v_cap)
-      const std::int64_t ij_lo = std::max<std::int64_t>({-n_j, N.g_min - g, N.v_min - v2});
-      const std::int64_t ij_hi = std::min<std::int64_t>({n_j, N.g_max - g, N.v_max - v2});
-      if (ij_lo > ij_hi) continue;
-      RowSpan* t = N.grid.data() + (g + ij_lo - N.g_min) * nv + (v2 + ij_lo - N.v_min);
-      for (std::int64_t ij = ij_lo; ij <= ij_hi; ++ij, t += nv + 1) {
-        const std::int64_t off = ctx.shift(k, g, v, static_cast<int>(ij));
-        t->lo = std::min(t->lo, r.lo + off);
-        t->hi = std::max(t->hi, r.hi + off);
-      }
-    }
-    finalize_layer(ctx, N);
+    forward_step(ctx, L, N, pool, scratch);
     total += N.states;
   }
   return total;
@@ -289,7 +368,10 @@ std::size_t plan_bytes(const std::vector<WorkLayer>& layers) {
   std::size_t bytes = 0;
   for (const WorkLayer& L : layers) {
     bytes += static_cast<std::size_t>(L.slots) * 2 * sizeof(double);
-    bytes += L.grid.size() * sizeof(RowSpan) + L.rows.size() * sizeof(std::int64_t);
+    // (a layer's grid may hold more entries than its bounds use, from earlier plans)
+    const std::size_t grid_entries = L.g_min > L.g_max || L.v_min > L.v_max
+        ? 0 : static_cast<std::size_t>(L.g_max - L.g_min + 1) * static_cast<std::size_t>(L.v_max - L.v_min + 1);
+    bytes += grid_entries * (sizeof(RowSpan) + 2 * sizeof(std::int64_t)) + L.rows.size() * sizeof(std::int64_t);
     bytes += L.vmax_mps.size() * (3 * sizeof(double) + 2 * sizeof(std::int64_t) + 1);
     bytes += L.att_padded.size() * sizeof(double);
   }
