@@ -15,7 +15,7 @@ function(merge_add_test_suite name dir)
 endfunction()
 
 merge_add_test_suite(test_dmdp core merge_dmdp)
-# test_thread_pool.cpp tests an internal class of the planner.
+# test_internals.cpp tests internal pieces of the planner.
 target_include_directories(test_dmdp PRIVATE ${PROJECT_SOURCE_DIR}/core/src/dmdp)
 if(TARGET merge_sim)
   merge_add_test_suite(test_sim sim merge_sim)
