@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <cmath>
+#include <utility>
 #include <memory>
 #include <random>
 #include <vector>
@@ -102,5 +104,16 @@ TEST(NearestCell, FastVersionEqualsTheDivision) {
       const std::int64_t l = any(rng);
       ASSERT_EQ(ctx.nearest_cell_fast(l), merge::dmdp::nearest_cell(l, m)) << "l " << l << " m " << m;
     }
+  }
+  // Positions where the plain product by the reciprocal floors one cell too low (found by
+  // search): the correction must catch them.
+  for (const auto& [m, l] : {std::pair<std::int64_t, std::int64_t>{98, 39130074673725},
+                             {196, 84439559094450}, {206, 14056413803275}, {214, 203260183214677}}) {
+    ctx.stride = m;
+    ctx.inverse_2stride = 1.0 / (2.0 * static_cast<double>(m));
+    const std::int64_t num = 2 * l + m, den = 2 * m;
+    ASSERT_NE(static_cast<std::int64_t>(std::floor(static_cast<double>(num) * ctx.inverse_2stride)), num / den)
+        << "not a hard case: m " << m << " l " << l;
+    EXPECT_EQ(ctx.nearest_cell_fast(l), merge::dmdp::nearest_cell(l, m)) << "m " << m << " l " << l;
   }
 }
