@@ -255,20 +255,10 @@ double grid_bytes_bound(const PlanContext& ctx);
 /// Upper bound of the reachable states, computed without allocating anything.
 double states_bound(const PlanContext& ctx);
 
-/// Working memory of the forward pass's threads, kept by the Planner from plan to plan.
-struct ForwardScratch {
-  // per item (reachable_set.cpp): the non-empty rows it set, in grid order, where each
-  // acceleration's rows start in `found` (+ end), and what they span
-  std::vector<std::vector<std::int64_t>> found, found_begin;
-  std::vector<LayerReach> reach;
-};
-
 /// Forward pass: the rows reachable from the initial state (hulls of positions per row), with
 /// prohibited cells trimmed at both ends of a row and fully prohibited rows dropped. Fills
-/// layers[0..n_t] without allocating V/W, each layer's rows in parallel on `pool` (the result
-/// does not depend on its size). Returns the total states.
-std::int64_t reachable_set(const PlanContext& ctx, std::vector<WorkLayer>& layers, ThreadPool& pool,
-                           ForwardScratch& scratch);
+/// layers[0..n_t] without allocating V/W. Returns the total states.
+std::int64_t reachable_set(const PlanContext& ctx, std::vector<WorkLayer>& layers);
 
 /// [bytes] memory of the value arrays and tables for the layers of reachable_set.
 std::size_t plan_bytes(const std::vector<WorkLayer>& layers);

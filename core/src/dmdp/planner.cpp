@@ -35,7 +35,6 @@ Status over_budget(double states, double bytes, std::size_t budget, const char* 
 struct Planner::Impl {
   detail::ThreadPool pool;
   std::vector<detail::WorkLayer> layers;
-  detail::ForwardScratch forward_scratch;
   std::vector<double> arena_v, arena_w;  // the values of all layers (WorkLayer::V, W)
 
   // Validation, context, the grid bound and the forward pass. Fills `estimate`.
@@ -58,8 +57,7 @@ struct Planner::Impl {
       estimate.bytes = static_cast<std::size_t>(std::min(bytes, 1.8e19));
       return false;
     }
-    pool.resize(params.threads);
-    estimate.states = detail::reachable_set(ctx, layers, pool, forward_scratch);
+    estimate.states = detail::reachable_set(ctx, layers);
     for (const auto& L : layers) estimate.rows += static_cast<std::int64_t>(L.rows.size());
     estimate.bytes = detail::plan_bytes(layers);
     if (estimate.bytes > params.memory_budget_bytes) {
@@ -124,6 +122,7 @@ PlanResult Planner::plan(const Problem& problem, const LatticeParams& params,
     L.W = arena_w.data() + at;
     at += static_cast<std::size_t>(L.slots);
   }
+  impl_->pool.resize(params.threads);
   const auto t1 = Clock::now();
   result.stats.state_action_pairs = detail::value_sweep(ctx, layers, impl_->pool);
   result.stats.sweep_ms = ms_since(t1);

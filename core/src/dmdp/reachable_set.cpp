@@ -213,9 +213,8 @@ void clear_layer(WorkLayer& L, int k) {
   L.slots = 0;  // V and W point into the planner's arena, set after the forward pass
 }
 
-// Successor speeds per item of a step: a block of speeds, for every acceleration.
+// Successor speeds gathered at once (a vector register's worth of loop iterations, on the stack).
 constexpr std::int64_t kSpeedBlock = 32;
-
 
 // One step k -> k+1 of the forward pass. The row (k+1, g2, v2) is reached from the rows
 // (k, g2 - ij, v2 - 2(g2 - ij) - ij) by jerk ij: its positions are the hull over them of
@@ -223,12 +222,15 @@ constexpr std::int64_t kSpeedBlock = 32;
 // hull of the rounded positions is the rounding of the hull). So every successor entry is a
 // minimum and a maximum over at most 2 n_j + 1 source entries, and for a fixed ij the sources
 // of consecutive speeds v2 are consecutive entries of one source row of the grid: a vectorised
-// loop. Items are blocks of successor speeds taken from both ends (ThreadPool): each sets, trims
-// and lists the entries of its speeds for every acceleration, reading the source layer only.
-// The tables of layer k+1 are computed first, on a superset of its positions. The rows are then
-// listed in grid order: the result does not depend on the thread count.
-void forward_step(const PlanContext& ctx, const WorkLayer& L, WorkLayer& N, ThreadPool& pool,
-                  ForwardScratch& fs) {
+// gather, block of speeds by block, instead of a scatter from every source row. The tables of
+// layer k+1 are computed first, on a superset of its positions, so that a row can be trimmed as
+// soon as it is gathered.
+//
+// It runs on the calling thread. Run on both cores of this VM, by blocks of speeds (and then
+// listed in grid order), it was slower in the closed loop (1.8-1.9 against 1.5-1.7 ms per plan
+// on the paper's scenarios, 8 runs each): a line written by one core and read by the other costs
+// a transfer between them, and the rows written here are read by both threads of the sweep.
+void forward_step(const PlanContext& ctx, const WorkLayer& L, WorkLayer& N) {
   const int k = L.k;
   const int n_j = ctx.quanta.n_j;
   const IndexRange& S = ctx.speed[static_cast<std::size_t>(k) + 1];
@@ -253,84 +255,56 @@ void forward_step(const PlanContext& ctx, const WorkLayer& L, WorkLayer& N, Thre
     compute_tables(ctx, N, nearest_cell(from.next_min - n_j, ctx.stride) * ctx.stride,
                    nearest_cell(from.next_max + n_j, ctx.stride) * ctx.stride);
   }
-
-  const auto items = static_cast<std::size_t>((nv + kSpeedBlock - 1) / kSpeedBlock);
-  fs.found.resize(items);
-  fs.found_begin.resize(items);
-  fs.reach.assign(items, LayerReach{});
-  auto job = [&](std::size_t begin, std::size_t end, int /*worker*/) {
-    for (std::size_t item = begin; item < end; ++item) {
-      const std::int64_t t0 = N.v_min + static_cast<std::int64_t>(item) * kSpeedBlock;
-      const std::int64_t width = std::min(kSpeedBlock, N.v_max + 1 - t0);
-      std::vector<std::int64_t>& found = fs.found[item];
-      std::vector<std::int64_t>& found_begin = fs.found_begin[item];
-      LayerReach& reach = fs.reach[item];
-      found.clear();
-      found_begin.assign(static_cast<std::size_t>(ng) + 1, 0);
-      for (int g2i = 0; g2i < ng; ++g2i) {
-        const int g2 = N.g_min + g2i;
-        std::int64_t lo[kSpeedBlock], hi[kSpeedBlock];  // positions of speeds t0 + i
-        for (std::int64_t i = 0; i < width; ++i) lo[i] = kNoNextLo, hi[i] = kNoNextHi;
-        for (int ij = -n_j; ij <= n_j; ++ij) {
-          const int g = g2 - ij;
-          if (g < L.g_min || g > L.g_max) continue;
-          const std::int64_t dv = 2 * std::int64_t{g} + ij;  // v2 = v + dv
-          const std::int64_t a = std::max(t0, L.v_min + dv), b = std::min(t0 + width - 1, L.v_max + dv);
-          if (a > b) continue;
-          const std::size_t src = static_cast<std::size_t>(static_cast<std::int64_t>(g - L.g_min) * nv_l + (a - dv - L.v_min));
-          const std::int64_t* __restrict s_lo = L.next_lo.data() + src;
-          const std::int64_t* __restrict s_hi = L.next_hi.data() + src;
-          std::int64_t* __restrict d_lo = lo + (a - t0);
-          std::int64_t* __restrict d_hi = hi + (a - t0);
-          for (std::int64_t i = 0; i <= b - a; ++i) {
-            d_lo[i] = std::min(d_lo[i], s_lo[i] + ij);
-            d_hi[i] = std::max(d_hi[i], s_hi[i] + ij);
-          }
-        }
-        found_begin[static_cast<std::size_t>(g2i)] = static_cast<std::int64_t>(found.size());
-        const std::int64_t base = static_cast<std::int64_t>(g2i) * nv - N.v_min;  // grid index of v2 = 0
-        for (std::int64_t i = 0; i < width; ++i) {
-          const std::int64_t v2 = t0 + i;
-          RowSpan r;
-          if (lo[i] <= hi[i]) {
-            r.lo = ctx.cell_of(N.k, g2, lo[i]);
-            r.hi = ctx.cell_of(N.k, g2, hi[i]);
-            if (trim_row(ctx, N, r, g2, ctx.frame.speed(N.k, v2))) found.push_back(base + v2);
-          }
-          set_row(ctx, N, base + v2, g2, v2, r, reach);
-        }
-      }
-      found_begin[static_cast<std::size_t>(ng)] = static_cast<std::int64_t>(found.size());
-    }
-  };
-  pool.parallel_for(items, 1, job, /*two_ended=*/true);
-
-  // The rows in grid order: per acceleration, the items' rows in speed order.
-  std::size_t found_total = 0;
-  for (const auto& found : fs.found) found_total += found.size();
-  resize_with_headroom(N.rows, found_total);  // (its pages touched once)
+  // At most every entry is a row: its pages touched once (resize_with_headroom), then reused.
+  resize_with_headroom(N.rows, entries);
   N.rows.clear();
   N.states = 0;
   N.slots = 0;
   N.reach = LayerReach{};
   N.g_rows.assign(static_cast<std::size_t>(ng) + 1, 0);
   for (int g2i = 0; g2i < ng; ++g2i) {
-    for (std::size_t item = 0; item < items; ++item) {
-      const auto& found = fs.found[item];
-      const auto& fb = fs.found_begin[item];
-      for (std::int64_t i = fb[static_cast<std::size_t>(g2i)]; i < fb[static_cast<std::size_t>(g2i) + 1]; ++i)
-        append_row(N, found[static_cast<std::size_t>(i)]);
+    const int g2 = N.g_min + g2i;
+    const std::int64_t base = static_cast<std::int64_t>(g2i) * nv - N.v_min;  // grid index of v2 = 0
+    for (std::int64_t t0 = N.v_min; t0 <= N.v_max; t0 += kSpeedBlock) {
+      const std::int64_t width = std::min(kSpeedBlock, N.v_max + 1 - t0);
+      std::int64_t lo[kSpeedBlock], hi[kSpeedBlock];  // positions of the speeds t0 + i
+      for (std::int64_t i = 0; i < width; ++i) lo[i] = kNoNextLo, hi[i] = kNoNextHi;
+      for (int ij = -n_j; ij <= n_j; ++ij) {
+        const int g = g2 - ij;
+        if (g < L.g_min || g > L.g_max) continue;
+        const std::int64_t dv = 2 * std::int64_t{g} + ij;  // v2 = v + dv
+        const std::int64_t a = std::max(t0, L.v_min + dv), b = std::min(t0 + width - 1, L.v_max + dv);
+        if (a > b) continue;
+        const auto src = static_cast<std::size_t>(static_cast<std::int64_t>(g - L.g_min) * nv_l + (a - dv - L.v_min));
+        const std::int64_t* __restrict s_lo = L.next_lo.data() + src;
+        const std::int64_t* __restrict s_hi = L.next_hi.data() + src;
+        std::int64_t* __restrict d_lo = lo + (a - t0);
+        std::int64_t* __restrict d_hi = hi + (a - t0);
+        for (std::int64_t i = 0; i <= b - a; ++i) {
+          d_lo[i] = std::min(d_lo[i], s_lo[i] + ij);
+          d_hi[i] = std::max(d_hi[i], s_hi[i] + ij);
+        }
+      }
+      for (std::int64_t i = 0; i < width; ++i) {
+        const std::int64_t v2 = t0 + i;
+        RowSpan r;
+        if (lo[i] <= hi[i]) {
+          r.lo = ctx.cell_of(N.k, g2, lo[i]);
+          r.hi = ctx.cell_of(N.k, g2, hi[i]);
+          if (!trim_row(ctx, N, r, g2, ctx.frame.speed(N.k, v2))) r = RowSpan{};
+        }
+        set_row(ctx, N, base + v2, g2, v2, r, N.reach);
+        if (!r.empty()) append_row(N, base + v2);  // in grid order
+      }
     }
     N.g_rows[static_cast<std::size_t>(g2i) + 1] = static_cast<std::int64_t>(N.rows.size());
   }
-  for (const LayerReach& r : fs.reach) N.reach.merge(r);
   resize_with_headroom(N.row_values, N.rows.size());  // (the sweep writes every entry)
 }
 
 }  // namespace
 
-std::int64_t reachable_set(const PlanContext& ctx, std::vector<WorkLayer>& layers, ThreadPool& pool,
-                           ForwardScratch& scratch) {
+std::int64_t reachable_set(const PlanContext& ctx, std::vector<WorkLayer>& layers) {
   const int n_t = ctx.params.horizon_steps;
   layers.resize(static_cast<std::size_t>(n_t) + 1);
   for (int k = 0; k <= n_t; ++k) clear_layer(layers[static_cast<std::size_t>(k)], k);
@@ -358,7 +332,7 @@ std::int64_t reachable_set(const PlanContext& ctx, std::vector<WorkLayer>& layer
     const WorkLayer& L = layers[static_cast<std::size_t>(k)];
     WorkLayer& N = layers[static_cast<std::size_t>(k) + 1];
     if (L.rows.empty()) break;
-    forward_step(ctx, L, N, pool, scratch);
+    forward_step(ctx, L, N);
     total += N.states;
   }
   return total;
