@@ -177,6 +177,32 @@ TEST(PlannerReuse, AThenBThenAEqualsFreshPlanners) {
   expect_identical(planner.plan(a.problem, a.params), fresh_a);
 }
 
+// A planner reused over a random sequence of problems (exact and thinned lattices, growing and
+// shrinking, 1 and 2 threads) gives what fresh planners give, values included: what one plan
+// leaves in the reused memory (grids, tables, value arrays) never leaks into the next.
+TEST(PlannerReuse, RandomSequenceEqualsFreshPlanners) {
+  std::vector<Case> cs = medium_cases(57, 12, 12);
+  const std::vector<Case> longer = medium_cases(58, 6, 18);
+  cs.insert(cs.end(), longer.begin(), longer.end());
+  std::mt19937_64 rng(57);
+  Planner planner;
+  PlanOptions opt;
+  opt.keep_values = true;
+  for (int i = 0; i < 40; ++i) {
+    Case c = cs[static_cast<std::size_t>(merge_test::uni_int(rng, 0, static_cast<int>(cs.size()) - 1))];
+    c.params.threads = merge_test::uni_int(rng, 1, 2);
+    if (merge_test::uni_int(rng, 0, 1) == 1) c.params.thinning = Thinning{merge_test::uni_int(rng, 2, 9), 0.0};
+    SCOPED_TRACE("step " + std::to_string(i));
+    const PlanResult fresh = plan(c.problem, c.params, opt);
+    const PlanResult reused = planner.plan(c.problem, c.params, opt);
+    expect_identical(reused, fresh);
+    ASSERT_TRUE(fresh.values && reused.values);
+    ASSERT_EQ(fresh.values->layers.size(), reused.values->layers.size());
+    for (std::size_t k = 0; k < fresh.values->layers.size(); ++k)
+      EXPECT_EQ(fresh.values->layers[k].value, reused.values->layers[k].value) << "layer " << k;
+  }
+}
+
 // ---- Value table --------------------------------------------------------------------------------
 
 TEST(ValueTableTest, KeptValuesMatchThePlan) {

@@ -229,3 +229,33 @@ TEST(PaperResults, Scenario2DecelerateThenMergeAtAProperDistance) {
               d.front.m, d.rear.m, d.entered_prohibited, i.front.m, i.rear.m,
               i.entered_prohibited, i.prohibited_steps, i.min_gap_m);
 }
+
+// The simulator's one Planner, reused over a closed loop whose consecutive lattices are alike
+// (what a plan leaves in the reused grids and arrays is most likely to be read by the next one
+// there), gives at every re-plan what a fresh planner gives on the same problem.
+TEST(Simulator, ReusedPlannerEqualsFreshPlannersOverAClosedLoop) {
+  for (const char* name : {"paper_scenario2.json", "paper_scenario1.json"}) {
+    SCOPED_TRACE(name);
+    scenario::Scenario s = load(name);
+    dmdp::LatticeParams& p = s.planner.lattice;
+    p.dt_s = 0.5;
+    p.dj_mps3 = 1.0;
+    p.thinning = dmdp::Thinning{1, 0.5};
+    p.threads = 2;
+    int plans = 0, differ = 0;
+    sim::SimOptions opt;
+    opt.planner = sim::PlannerKind::kDmdp;
+    opt.on_plan = [&](const sim::StepRecord& rec, const dmdp::PlanResult& r) {
+      if (plans++ % 2 != 0) return;  // every other re-plan keeps the suite fast
+      const dmdp::Problem problem =
+          sim::make_problem(s, {rec.a_mps2, rec.v_mps, rec.l_m}, rec.vehicles, rec.merged);
+      const dmdp::PlanResult fresh = dmdp::plan(problem, p);
+      if (fresh.value != r.value || fresh.stats.states != r.stats.states ||
+          fresh.stats.state_action_pairs != r.stats.state_action_pairs)
+        ++differ;
+    };
+    sim::simulate(s, opt);
+    EXPECT_GT(plans, 50);
+    EXPECT_EQ(differ, 0) << "of " << plans / 2 << " re-plans compared";
+  }
+}

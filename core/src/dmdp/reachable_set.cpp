@@ -209,6 +209,14 @@ void clear_layer(WorkLayer& L, int k) {
   L.row_values.clear();
   L.g_rows.assign(1, 0);
   L.reach = LayerReach{};
+  L.tab_min = 0;  // the tables (capacity kept): a layer the forward pass does not reach has none
+  L.vmax_mps.clear();
+  L.att.clear();
+  L.zone.clear();
+  L.open.clear();
+  L.run_end.clear();
+  L.uniform_end.clear();
+  L.att_padded.clear();
   L.states = 0;
   L.slots = 0;  // V and W point into the planner's arena, set after the forward pass
 }
