@@ -268,7 +268,7 @@ void forward_step(const PlanContext& ctx, const WorkLayer& L, WorkLayer& N) {
   N.rows.clear();
   N.states = 0;
   N.slots = 0;
-  N.reach = LayerReach{};
+  LayerReach reach;  // (a local: the stores into the grid may not alias it)
   N.g_rows.assign(static_cast<std::size_t>(ng) + 1, 0);
   for (int g2i = 0; g2i < ng; ++g2i) {
     const int g2 = N.g_min + g2i;
@@ -301,12 +301,13 @@ void forward_step(const PlanContext& ctx, const WorkLayer& L, WorkLayer& N) {
           r.hi = ctx.cell_of(N.k, g2, hi[i]);
           if (!trim_row(ctx, N, r, g2, ctx.frame.speed(N.k, v2))) r = RowSpan{};
         }
-        set_row(ctx, N, base + v2, g2, v2, r, N.reach);
+        set_row(ctx, N, base + v2, g2, v2, r, reach);
         if (!r.empty()) append_row(N, base + v2);  // in grid order
       }
     }
     N.g_rows[static_cast<std::size_t>(g2i) + 1] = static_cast<std::int64_t>(N.rows.size());
   }
+  N.reach = reach;
   resize_with_headroom(N.row_values, N.rows.size());  // (the sweep writes every entry)
 }
 
