@@ -1,17 +1,12 @@
-// Internal pieces of the planner (core/src/dmdp):
-// - the thread pool: every item is run exactly once, in both hand-out orders, and two-ended
-//   hand-out gives the caller the front and worker 1 the back, each in order;
-// - the division-free nearest cell of the thinned lattice equals merge::dmdp::nearest_cell.
+// Internal pieces of the planner (core/src/dmdp): the thread pool runs every item exactly once, in
+// both hand-out orders, and two-ended hand-out gives the caller the front and worker 1 the back,
+// each in order.
 #include <gtest/gtest.h>
 
 #include <atomic>
-#include <cmath>
-#include <utility>
 #include <memory>
-#include <random>
 #include <vector>
 
-#include "engine.hpp"
 #include "thread_pool.hpp"
 
 using merge::dmdp::detail::ThreadPool;
@@ -85,35 +80,5 @@ TEST(ThreadPool, ResizeBetweenCallsKeepsWorking) {
       for (std::size_t i = b; i < e; ++i) sum += i;
     }, true);
     EXPECT_EQ(sum.load(), 999u * 1000u / 2u) << "threads " << threads;
-  }
-}
-
-TEST(NearestCell, FastVersionEqualsTheDivision) {
-  std::mt19937_64 rng(20261213);
-  merge::dmdp::detail::PlanContext ctx;
-  for (std::int64_t m : {2, 3, 7, 12, 48, 96, 1000, 4097}) {
-    ctx.exact = false;
-    ctx.stride = m;
-    ctx.inverse_2stride = 1.0 / (2.0 * static_cast<double>(m));
-    // every position around the cell edges near 0 and near large magnitudes, then random ones
-    for (std::int64_t base : {std::int64_t{0}, std::int64_t{1} << 20, std::int64_t{1} << 40, -(std::int64_t{1} << 40)})
-      for (std::int64_t l = base - 3 * m; l <= base + 3 * m; ++l)
-        ASSERT_EQ(ctx.nearest_cell_fast(l), merge::dmdp::nearest_cell(l, m)) << "l " << l << " m " << m;
-    std::uniform_int_distribution<std::int64_t> any(-(std::int64_t{1} << 49), std::int64_t{1} << 49);
-    for (int i = 0; i < 100000; ++i) {
-      const std::int64_t l = any(rng);
-      ASSERT_EQ(ctx.nearest_cell_fast(l), merge::dmdp::nearest_cell(l, m)) << "l " << l << " m " << m;
-    }
-  }
-  // Positions where the plain product by the reciprocal floors one cell too low (found by
-  // search): the correction must catch them.
-  for (const auto& [m, l] : {std::pair<std::int64_t, std::int64_t>{98, 39130074673725},
-                             {196, 84439559094450}, {206, 14056413803275}, {214, 203260183214677}}) {
-    ctx.stride = m;
-    ctx.inverse_2stride = 1.0 / (2.0 * static_cast<double>(m));
-    const std::int64_t num = 2 * l + m, den = 2 * m;
-    ASSERT_NE(static_cast<std::int64_t>(std::floor(static_cast<double>(num) * ctx.inverse_2stride)), num / den)
-        << "not a hard case: m " << m << " l " << l;
-    EXPECT_EQ(ctx.nearest_cell_fast(l), merge::dmdp::nearest_cell(l, m)) << "m " << m << " l " << l;
   }
 }

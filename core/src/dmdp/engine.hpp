@@ -2,7 +2,6 @@
 // Internal data of one plan: the reachable rows of every time layer, their per-cell tables and
 // values. Shared by reachable_set.cpp (forward pass), value_sweep.cpp (backward pass) and
 // plan_extraction.cpp.
-#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <vector>
@@ -61,35 +60,6 @@ struct RowValue {
   std::int64_t nz_lo = 0, nz_hi = -1;
 };
 
-/// What the non-empty rows of a layer span, for the bounds of the next layer.
-struct LayerReach {
-  int g_first = std::numeric_limits<int>::max(), g_last = std::numeric_limits<int>::min();
-  std::int64_t key_min = std::numeric_limits<std::int64_t>::max();   // min of v + 2g
-  std::int64_t key_max = std::numeric_limits<std::int64_t>::min();   // max of v + 2g
-  std::int64_t next_min = std::numeric_limits<std::int64_t>::max();  // min of next_lo
-  std::int64_t next_max = std::numeric_limits<std::int64_t>::min();  // max of next_hi
-  bool empty() const { return g_first > g_last; }
-  void add(int g, std::int64_t v, std::int64_t next_lo, std::int64_t next_hi) {
-    g_first = g < g_first ? g : g_first;
-    g_last = g > g_last ? g : g_last;
-    const std::int64_t key = v + 2 * std::int64_t{g};
-    key_min = key < key_min ? key : key_min;
-    key_max = key > key_max ? key : key_max;
-    next_min = next_lo < next_min ? next_lo : next_min;
-    next_max = next_hi > next_max ? next_hi : next_max;
-  }
-  void merge(const LayerReach& o) {
-    g_first = o.g_first < g_first ? o.g_first : g_first;
-    g_last = o.g_last > g_last ? o.g_last : g_last;
-    key_min = o.key_min < key_min ? o.key_min : key_min;
-    key_max = o.key_max > key_max ? o.key_max : key_max;
-    next_min = o.next_min < next_min ? o.next_min : next_min;
-    next_max = o.next_max > next_max ? o.next_max : next_max;
-  }
-};
-inline constexpr std::int64_t kNoNextLo = std::int64_t{1} << 60;
-inline constexpr std::int64_t kNoNextHi = -(std::int64_t{1} << 60);
-
 struct WorkLayer {
   int k = 0;
   // The dense grid of rows: g in [g_min, g_max], v in [v_min, v_max].
@@ -101,10 +71,6 @@ struct WorkLayer {
   // rows[g_rows[g - g_min] .. g_rows[g - g_min + 1]) are the rows of acceleration index g (in
   // speed order: `rows` is in grid order).
   std::vector<std::int64_t> g_rows;
-  // For the forward pass (reachable_set): per grid entry, the position index that jerk 0 takes
-  // the row's first (last) cell to; jerk ij adds ij. kNoNextLo / kNoNextHi for an empty row.
-  std::vector<std::int64_t> next_lo, next_hi;
-  LayerReach reach;  // over the non-empty rows
   // Per-position tables of the layer: entry t is position index tab_min + t*tab_step
   // (tab_step = 1 on the exact lattice, the thinning factor otherwise).
   std::int64_t tab_min = 0;
@@ -200,22 +166,11 @@ struct PlanContext {
     // residue(k, g) + d - residue(k+1, g+ij) is a multiple of 6 (see above).
     return (residue(k, g) + d - residue(k + 1, g + ij)) / 6;
   }
-  /// nearest_cell(l, stride) without an integer division: floor((2l + m) / 2m) from a product
-  /// by the reciprocal, corrected to the exact floor (the product is off by less than 1 for
-  /// |l| < 2^50).
-  double inverse_2stride = 0.5 / 6.0;
-  std::int64_t nearest_cell_fast(std::int64_t l) const {
-    const std::int64_t n = 2 * l + stride, q = 2 * stride;
-    auto c = static_cast<std::int64_t>(std::floor(static_cast<double>(n) * inverse_2stride));
-    if (c * q > n) --c;
-    else if ((c + 1) * q <= n) ++c;
-    return c;
-  }
   std::vector<double> accel_factors;  // accel_factor of every allowed g: [g - accel.lo]
   double accel_factor_of(int g) const;
   /// The cell holding position index l in a row of (k, g) (nearest cell when thinned).
   std::int64_t cell_of(int k, int g, std::int64_t l) const {
-    if (!exact) return nearest_cell_fast(l);
+    if (!exact) return nearest_cell(l, stride);
     const std::int64_t d = l - residue(k, g);
     return d >= 0 ? d / 6 : -((-d + 5) / 6);  // floor; exact for reachable positions
   }

@@ -27,7 +27,6 @@ PlanContext make_context(const Problem& problem, const LatticeParams& params) {
     ctx.action_reward.push_back(action_reward(ij * params.dj_mps3, ctx.jerk_norm));
   ctx.exact = ctx.quanta.thinning == 1;
   ctx.stride = ctx.exact ? 6 : ctx.quanta.thinning;
-  ctx.inverse_2stride = 1.0 / (2.0 * static_cast<double>(ctx.stride));
   const std::int64_t ng = std::max<std::int64_t>(0, ctx.accel.hi - ctx.accel.lo + 1);
   for (std::int64_t g = ctx.accel.lo; g <= ctx.accel.hi; ++g)
     ctx.accel_factors.push_back(accel_factor(ctx.frame.accel(static_cast<int>(g)), ctx.accel_norm));
@@ -128,10 +127,34 @@ bool prohibited_cell(const WorkLayer& L, double speed_mps, std::int64_t entry) {
   return L.zone[i] != 0 || speed_mps > L.vmax_mps[i];
 }
 
-// The per-position tables of layer L for the position indices [p_min, p_max] (a superset of the
-// positions of its rows; thinned: multiples of the stride).
-void compute_tables(const PlanContext& ctx, WorkLayer& L, std::int64_t p_min, std::int64_t p_max) {
+// Computes the per-cell tables, trims prohibited ends, lists non-empty rows and their offsets.
+void finalize_layer(const PlanContext& ctx, WorkLayer& L) {
+  resize_with_headroom(L.rows, L.grid.size());  // at most every entry is a row: pages touched once
+  L.rows.clear();
+  std::int64_t p_min = std::numeric_limits<std::int64_t>::max();
+  std::int64_t p_max = std::numeric_limits<std::int64_t>::min();
+  for (std::size_t gi = 0; gi < L.grid.size(); ++gi) {
+    const RowSpan& r = L.grid[gi];
+    if (r.empty()) continue;
+    const int g = L.row_g(static_cast<std::int64_t>(gi));
+    p_min = std::min(p_min, ctx.position_index(L.k, g, r.lo));
+    p_max = std::max(p_max, ctx.position_index(L.k, g, r.hi));
+  }
+  L.states = 0;
+  L.slots = 0;
   L.tab_step = ctx.exact ? 1 : ctx.stride;
+  L.g_rows.assign(static_cast<std::size_t>(std::max(0, L.g_max - L.g_min + 1)) + 1, 0);
+  if (p_min > p_max) {
+    L.tab_min = 0;
+    L.vmax_mps.clear();
+    L.att.clear();
+    L.zone.clear();
+    L.open.clear();
+    L.run_end.clear();
+    L.uniform_end.clear();
+    L.att_padded.clear();
+    return;
+  }
   L.tab_min = p_min;
   L.tab_min_cell = ctx.exact ? 0 : p_min / ctx.stride;  // thinned: p_min is a cell's index
   const auto entries = static_cast<std::size_t>((p_max - p_min) / L.tab_step + 1);
@@ -160,55 +183,38 @@ void compute_tables(const PlanContext& ctx, WorkLayer& L, std::int64_t p_min, st
     const bool alike = same && L.att[i + 1] == L.att[i] && L.zone[i + 1] == L.zone[i];
     L.uniform_end[i] = alike ? L.uniform_end[i + 1] : static_cast<std::int64_t>(i);
   }
-}
-
-// Trims the prohibited cells at both ends of row (g, speed) (the tables must cover it). Returns
-// false if none is left.
-bool trim_row(const PlanContext& ctx, const WorkLayer& L, RowSpan& r, int g, double speed_mps) {
-  while (r.lo <= r.hi && prohibited_cell(L, speed_mps, entry_of(ctx, L, g, r.lo))) ++r.lo;
-  while (r.lo <= r.hi && prohibited_cell(L, speed_mps, entry_of(ctx, L, g, r.hi))) --r.hi;
-  return !r.empty();
-}
-
-// Sets grid entry gi of L to row r of (g, v) (trimmed; empty or not), with its next_lo/next_hi;
-// a non-empty row is added to `reach`.
-void set_row(const PlanContext& ctx, WorkLayer& L, std::int64_t gi, int g, std::int64_t v,
-             const RowSpan& r, LayerReach& reach) {
-  const auto i = static_cast<std::size_t>(gi);
-  if (r.empty()) {
-    L.grid[i] = RowSpan{};
-    L.next_lo[i] = kNoNextLo;
-    L.next_hi[i] = kNoNextHi;
-    return;
+  for (std::size_t gi = 0; gi < L.grid.size(); ++gi) {
+    RowSpan& r = L.grid[gi];
+    if (r.empty()) continue;
+    const int g = L.row_g(static_cast<std::int64_t>(gi));
+    const double speed = ctx.frame.speed(L.k, L.row_v(static_cast<std::int64_t>(gi)));
+    while (r.lo <= r.hi && prohibited_cell(L, speed, entry_of(ctx, L, g, r.lo))) ++r.lo;
+    while (r.lo <= r.hi && prohibited_cell(L, speed, entry_of(ctx, L, g, r.hi))) --r.hi;
+    if (r.empty()) {
+      r = RowSpan{};
+      continue;
+    }
+    r.offset = L.slots + kPad;  // each row has its own padding before and after it
+    r.index = static_cast<std::int64_t>(L.rows.size());
+    L.states += r.size();
+    L.slots += r.size() + 2 * kPad;
+    L.rows.push_back(static_cast<std::int64_t>(gi));
+    ++L.g_rows[static_cast<std::size_t>(g - L.g_min) + 1];
   }
-  L.grid[i] = RowSpan{r.lo, r.hi, 0, -1};
-  // the position moves by 3v + 3g + ij quanta in a step (engine.hpp, PlanContext)
-  const std::int64_t step = 3 * v + 3 * std::int64_t{g};
-  L.next_lo[i] = ctx.position_index(L.k, g, r.lo) + step;
-  L.next_hi[i] = ctx.position_index(L.k, g, r.hi) + step;
-  reach.add(g, v, L.next_lo[i], L.next_hi[i]);
+  for (std::size_t i = 1; i < L.g_rows.size(); ++i) L.g_rows[i] += L.g_rows[i - 1];
+  resize_with_headroom(L.row_values, L.rows.size());  // (the sweep writes every entry)
 }
 
-// Appends the non-empty row at grid index gi to L.rows, with its offset in the value arrays.
-void append_row(WorkLayer& L, std::int64_t gi) {
-  RowSpan& r = L.grid[static_cast<std::size_t>(gi)];
-  r.offset = L.slots + kPad;  // each row has its own padding before and after it
-  r.index = static_cast<std::int64_t>(L.rows.size());
-  L.states += r.size();
-  L.slots += r.size() + 2 * kPad;
-  L.rows.push_back(gi);
-}
-
-void clear_layer(WorkLayer& L, int k) {
+void reset_layer(WorkLayer& L, int k) {
   L.k = k;
   L.g_min = 0;
   L.g_max = -1;
   L.v_min = 0;
   L.v_max = -1;
-  L.rows.clear();  // (the grid keeps its memory: the forward pass overwrites what it uses)
-  L.row_values.clear();
-  L.g_rows.assign(1, 0);
-  L.reach = LayerReach{};
+  L.grid.clear();
+  L.rows.clear();
+  L.states = 0;
+  L.slots = 0;  // V and W point into the planner's arena, set after the forward pass
   L.tab_min = 0;  // the tables (capacity kept): a layer the forward pass does not reach has none
   L.vmax_mps.clear();
   L.att.clear();
@@ -217,131 +223,73 @@ void clear_layer(WorkLayer& L, int k) {
   L.run_end.clear();
   L.uniform_end.clear();
   L.att_padded.clear();
-  L.states = 0;
-  L.slots = 0;  // V and W point into the planner's arena, set after the forward pass
-}
-
-// Successor speeds gathered at once (a vector register's worth of loop iterations, on the stack).
-constexpr std::int64_t kSpeedBlock = 32;
-
-// One step k -> k+1 of the forward pass. The row (k+1, g2, v2) is reached from the rows
-// (k, g2 - ij, v2 - 2(g2 - ij) - ij) by jerk ij: its positions are the hull over them of
-// [next_lo + ij, next_hi + ij] (the nearest cells when thinned: rounding is monotone, so the
-// hull of the rounded positions is the rounding of the hull). So every successor entry is a
-// minimum and a maximum over at most 2 n_j + 1 source entries, and for a fixed ij the sources
-// of consecutive speeds v2 are consecutive entries of one source row of the grid: a vectorised
-// gather, block of speeds by block, instead of a scatter from every source row. The tables of
-// layer k+1 are computed first, on a superset of its positions, so that a row can be trimmed as
-// soon as it is gathered.
-//
-// It runs on the calling thread. Run on both cores of this VM, by blocks of speeds (and then
-// listed in grid order), it was slower in the closed loop (1.8-1.9 against 1.5-1.7 ms per plan
-// on the paper's scenarios, 8 runs each): a line written by one core and read by the other costs
-// a transfer between them, and the rows written here are read by both threads of the sweep.
-void forward_step(const PlanContext& ctx, const WorkLayer& L, WorkLayer& N) {
-  const int k = L.k;
-  const int n_j = ctx.quanta.n_j;
-  const IndexRange& S = ctx.speed[static_cast<std::size_t>(k) + 1];
-  const LayerReach& from = L.reach;
-  N.g_min = static_cast<int>(std::max<std::int64_t>(std::int64_t{from.g_first} - n_j, ctx.accel.lo));
-  N.g_max = static_cast<int>(std::min<std::int64_t>(std::int64_t{from.g_last} + n_j, ctx.accel.hi));
-  N.v_min = std::max(from.key_min - n_j, S.lo);
-  N.v_max = std::min(from.key_max + n_j, S.hi);
-  if (N.g_min > N.g_max || N.v_min > N.v_max) {
-    clear_layer(N, N.k);
-    return;
-  }
-  const int ng = N.g_max - N.g_min + 1;
-  const std::int64_t nv = N.v_max - N.v_min + 1, nv_l = L.v_max - L.v_min + 1;
-  const auto entries = static_cast<std::size_t>(ng) * static_cast<std::size_t>(nv);
-  resize_with_headroom(N.grid, entries);
-  resize_with_headroom(N.next_lo, entries);
-  resize_with_headroom(N.next_hi, entries);
-  if (ctx.exact) {
-    compute_tables(ctx, N, from.next_min - n_j, from.next_max + n_j);
-  } else {
-    compute_tables(ctx, N, nearest_cell(from.next_min - n_j, ctx.stride) * ctx.stride,
-                   nearest_cell(from.next_max + n_j, ctx.stride) * ctx.stride);
-  }
-  // At most every entry is a row: its pages touched once (resize_with_headroom), then reused.
-  resize_with_headroom(N.rows, entries);
-  N.rows.clear();
-  N.states = 0;
-  N.slots = 0;
-  LayerReach reach;  // (a local: the stores into the grid may not alias it)
-  N.g_rows.assign(static_cast<std::size_t>(ng) + 1, 0);
-  for (int g2i = 0; g2i < ng; ++g2i) {
-    const int g2 = N.g_min + g2i;
-    const std::int64_t base = static_cast<std::int64_t>(g2i) * nv - N.v_min;  // grid index of v2 = 0
-    for (std::int64_t t0 = N.v_min; t0 <= N.v_max; t0 += kSpeedBlock) {
-      const std::int64_t width = std::min(kSpeedBlock, N.v_max + 1 - t0);
-      std::int64_t lo[kSpeedBlock], hi[kSpeedBlock];  // positions of the speeds t0 + i
-      for (std::int64_t i = 0; i < width; ++i) lo[i] = kNoNextLo, hi[i] = kNoNextHi;
-      for (int ij = -n_j; ij <= n_j; ++ij) {
-        const int g = g2 - ij;
-        if (g < L.g_min || g > L.g_max) continue;
-        const std::int64_t dv = 2 * std::int64_t{g} + ij;  // v2 = v + dv
-        const std::int64_t a = std::max(t0, L.v_min + dv), b = std::min(t0 + width - 1, L.v_max + dv);
-        if (a > b) continue;
-        const auto src = static_cast<std::size_t>(static_cast<std::int64_t>(g - L.g_min) * nv_l + (a - dv - L.v_min));
-        const std::int64_t* __restrict s_lo = L.next_lo.data() + src;
-        const std::int64_t* __restrict s_hi = L.next_hi.data() + src;
-        std::int64_t* __restrict d_lo = lo + (a - t0);
-        std::int64_t* __restrict d_hi = hi + (a - t0);
-        for (std::int64_t i = 0; i <= b - a; ++i) {
-          d_lo[i] = std::min(d_lo[i], s_lo[i] + ij);
-          d_hi[i] = std::max(d_hi[i], s_hi[i] + ij);
-        }
-      }
-      for (std::int64_t i = 0; i < width; ++i) {
-        const std::int64_t v2 = t0 + i;
-        RowSpan r;
-        if (lo[i] <= hi[i]) {
-          r.lo = ctx.cell_of(N.k, g2, lo[i]);
-          r.hi = ctx.cell_of(N.k, g2, hi[i]);
-          if (!trim_row(ctx, N, r, g2, ctx.frame.speed(N.k, v2))) r = RowSpan{};
-        }
-        set_row(ctx, N, base + v2, g2, v2, r, reach);
-        if (!r.empty()) append_row(N, base + v2);  // in grid order
-      }
-    }
-    N.g_rows[static_cast<std::size_t>(g2i) + 1] = static_cast<std::int64_t>(N.rows.size());
-  }
-  N.reach = reach;
-  resize_with_headroom(N.row_values, N.rows.size());  // (the sweep writes every entry)
 }
 
 }  // namespace
 
 std::int64_t reachable_set(const PlanContext& ctx, std::vector<WorkLayer>& layers) {
   const int n_t = ctx.params.horizon_steps;
+  const int n_j = ctx.quanta.n_j;
   layers.resize(static_cast<std::size_t>(n_t) + 1);
-  for (int k = 0; k <= n_t; ++k) clear_layer(layers[static_cast<std::size_t>(k)], k);
+  for (int k = 0; k <= n_t; ++k) reset_layer(layers[static_cast<std::size_t>(k)], k);
 
-  // Layer 0: the initial state's row, with tables on its one cell.
   WorkLayer& first = layers[0];
   const LatticeIndex& s0 = ctx.frame.initial;
   first.g_min = first.g_max = s0.g;
   first.v_min = first.v_max = s0.v;
-  first.grid.resize(1);
-  first.next_lo.resize(1);
-  first.next_hi.resize(1);
-  RowSpan r0;
-  r0.lo = r0.hi = ctx.cell_of(0, s0.g, s0.l);
-  const std::int64_t p0 = ctx.position_index(0, s0.g, r0.lo);
-  compute_tables(ctx, first, p0, p0);
-  if (!trim_row(ctx, first, r0, s0.g, ctx.frame.speed(0, s0.v))) r0 = RowSpan{};
-  set_row(ctx, first, 0, s0.g, s0.v, r0, first.reach);
-  if (!r0.empty()) append_row(first, 0);
-  first.g_rows = {0, static_cast<std::int64_t>(first.rows.size())};
-  first.row_values.resize(first.rows.size());
+  first.grid.assign(1, RowSpan{});
+  first.grid[0].lo = first.grid[0].hi = ctx.cell_of(0, s0.g, s0.l);
+  finalize_layer(ctx, first);
   std::int64_t total = first.states;
 
   for (int k = 0; k < n_t; ++k) {
     const WorkLayer& L = layers[static_cast<std::size_t>(k)];
     WorkLayer& N = layers[static_cast<std::size_t>(k) + 1];
     if (L.rows.empty()) break;
-    forward_step(ctx, L, N);
+    const IndexRange& S = ctx.speed[static_cast<std::size_t>(k) + 1];
+    // Bounding grid of the successor rows.
+    int g_lo = std::numeric_limits<int>::max(), g_hi = std::numeric_limits<int>::min();
+    std::int64_t v_lo = std::numeric_limits<std::int64_t>::max();
+    std::int64_t v_hi = std::numeric_limits<std::int64_t>::min();
+    for (std::int64_t gi : L.rows) {
+      const int g = L.row_g(gi);
+      const std::int64_t v = L.row_v(gi);
+      g_lo = std::min(g_lo, g - n_j);
+      g_hi = std::max(g_hi, g + n_j);
+      v_lo = std::min(v_lo, v + 2 * std::int64_t{g} - n_j);
+      v_hi = std::max(v_hi, v + 2 * std::int64_t{g} + n_j);
+    }
+    N.g_min = static_cast<int>(std::max<std::int64_t>(g_lo, ctx.accel.lo));
+    N.g_max = static_cast<int>(std::min<std::int64_t>(g_hi, ctx.accel.hi));
+    N.v_min = std::max(v_lo, S.lo);
+    N.v_max = std::min(v_hi, S.hi);
+    if (N.g_min > N.g_max || N.v_min > N.v_max) {
+      N.g_min = 0, N.g_max = -1, N.v_min = 0, N.v_max = -1;
+      break;
+    }
+    resize_with_headroom(N.grid, static_cast<std::size_t>(N.g_max - N.g_min + 1) *
+                                     static_cast<std::size_t>(N.v_max - N.v_min + 1));
+    std::fill(N.grid.begin(), N.grid.end(), RowSpan{});
+    // Action ij of row (g, v) reaches (g + ij, v + 2g + ij): grid index base + ij * (nv + 1).
+    const std::int64_t nv = N.v_max - N.v_min + 1;
+    for (std::int64_t gi : L.rows) {
+      const RowSpan& r = L.grid[static_cast<std::size_t>(gi)];
+      const int g = L.row_g(gi);
+      const std::int64_t v = L.row_v(gi);
+      const std::int64_t v2 = v + 2 * std::int64_t{g};  // successor speed for ij = 0
+      // the actions that stay in the grid (the others are not available: |a| > a_max, v < 0
+      // or v > v_cap)
+      const std::int64_t ij_lo = std::max<std::int64_t>({-n_j, N.g_min - g, N.v_min - v2});
+      const std::int64_t ij_hi = std::min<std::int64_t>({n_j, N.g_max - g, N.v_max - v2});
+      if (ij_lo > ij_hi) continue;
+      RowSpan* t = N.grid.data() + (g + ij_lo - N.g_min) * nv + (v2 + ij_lo - N.v_min);
+      for (std::int64_t ij = ij_lo; ij <= ij_hi; ++ij, t += nv + 1) {
+        const std::int64_t off = ctx.shift(k, g, v, static_cast<int>(ij));
+        t->lo = std::min(t->lo, r.lo + off);
+        t->hi = std::max(t->hi, r.hi + off);
+      }
+    }
+    finalize_layer(ctx, N);
     total += N.states;
   }
   return total;
@@ -351,10 +299,7 @@ std::size_t plan_bytes(const std::vector<WorkLayer>& layers) {
   std::size_t bytes = 0;
   for (const WorkLayer& L : layers) {
     bytes += static_cast<std::size_t>(L.slots) * 2 * sizeof(double);
-    // (a layer's grid may hold more entries than its bounds use, from earlier plans)
-    const std::size_t grid_entries = L.g_min > L.g_max || L.v_min > L.v_max
-        ? 0 : static_cast<std::size_t>(L.g_max - L.g_min + 1) * static_cast<std::size_t>(L.v_max - L.v_min + 1);
-    bytes += grid_entries * (sizeof(RowSpan) + 2 * sizeof(std::int64_t)) + L.rows.size() * sizeof(std::int64_t);
+    bytes += L.grid.size() * sizeof(RowSpan) + L.rows.size() * sizeof(std::int64_t);
     bytes += L.vmax_mps.size() * (3 * sizeof(double) + 2 * sizeof(std::int64_t) + 1);
     bytes += L.att_padded.size() * sizeof(double);
   }
