@@ -24,6 +24,9 @@ void resize_with_headroom(std::vector<T>& v, std::size_t n) {
   v.resize(n);
 }
 
+/// Speeds per block of a layer's rows (WorkLayer::block_rows): the sweep's threads take blocks.
+inline constexpr std::int64_t kSpeedBlock = 16;
+
 /// The sweep keeps one row's actions on the stack: n_j may not exceed this.
 inline constexpr int kMaxJerkLevels = 64;
 /// Cells per vector block of the sweep, and the zeros stored before and after every row so that
@@ -68,9 +71,11 @@ struct WorkLayer {
   std::vector<RowSpan> grid;
   std::vector<std::int64_t> rows;  // grid indices of the non-empty rows, in grid order
   std::vector<RowValue> row_values;  // per row of `rows`: written by the sweep for every row
-  // rows[g_rows[g - g_min] .. g_rows[g - g_min + 1]) are the rows of acceleration index g (in
-  // speed order: `rows` is in grid order).
-  std::vector<std::int64_t> g_rows;
+  // The rows by blocks of kSpeedBlock speeds from v_min, for the sweep's threads: the rows of
+  // acceleration index g with a speed in block b are rows[i] for i in [block_rows[j],
+  // block_rows[j + 1]), j = (g - g_min) * speed_blocks() + b (`rows` is in grid order).
+  std::vector<std::int64_t> block_rows;
+  std::int64_t speed_blocks() const { return (v_max - v_min + kSpeedBlock) / kSpeedBlock; }
   // Per-position tables of the layer: entry t is position index tab_min + t*tab_step
   // (tab_step = 1 on the exact lattice, the thinning factor otherwise).
   std::int64_t tab_min = 0;

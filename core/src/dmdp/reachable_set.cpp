@@ -143,7 +143,8 @@ void finalize_layer(const PlanContext& ctx, WorkLayer& L) {
   L.states = 0;
   L.slots = 0;
   L.tab_step = ctx.exact ? 1 : ctx.stride;
-  L.g_rows.assign(static_cast<std::size_t>(std::max(0, L.g_max - L.g_min + 1)) + 1, 0);
+  const std::int64_t blocks = L.speed_blocks();
+  L.block_rows.assign(static_cast<std::size_t>(std::max(0, L.g_max - L.g_min + 1) * blocks) + 1, 0);
   if (p_min > p_max) {
     L.tab_min = 0;
     L.vmax_mps.clear();
@@ -199,9 +200,10 @@ void finalize_layer(const PlanContext& ctx, WorkLayer& L) {
     L.states += r.size();
     L.slots += r.size() + 2 * kPad;
     L.rows.push_back(static_cast<std::int64_t>(gi));
-    ++L.g_rows[static_cast<std::size_t>(g - L.g_min) + 1];
+    const std::int64_t v = L.row_v(static_cast<std::int64_t>(gi));
+    ++L.block_rows[static_cast<std::size_t>((g - L.g_min) * blocks + (v - L.v_min) / kSpeedBlock) + 1];
   }
-  for (std::size_t i = 1; i < L.g_rows.size(); ++i) L.g_rows[i] += L.g_rows[i - 1];
+  for (std::size_t i = 1; i < L.block_rows.size(); ++i) L.block_rows[i] += L.block_rows[i - 1];
   resize_with_headroom(L.row_values, L.rows.size());  // (the sweep writes every entry)
 }
 

@@ -46,11 +46,6 @@
 namespace merge::dmdp::detail {
 namespace {
 
-// The threads take the rows of a layer in blocks of kSpeedBlock speeds (every acceleration), two
-// ended (ThreadPool): a row's successors have nearly its speed, so they were mostly computed by
-// the same thread, in its cache.
-constexpr std::int64_t kSpeedBlock = 16;
-
 // One available action of a row: the cells [c0, c1] (relative to the row's first cell) whose
 // successors are stored, and where they are: successor of cell c at W/V[base + c].
 struct ActionSlice {
@@ -291,15 +286,10 @@ bool uniform_tables(const PlanContext& ctx, const WorkLayer& L, int g, const Row
 // (block+1)*kSpeedBlock), acceleration after acceleration.
 template <class Fn>
 void for_rows_in_block(const WorkLayer& L, std::size_t block, Fn&& fn) {
-  const std::int64_t nv = L.v_max - L.v_min + 1;
-  const auto v0 = static_cast<std::int64_t>(block) * kSpeedBlock;  // relative to v_min
+  const std::int64_t blocks = L.speed_blocks();
   for (int g = L.g_min; g <= L.g_max; ++g) {
-    const std::int64_t* first = L.rows.data() + L.g_rows[static_cast<std::size_t>(g - L.g_min)];
-    const std::int64_t* last = L.rows.data() + L.g_rows[static_cast<std::size_t>(g - L.g_min) + 1];
-    const std::int64_t base = static_cast<std::int64_t>(g - L.g_min) * nv;  // grid index of v_min
-    const std::int64_t end = base + std::min(nv, v0 + kSpeedBlock);
-    for (const std::int64_t* it = std::lower_bound(first, last, base + v0); it != last && *it < end; ++it)
-      fn(*it);
+    const auto j = static_cast<std::size_t>((g - L.g_min) * blocks + static_cast<std::int64_t>(block));
+    for (std::int64_t i = L.block_rows[j]; i < L.block_rows[j + 1]; ++i) fn(L.rows[static_cast<std::size_t>(i)]);
   }
 }
 
@@ -435,8 +425,7 @@ std::int64_t value_sweep(const PlanContext& ctx, std::vector<WorkLayer>& layers,
       for (std::size_t block = begin; block < end; ++block)
         for_rows_in_block(L, block, [&](std::int64_t gi) { compute_row(gi, worker); });
     };
-    const auto blocks = static_cast<std::size_t>((L.v_max - L.v_min + kSpeedBlock) / kSpeedBlock);
-    pool.parallel_for(blocks, 1, job, /*two_ended=*/true);
+    pool.parallel_for(static_cast<std::size_t>(L.speed_blocks()), 1, job, /*two_ended=*/true);
   }
   std::int64_t total = 0;
   for (int w = 0; w < workers; ++w) total += pairs[static_cast<std::size_t>(w) * 8];
