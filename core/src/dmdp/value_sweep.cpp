@@ -7,7 +7,7 @@
 // take blocks of speeds from the two ends of the layer (kSpeedBlock): a row's successors have
 // nearly its speed, so a thread mostly reads values it wrote itself, from its own cache. On this
 // VM, where a value written by the other core costs a transfer between cores, this made the
-// 2-thread sweep 1.5 to 2 times faster than handing out rows in turn.
+// 2-thread sweep 1.4 to 1.5 times faster than handing out rows in turn (README, Performance).
 //
 // A row (k, g, v) and action j lead to the row (k+1, g+j, v+2g+j) with every cell shifted by the
 // same amount (PlanContext::shift), so a row's Q values for one action read one contiguous slice
