@@ -269,9 +269,9 @@ std::int64_t reachable_set(const PlanContext& ctx, std::vector<WorkLayer>& layer
       N.g_min = 0, N.g_max = -1, N.v_min = 0, N.v_max = -1;
       break;
     }
+    // (reset_layer emptied the grid: every entry is constructed empty here)
     resize_with_headroom(N.grid, static_cast<std::size_t>(N.g_max - N.g_min + 1) *
                                      static_cast<std::size_t>(N.v_max - N.v_min + 1));
-    std::fill(N.grid.begin(), N.grid.end(), RowSpan{});
     // Action ij of row (g, v) reaches (g + ij, v + 2g + ij): grid index base + ij * (nv + 1).
     const std::int64_t nv = N.v_max - N.v_min + 1;
     for (std::int64_t gi : L.rows) {
