@@ -88,8 +88,10 @@ struct WorkLayer {
   std::vector<double> open;        // 0 inside a prohibited zone, else 1 (a multiplier)
   std::vector<std::int64_t> run_end;  // last entry of the run of equal v_max containing entry t
   std::vector<std::int64_t> uniform_end;  // last entry of the run of equal v_max, att and zone
-  // Values of the stored states, row after row, each row between its own kPad zeros before and
-  // after it (written with the row; a uniform row writes neither, nothing reads it densely).
+  // Values of the stored states, row after row, each row between its own kPad slots before and
+  // after it. The sweep writes a row's computed cells [h0, h1] and kPad zeros on either side of
+  // them (value_sweep.cpp, finish_row); the rest of the row, outside [nz_lo, nz_hi], is never
+  // read (value_at returns 0 there), and a uniform row writes nothing.
   // In the plan's arena (Planner: one buffer for all layers, so that a closed loop whose layers
   // change size does not reallocate): `slots` entries each.
   double* V = nullptr;  // V(s)
