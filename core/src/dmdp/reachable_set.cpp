@@ -284,8 +284,9 @@ std::int64_t reachable_set(const PlanContext& ctx, std::vector<WorkLayer>& layer
       const std::int64_t ij_lo = std::max<std::int64_t>({-n_j, N.g_min - g, N.v_min - v2});
       const std::int64_t ij_hi = std::min<std::int64_t>({n_j, N.g_max - g, N.v_max - v2});
       if (ij_lo > ij_hi) continue;
-      RowSpan* t = N.grid.data() + (g + ij_lo - N.g_min) * nv + (v2 + ij_lo - N.v_min);
-      for (std::int64_t ij = ij_lo; ij <= ij_hi; ++ij, t += nv + 1) {
+      std::int64_t ti = (g + ij_lo - N.g_min) * nv + (v2 + ij_lo - N.v_min);  // an index, not a
+      for (std::int64_t ij = ij_lo; ij <= ij_hi; ++ij, ti += nv + 1) {         // pointer past the end
+        RowSpan* t = &N.grid[static_cast<std::size_t>(ti)];
         const std::int64_t off = ctx.shift(k, g, v, static_cast<int>(ij));
         t->lo = std::min(t->lo, r.lo + off);
         t->hi = std::max(t->hi, r.hi + off);

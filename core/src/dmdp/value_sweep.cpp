@@ -352,8 +352,10 @@ std::int64_t value_sweep(const PlanContext& ctx, std::vector<WorkLayer>& layers,
         const int ij_hi = static_cast<int>(std::min<std::int64_t>({n_j, N->g_max - g, N->v_max - v2_0}));
         if (ij_lo <= ij_hi) count += n * (ij_hi - ij_lo + 1);
         const std::int64_t nv2 = N->v_max - N->v_min + 1;
-        const RowSpan* r2 = ij_lo <= ij_hi ? N->grid.data() + N->grid_index(g + ij_lo, v2_0 + ij_lo) : nullptr;
-        for (int ij = ij_lo; ij <= ij_hi; ++ij, r2 += nv2 + 1) {
+        // successor of action ij at grid index i2 (an index, not a pointer stepped past the end)
+        std::int64_t i2 = ij_lo <= ij_hi ? N->grid_index(g + ij_lo, v2_0 + ij_lo) : 0;
+        for (int ij = ij_lo; ij <= ij_hi; ++ij, i2 += nv2 + 1) {
+          const RowSpan* r2 = &N->grid[static_cast<std::size_t>(i2)];
           if (r2->empty()) continue;  // every successor prohibited: Q = 0
           const RowValue& rv2 = N->row_values[static_cast<std::size_t>(r2->index)];
           if (rv2.nz_lo > rv2.nz_hi) continue;  // a row of zeros: Q = 0
