@@ -127,6 +127,18 @@ bool prohibited_cell(const WorkLayer& L, double speed_mps, std::int64_t entry) {
   return L.zone[i] != 0 || speed_mps > L.vmax_mps[i];
 }
 
+// No per-position tables (their capacity is kept for the next plan).
+void clear_tables(WorkLayer& L) {
+  L.tab_min = 0;
+  L.vmax_mps.clear();
+  L.att.clear();
+  L.zone.clear();
+  L.open.clear();
+  L.run_end.clear();
+  L.uniform_end.clear();
+  L.att_padded.clear();
+}
+
 // Computes the per-cell tables, trims prohibited ends, lists non-empty rows and their offsets.
 void finalize_layer(const PlanContext& ctx, WorkLayer& L) {
   resize_with_headroom(L.rows, L.grid.size());  // at most every entry is a row: pages touched once
@@ -146,14 +158,7 @@ void finalize_layer(const PlanContext& ctx, WorkLayer& L) {
   const std::int64_t blocks = L.speed_blocks();
   L.block_rows.assign(static_cast<std::size_t>(std::max(0, L.g_max - L.g_min + 1) * blocks) + 1, 0);
   if (p_min > p_max) {
-    L.tab_min = 0;
-    L.vmax_mps.clear();
-    L.att.clear();
-    L.zone.clear();
-    L.open.clear();
-    L.run_end.clear();
-    L.uniform_end.clear();
-    L.att_padded.clear();
+    clear_tables(L);
     return;
   }
   L.tab_min = p_min;
@@ -217,14 +222,7 @@ void reset_layer(WorkLayer& L, int k) {
   L.rows.clear();
   L.states = 0;
   L.slots = 0;  // V and W point into the planner's arena, set after the forward pass
-  L.tab_min = 0;  // the tables (capacity kept): a layer the forward pass does not reach has none
-  L.vmax_mps.clear();
-  L.att.clear();
-  L.zone.clear();
-  L.open.clear();
-  L.run_end.clear();
-  L.uniform_end.clear();
-  L.att_padded.clear();
+  clear_tables(L);  // a layer the forward pass does not reach has none
 }
 
 }  // namespace
