@@ -51,7 +51,7 @@ file(GLOB MERGE_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp AND TARGET merge_sim)
   add_executable(merge-studio ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp ${MERGE_CLI_SOURCES})
   target_include_directories(merge-studio PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(merge-studio PRIVATE merge_sim merge_render merge_warnings)
+  target_link_libraries(merge-studio PRIVATE merge_sim merge_study merge_render merge_warnings)
   set_target_properties(merge-studio PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 endif()
 

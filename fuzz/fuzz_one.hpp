@@ -18,6 +18,7 @@
 #include "merge/scenario/scenario_io.hpp"
 #include "merge/sim/metrics.hpp"
 #include "merge/sim/run_io.hpp"
+#include "merge/sim/problem_builder.hpp"
 #include "merge/sim/simulator.hpp"
 
 namespace merge::fuzz {
@@ -72,11 +73,8 @@ inline bool run_one(const std::uint8_t* data, std::size_t size) {
   } catch (const scenario::ScenarioError&) {
     return true;  // the clamping above may break a rule (e.g. a_max vs. |a|); nothing to plan
   }
-  std::vector<sim::VehicleSample> at0;
-  for (const auto& v : s.vehicles) at0.push_back({v.l_m, v.v_mps, 0.0});
   dmdp::Planner planner;
-  const dmdp::PlanResult r = planner.plan(
-      sim::make_problem(s, {s.ego.a_mps2, s.ego.v_mps, s.ego.l_m}, at0, false), p);
+  const dmdp::PlanResult r = planner.plan(sim::initial_problem(s), p);
   if (r.status.ok()) {
     if (!std::isfinite(r.value)) bug("non-finite plan value");
     for (const auto& t : r.trajectory)

@@ -8,12 +8,13 @@
 #include "cli/summary.hpp"
 #include "merge/scenario/scenario_io.hpp"
 #include "merge/sim/simulator.hpp"
+#include "merge/study/planner_config.hpp"
 
 namespace merge::cli {
 namespace {
 
 const char* kHelp =
-    "usage: merge-studio batch DIR|FILE... [--set key=v1[,v2...] ...] [--planner dmdp|idm|both]\n"
+    "usage: merge-studio batch DIR|FILE... [--set key=v1[,v2...] ...] [--planner LIST]\n"
     "                                      [--out summary.csv|summary.json]\n"
     "\n"
     "Closed-loop runs of many scenarios (a DIR means every *.json in it, sorted) over the\n"
@@ -23,7 +24,8 @@ const char* kHelp =
     "  --set key=values  a sweep axis: key is a dotted path or a JSON pointer into the scenario\n"
     "                    (planner.lattice.gamma, vehicles.1.v_mps, /sim/duration_s), values are\n"
     "                    JSON, comma-separated; e.g. --set planner.lattice.gamma=0.9,0.95,0.99\n"
-    "  --planner P       dmdp (default), idm or both\n"
+    "  --planner LIST    comma-separated from: safe or dmdp (default: the DMDP planner as the file\n"
+    "                    sets it), bounded, paper, idm; both = dmdp,idm\n"
     "  --out FILE        summary file (.csv or .json)\n"
     "\n"
     "Every combination is validated before anything runs. Exit status: 0 every run completed,\n"
@@ -41,12 +43,9 @@ void progress(std::size_t done, std::size_t total, const std::string& what) {
 int run_batch(const std::vector<std::string>& args) {
   const ParsedArgs p = parse_args(args, {"set", "planner", "out"});
   if (p.positional.empty()) throw UsageError("batch wants a DIR or scenario FILEs");
-  std::vector<sim::PlannerKind> planners{sim::PlannerKind::kDmdp};
-  if (auto pl = p.get("planner")) {
-    if (*pl == "both") planners = {sim::PlannerKind::kDmdp, sim::PlannerKind::kIdm};
-    else if (*pl == "idm") planners = {sim::PlannerKind::kIdm};
-    else if (*pl != "dmdp") throw UsageError("--planner must be dmdp, idm or both, got '" + *pl + "'");
-  }
+  std::string list = p.get("planner").value_or("dmdp");
+  if (list == "both") list = "dmdp,idm";
+  const std::vector<study::PlannerConfig> planners = planner_list(list);
   const std::string out = p.get("out").value_or("");
   const bool json_out = out.size() >= 5 && out.compare(out.size() - 5, 5, ".json") == 0;
   if (!out.empty() && !json_out && !(out.size() >= 4 && out.compare(out.size() - 4, 4, ".csv") == 0))
@@ -71,7 +70,7 @@ int run_batch(const std::vector<std::string>& args) {
   struct Job {
     std::string file, overrides;
     scenario::Scenario s;
-    sim::PlannerKind kind;
+    study::PlannerConfig planner;
   };
   std::vector<Job> jobs;
   for (const auto& f : files)
@@ -79,36 +78,44 @@ int run_batch(const std::vector<std::string>& args) {
       scenario::Scenario s = load_with_overrides(f, c);
       std::string text;
       for (const auto& o : c) text += (text.empty() ? "" : " ") + o.text;
-      for (auto k : planners) jobs.push_back({f.string(), text, s, k});
+      for (study::PlannerConfig k : planners) {
+        // "dmdp" runs the DMDP planner as the file sets it (its model and prediction).
+        if (k.label() == "dmdp") {
+          k.model = s.planner.model;
+          k.prediction = s.planner.prediction;
+        }
+        jobs.push_back({f.string(), text, s, k});
+      }
     }
 
   std::vector<SummaryRow> rows;
   bool failed = false;
   for (std::size_t i = 0; i < jobs.size(); ++i) {
-    progress(i, jobs.size(), jobs[i].s.name + " " + sim::to_string(jobs[i].kind));
-    sim::SimOptions opt;
-    opt.planner = jobs[i].kind;
-    const sim::Run run = sim::simulate(jobs[i].s, opt);
+    progress(i, jobs.size(), jobs[i].s.name + " " + jobs[i].planner.label());
+    const sim::Run run = study::run_planner(jobs[i].s, jobs[i].planner);
     if (run.failed()) failed = true;
     if (run.end == sim::EndReason::kPlannerError) {
       std::cerr << "\n" << jobs[i].file << ": planner refused a request: " << run.error << "\n";
     }
-    rows.push_back({jobs[i].file, jobs[i].s.name, sim::to_string(jobs[i].kind), jobs[i].overrides,
-                    sim::compute_metrics(run, jobs[i].s)});
+    rows.push_back({jobs[i].file, jobs[i].s.name, jobs[i].planner.label(), jobs[i].overrides,
+                    sim::compute_metrics(run, study::configured(jobs[i].s, jobs[i].planner))});
   }
   progress(jobs.size(), jobs.size(), "done");
   std::cerr << "\n";
-  // The safety tally (docs/hardening.md): runs that entered a real prohibited zone, lane-end
-  // violations, runs that needed the fallback.
-  int prohibited = 0, lane_end = 0, fell_back = 0;
+  // The safety tally (docs/safety.md): unsafe runs and why, runs that needed a fallback.
+  int unsafe = 0, prohibited = 0, lane_end = 0, collisions = 0, fell_back = 0;
   for (const auto& r : rows) {
-    prohibited += r.metrics.entered_prohibited;
+    const sim::SafetyMeasures& q = r.metrics.safety;
+    unsafe += q.unsafe;
+    prohibited += q.prohibited_steps_before_merge > 0;
     lane_end += r.metrics.lane_end_violation;
+    collisions += q.collision;
     fell_back += r.metrics.fallbacks > 0;
   }
-  std::cerr << "batch: " << rows.size() << " runs, " << prohibited
-            << " entered a prohibited zone, " << lane_end << " lane-end violations, " << fell_back
-            << " used the fallback\n";
+  std::cerr << "batch: " << rows.size() << " runs, " << unsafe << " unsafe (" << prohibited
+            << " entered a prohibited zone before the merge, " << lane_end
+            << " reached the lane end unmerged, " << collisions << " collided), " << fell_back
+            << " used a fallback\n";
   write_output(out, json_out ? json_table(rows) : csv_table(rows));
   return failed ? kExitFailed : kExitOk;
 }

@@ -13,6 +13,7 @@
 #include "merge/dmdp/planner.hpp"
 #include "merge/scenario/scenario_io.hpp"
 #include "merge/sim/metrics.hpp"
+#include "merge/sim/problem_builder.hpp"
 #include "merge/sim/simulator.hpp"
 
 namespace merge::cli {
@@ -91,7 +92,7 @@ RunFigures bench_run(const scenario::Scenario& base, const std::string& grid, in
   double states = 0, pairs = 0, total_ms = 0;
   sim::SimOptions opt;
   opt.planner = sim::PlannerKind::kDmdp;
-  opt.on_plan = [&](const sim::StepRecord& rec, const dmdp::PlanResult& r) {
+  opt.on_plan = [&](const sim::StepRecord&, const dmdp::Problem& problem, const dmdp::PlanResult& r) {
     ms.push_back(r.stats.total_ms);
     states += static_cast<double>(r.stats.states);
     pairs += static_cast<double>(r.stats.state_action_pairs);
@@ -99,7 +100,7 @@ RunFigures bench_run(const scenario::Scenario& base, const std::string& grid, in
     f.states_max = std::max(f.states_max, r.stats.states);
     f.plan_mib_max = std::max(f.plan_mib_max, mib(static_cast<double>(r.stats.bytes)));
     PlanSample p;
-    p.problem = sim::make_problem(s, {rec.a_mps2, rec.v_mps, rec.l_m}, rec.vehicles, rec.merged);
+    p.problem = problem;
     p.ms = r.stats.total_ms;
     p.value = r.value;
     plans.push_back(std::move(p));
@@ -207,8 +208,7 @@ nlohmann::json thinning(const std::vector<scenario::Scenario>& scenarios, int th
     exact.planner.lattice = reference_grid("R1", threads);
     exact.planner.lattice.thinning = {1, 0.0};
     thin.planner.lattice = reference_grid("R1", threads);
-    const dmdp::Problem pr = sim::make_problem(s0, {s0.ego.a_mps2, s0.ego.v_mps, s0.ego.l_m},
-                                               sim::initial_samples(s0), false);
+    const dmdp::Problem pr = sim::initial_problem(s0);
     dmdp::Planner planner;  // each plan twice: the second is timed, on warm memory
     planner.plan(pr, exact.planner.lattice);
     const dmdp::PlanResult re = planner.plan(pr, exact.planner.lattice);

@@ -11,13 +11,17 @@ namespace merge::cli {
 namespace {
 
 const char* kHelp =
-    "usage: merge-studio compare FILE... [--format markdown|csv|json] [--out FILE]\n"
-    "                                    [--set key=value ...]\n"
+    "usage: merge-studio compare FILE... [--planners LIST] [--format markdown|csv|json]\n"
+    "                                    [--out FILE] [--set key=value ...]\n"
     "\n"
-    "Runs the closed loop with the DMDP planner and with the IDM baseline on every scenario\n"
-    "and prints one table, the two planners' rows side by side (Markdown by default).\n"
-    "Columns: docs/simulation.md, \"Metrics\".\n"
+    "Runs the closed loop with each planner of LIST on every scenario and prints one table,\n"
+    "the planners' rows side by side (Markdown by default). Columns: docs/simulation.md,\n"
+    "\"Metrics\".\n"
     "\n"
+    "  --planners LIST  comma-separated from: safe (the DMDP planner as the file sets it; the\n"
+    "                   safe model by default), bounded (the safe model with bounded-acceleration\n"
+    "                   prediction), paper (the paper's closed loop, to see what the safety\n"
+    "                   additions change), idm; default safe,idm\n"
     "  --format F       markdown (default), csv or json\n"
     "  --out FILE       write the table there (atomically) instead of stdout\n"
     "  --set key=value  override a field of every scenario (repeatable)\n"
@@ -26,9 +30,10 @@ const char* kHelp =
     "violations are results, shown in the table), 1 a planner refused a request, 2 bad input.\n";
 
 int run_compare(const std::vector<std::string>& args) {
-  const ParsedArgs p = parse_args(args, {"format", "out", "set"});
+  const ParsedArgs p = parse_args(args, {"format", "out", "set", "planners"});
   if (p.positional.empty()) throw UsageError("compare wants at least one scenario FILE");
   const std::string format = p.get("format").value_or("markdown");
+  const std::vector<study::PlannerConfig> planners = planner_list(p.get("planners").value_or("safe,idm"));
   if (format != "markdown" && format != "csv" && format != "json")
     throw UsageError("--format must be markdown, csv or json, got '" + format + "'");
   const std::vector<Override> ov = single_overrides(p, "compare");
@@ -37,17 +42,21 @@ int run_compare(const std::vector<std::string>& args) {
   std::vector<SummaryRow> rows;
   bool failed = false;
   for (std::size_t i = 0; i < scenarios.size(); ++i) {
-    for (const auto kind : {sim::PlannerKind::kDmdp, sim::PlannerKind::kIdm}) {
-      std::cerr << "compare: " << scenarios[i].name << " (" << sim::to_string(kind) << ")\n";
-      sim::SimOptions opt;
-      opt.planner = kind;
-      const sim::Run run = sim::simulate(scenarios[i], opt);
+    for (study::PlannerConfig pc : planners) {
+      // "safe" runs the DMDP planner as the file sets it (its model and prediction).
+      if (pc.kind == sim::PlannerKind::kDmdp && pc.model == scenario::PlannerModel::kSafe &&
+          pc.prediction.kind == scenario::PredictionKind::kConstantSpeed) {
+        pc.model = scenarios[i].planner.model;
+        pc.prediction = scenarios[i].planner.prediction;
+      }
+      std::cerr << "compare: " << scenarios[i].name << " (" << pc.label() << ")\n";
+      const sim::Run run = study::run_planner(scenarios[i], pc);
       if (run.end == sim::EndReason::kPlannerError) {
         std::cerr << p.positional[i] << ": planner refused a request: " << run.error << "\n";
         failed = true;
       }
-      rows.push_back({p.positional[i], scenarios[i].name, sim::to_string(kind), "",
-                      sim::compute_metrics(run, scenarios[i])});
+      rows.push_back({p.positional[i], scenarios[i].name, pc.label(), "",
+                      sim::compute_metrics(run, study::configured(scenarios[i], pc))});
     }
   }
   const std::string text = format == "markdown" ? markdown_table(rows)

@@ -5,6 +5,7 @@
 #include "cli/common.hpp"
 #include "merge/dmdp.hpp"
 #include "merge/sim/run_io.hpp"
+#include "merge/sim/problem_builder.hpp"
 #include "merge/sim/simulator.hpp"
 
 namespace merge::cli {
@@ -31,10 +32,7 @@ int run_plan(const std::vector<std::string>& args) {
   if (p.positional.size() != 1) throw UsageError("plan wants exactly one scenario FILE");
   const std::vector<Override> ov = single_overrides(p, "plan");
   const scenario::Scenario s = load_with_overrides(p.positional.front(), ov);
-  std::vector<sim::VehicleSample> vehicles;
-  for (const auto& v : s.vehicles) vehicles.push_back({v.l_m, v.v_mps, 0.0});
-  const dmdp::Problem problem =
-      sim::make_problem(s, {s.ego.a_mps2, s.ego.v_mps, s.ego.l_m}, vehicles, false);
+  const dmdp::Problem problem = sim::initial_problem(s);
   dmdp::Planner planner;
   const dmdp::PlanResult r = planner.plan(problem, s.planner.lattice);
 

@@ -220,6 +220,14 @@ bool parse_planner(const std::string& s, bool& is_dmdp) {
   return true;
 }
 
+std::vector<study::PlannerConfig> planner_list(const std::string& list) {
+  try {
+    return study::parse_planner_list(list);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(std::string("--planners: ") + e.what());
+  }
+}
+
 std::string fixed(double x, int digits) {
   if (std::isnan(x)) return "-";
   if (std::isinf(x)) return x > 0 ? "inf" : "-inf";

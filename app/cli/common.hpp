@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "merge/scenario/scenario.hpp"
+#include "merge/study/planner_config.hpp"
 
 namespace merge::cli {
 
@@ -62,6 +63,9 @@ void write_output(const std::string& out, const std::string& text);
 
 /// "planner" option value: dmdp or idm.
 bool parse_planner(const std::string& s, bool& is_dmdp);
+
+/// A --planners list (safe, bounded, paper, idm); a UsageError names a bad item.
+std::vector<study::PlannerConfig> planner_list(const std::string& list);
 
 /// Formats a number with `digits` decimals; "-" for NaN, "inf" for infinity.
 std::string fixed(double x, int digits);

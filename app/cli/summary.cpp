@@ -18,6 +18,19 @@ std::string csv_escape(const std::string& s) {
   for (char c : s) o += c == '"' ? std::string("\"\"") : std::string(1, c);
   return o + "\"";
 }
+// The metrics with the nested safety measures as "safety.KEY" columns.
+nlohmann::json flat_metrics(const sim::Metrics& m) {
+  nlohmann::json j = sim::metrics_to_json(m), out = nlohmann::json::object();
+  for (auto it = j.begin(); it != j.end(); ++it) {
+    if (!it.value().is_object()) {
+      out[it.key()] = it.value();
+      continue;
+    }
+    for (auto sub = it.value().begin(); sub != it.value().end(); ++sub)
+      out[it.key() + "." + sub.key()] = sub.value();
+  }
+  return out;
+}
 }  // namespace
 
 std::string markdown_table(const std::vector<SummaryRow>& rows) {
@@ -25,12 +38,17 @@ std::string markdown_table(const std::vector<SummaryRow>& rows) {
   os << "| scenario | planner | merged | merge t [s] | merge l [m] | front gap [m / s] | "
         "rear gap [m / s] | front/rear | min gap [m] | prohibited zone | max abs a [m/s^2] | "
         "max abs j [m/s^3] | RMS j [m/s^3] | mean abs(v - v_max) [m/s] | plan ms min / avg / max / p99 | "
-        "states/plan | fallbacks |\n";
-  os << "|---|---|---|---:|---:|---:|---:|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|\n";
+        "states/plan | fallbacks | unsafe | collision | min TTC after merge [s] | "
+        "min RSS margin front / rear [m] |\n";
+  os << "|---|---|---|---:|---:|---:|---:|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|---|---|---:|---:|\n";
   for (const auto& r : rows) {
     const sim::Metrics& m = r.metrics;
-    std::string merged = m.merged ? (m.merged_at_lane_end ? "at lane end" : "yes")
+    std::string merged = m.merged ? "yes"
                                   : (m.lane_end_violation ? "violation" : "no (" + m.end_reason + ")");
+    const sim::SafetyMeasures& q = m.safety;
+    const std::string collision =
+        q.collision ? q.collision_id + (q.ego_at_fault ? " (ego ran into it)" : " (it ran into the ego)")
+                    : "no";
     std::string prohibited = m.entered_prohibited
                                  ? "yes (" + std::to_string(m.prohibited_steps) + " steps from " +
                                        fixed(m.first_prohibited_t_s, 1) + " s)"
@@ -43,22 +61,24 @@ std::string markdown_table(const std::vector<SummaryRow>& rows) {
        << fixed(m.rms_jerk_mps3, 2) << " | " << fixed(m.mean_abs_speed_error_mps, 2) << " | "
        << fixed(m.plan_time.min_ms, 2) << " / " << fixed(m.plan_time.avg_ms, 2) << " / "
        << fixed(m.plan_time.max_ms, 2) << " / " << fixed(m.plan_time.p99_ms, 2) << " | "
-       << (r.planner == "dmdp" ? fixed(m.states_avg, 0) : std::string("-")) << " | "
-       << m.fallbacks << " |\n";
+       << (r.planner.rfind("dmdp", 0) == 0 ? fixed(m.states_avg, 0) : std::string("-")) << " | "
+       << m.fallbacks << " | " << (q.unsafe ? "**yes**" : "no") << " | " << collision << " | "
+       << fixed(q.min_ttc_s, 2) << " | " << fixed(q.min_rss_margin_front_m, 1) << " / "
+       << fixed(q.min_rss_margin_rear_m, 1) << " |\n";
   }
   return os.str();
 }
 
 std::string csv_table(const std::vector<SummaryRow>& rows) {
   std::ostringstream os;
-  const nlohmann::json keys = sim::metrics_to_json(sim::Metrics{});
+  const nlohmann::json keys = flat_metrics(sim::Metrics{});
   os << "file,scenario,planner,overrides";
   for (auto it = keys.begin(); it != keys.end(); ++it) os << ',' << it.key();
   os << '\n';
   for (const auto& r : rows) {
     os << csv_escape(r.file) << ',' << csv_escape(r.scenario) << ',' << r.planner << ','
        << csv_escape(r.overrides);
-    const nlohmann::json j = sim::metrics_to_json(r.metrics);
+    const nlohmann::json j = flat_metrics(r.metrics);
     for (auto it = keys.begin(); it != keys.end(); ++it) {
       const auto& v = j.at(it.key());
       os << ',';

@@ -165,6 +165,14 @@ void status_bar(AppState& app, float y, float h) {
     ImGui::PopStyleColor();
   } else if (app.result) {
     ImGui::Text("Plans up to date (%.1f s)", app.result->compute_ms / 1000.0);
+    // Never silent: an unsafe outcome of either planner is named here.
+    for (const auto& e : app.result->figures.egos) {
+      if (e.safety_note.empty()) continue;
+      ImGui::SameLine(0, 20);
+      ImGui::PushStyleColor(ImGuiCol_Text, IM_COL32(200, 0, 0, 255));
+      ImGui::Text("UNSAFE %s: %s", e.planner.c_str(), e.safety_note.c_str());
+      ImGui::PopStyleColor();
+    }
   }
   if (app.exp.active || !app.exp.status.empty()) {
     ImGui::SameLine(0, 30);

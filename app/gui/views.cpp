@@ -334,6 +334,16 @@ void draw_birdseye(AppState& app, ImDrawList* dl, ImVec2 a, ImVec2 b, bool large
     const ImVec2 p(X(l - s.ego.length_m), y + lane * inset), q(X(l), y + lane * (1 - inset));
     if (e == 0) dl->AddRectFilled(p, q, c, 2);
     dl->AddRect(p, q, c, 2, 0, e == 0 ? 1.0f : 3.0f * sc);
+    // An unsafe step at this time (within half a control period): a red frame and a label.
+    const double half_T = 0.5 * s.planner.control_period_s;
+    for (const double tu : eg.unsafe_t_s)
+      if (std::abs(tu - t) <= half_T + 1e-9) {
+        const ImVec2 grow(4 * sc, 4 * sc);
+        dl->AddRect(ImVec2(p.x - grow.x, p.y - grow.y), ImVec2(q.x + grow.x, q.y + grow.y),
+                    IM_COL32(215, 0, 0, 255), 3, 0, 3.0f * sc);
+        dl->AddText(font, fpx, ImVec2(p.x, q.y + grow.y), IM_COL32(215, 0, 0, 255), "UNSAFE");
+        break;
+      }
     const std::uint32_t tc = e == 0 ? IM_COL32(170, 215, 255, 255) : IM_COL32(255, 190, 140, 255);
     dl->AddText(font, fpx, ImVec2(q.x + 4, e == 0 ? p.y - fpx * 0.9f : q.y - fpx * 0.1f), tc,
                 eg.planner.c_str());
@@ -345,7 +355,8 @@ void draw_birdseye(AppState& app, ImDrawList* dl, ImVec2 a, ImVec2 b, bool large
   for (const auto& eg : d->egos)
     text += "\n" + eg.planner + fmt(": l = %.1f m", interp(eg.t_s, eg.l_m, t)) +
             fmt(", v = %.1f km/h", interp(eg.t_s, eg.v_mps, t) * kKmh) +
-            (eg.merged && t >= eg.merge_t_s ? ", merged" : "");
+            (eg.merged && t >= eg.merge_t_s ? ", merged" : "") +
+            (eg.safety_note.empty() ? "" : "\n  UNSAFE: " + eg.safety_note);
   const ImVec2 ts = font != nullptr ? font->CalcTextSizeA(fpx, 1e9f, 0, text.c_str()) : ImVec2(0, 0);
   dl->AddRectFilled(ImVec2(a.x + 6, a.y + 6), ImVec2(a.x + 14 + ts.x, a.y + 12 + ts.y),
                     IM_COL32(255, 255, 255, 220), 3);

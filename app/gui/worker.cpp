@@ -4,6 +4,7 @@
 #include "app_state.hpp"
 #include "merge/scenario/scenario_io.hpp"
 #include "merge/sim/behaviour.hpp"
+#include "merge/sim/problem_builder.hpp"
 #include "merge/sim/simulator.hpp"
 #include "render/figure_data_sim.hpp"
 
@@ -76,13 +77,7 @@ void PlanWorker::loop() {
     try {
       scenario::validate_scenario(s, "scenario");
       // The size of the first plan, before anything is allocated.
-      std::vector<sim::VehicleSample> vs;
-      for (const auto& v : s.vehicles) {
-        const sim::MotionState m = sim::VehicleMotion(v).at(0.0);
-        vs.push_back({m.l_m, m.v_mps, m.a_mps2});
-      }
-      const dmdp::Problem problem =
-          sim::make_problem(s, {s.ego.a_mps2, s.ego.v_mps, s.ego.l_m}, vs, false);
+      const dmdp::Problem problem = sim::initial_problem(s);
       dmdp::Planner planner;
       out.estimate = planner.estimate(problem, s.planner.lattice);
       out.has_estimate = true;
@@ -96,7 +91,7 @@ void PlanWorker::loop() {
         std::vector<sim::Run> runs;
         sim::SimOptions o;
         o.planner = sim::PlannerKind::kDmdp;
-        o.on_plan = [&](const sim::StepRecord&, const dmdp::PlanResult&) {
+        o.on_plan = [&](const sim::StepRecord&, const dmdp::Problem&, const dmdp::PlanResult&) {
           if (latest_gen_.load() != gen) throw Cancelled{};
         };
         runs.push_back(sim::simulate(s, o));

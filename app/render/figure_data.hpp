@@ -22,6 +22,9 @@ struct EgoTrack {
   std::vector<double> plan_t_s, plan_ms;                // calculation time of each re-plan
   bool merged = false;                                  // the merge happened
   double merge_t_s = kNaN, merge_l_m = kNaN;            // where and when
+  std::vector<double> unsafe_t_s, unsafe_l_m;           // the unsafe steps (a prohibited zone
+                                                        // before the merge, the lane end, a collision)
+  std::string safety_note;                              // "" when safe, else what went wrong
 };
 
 /// A target-lane vehicle: its path and its zone bounds (absolute ego positions) over time.

@@ -33,8 +33,7 @@ void fill_metrics(const scenario::Scenario& s, const std::vector<sim::Run>& runs
     t->rows.push_back(std::move(r));
   };
   row("merged", [](const sim::Metrics& m) {
-    return std::string(m.merged ? (m.merged_at_lane_end ? "yes (at lane end)" : "yes")
-                                : (m.lane_end_violation ? "no (lane-end violation)" : "no"));
+    return std::string(m.merged ? "yes" : (m.lane_end_violation ? "no (lane-end violation)" : "no"));
   });
   row("merge time [s]", [](const sim::Metrics& m) { return num(m.merge_time_s, 1); });
   row("merge position [m]", [](const sim::Metrics& m) { return num(m.merge_position_m, 1); });
@@ -55,8 +54,38 @@ void fill_metrics(const scenario::Scenario& s, const std::vector<sim::Run>& runs
     return num(m.plan_time.min_ms, d) + " / " + num(m.plan_time.avg_ms, d) + " / " +
            num(m.plan_time.max_ms, d);
   });
+  row("unsafe", [](const sim::Metrics& m) { return std::string(m.safety.unsafe ? "YES" : "no"); });
+  row("collision after the merge", [](const sim::Metrics& m) {
+    const auto& q = m.safety;
+    if (!q.collision) return std::string("no");
+    return q.collision_id + " at " + num(q.collision_t_s, 1) + " s" +
+           (q.ego_at_fault ? " (the ego ran into it)" : " (it ran into the ego)");
+  });
+  row("min TTC after the merge [s]", [](const sim::Metrics& m) { return num(m.safety.min_ttc_s, 2); });
+  row("min RSS margin front / rear [m]", [](const sim::Metrics& m) {
+    return num(m.safety.min_rss_margin_front_m, 1) + " / " + num(m.safety.min_rss_margin_rear_m, 1);
+  });
+  row("max follower DRAC [m/s²]", [](const sim::Metrics& m) { return num(m.safety.max_drac_mps2, 2); });
+  row("time in caution zones [s]", [](const sim::Metrics& m) { return num(m.safety.caution_time_s, 1); });
   row("fallbacks", [](const sim::Metrics& m) { return std::to_string(m.fallbacks); });
+  row("relaxed / backup / unverified steps", [](const sim::Metrics& m) {
+    return std::to_string(m.relaxed_steps) + " / " + std::to_string(m.backup_steps) + " / " +
+           std::to_string(m.unverified_steps);
+  });
   row("end", [](const sim::Metrics& m) { return m.end_reason; });
+}
+
+// What went wrong in a run, in a few words ("" when it was safe).
+std::string safety_note(const sim::Run& run, const scenario::Scenario& s) {
+  const sim::Metrics m = sim::compute_metrics(run, s);
+  const auto& q = m.safety;
+  if (!q.unsafe) return "";
+  if (q.collision)
+    return "collision with " + q.collision_id + " at " + num(q.collision_t_s, 1) + " s" +
+           (q.ego_at_fault ? " (ego at fault)" : "");
+  if (m.lane_end_violation) return "reached the lane end unmerged";
+  return "inside a prohibited zone before the merge from " + num(m.first_prohibited_t_s, 1) + " s (" +
+         std::to_string(q.prohibited_steps_before_merge) + " steps)";
 }
 
 }  // namespace
@@ -94,6 +123,16 @@ FigureData build_figure_data(const scenario::Scenario& s, const std::vector<sim:
       e.merge_t_s = run.merge.t_s;
       e.merge_l_m = run.merge.l_m;
     }
+    for (const auto& st : run.steps)
+      if ((st.in_prohibited && !st.merged) || st.collision_with >= 0) {
+        e.unsafe_t_s.push_back(st.t_s);
+        e.unsafe_l_m.push_back(st.l_m);
+      }
+    if (run.merge.violation) {
+      e.unsafe_t_s.push_back(run.merge.t_s);
+      e.unsafe_l_m.push_back(run.merge.l_m);
+    }
+    e.safety_note = safety_note(run, s);
     d.egos.push_back(std::move(e));
   }
 
@@ -142,8 +181,7 @@ FigureData build_figure_data(const scenario::Scenario& s, const std::vector<sim:
           (pick == nullptr || std::abs(st.t_s - want) < std::abs(pick->t_s - want)))
         pick = &st;
     if (pick != nullptr) {
-      const dmdp::Problem problem =
-          sim::make_problem(s, {pick->a_mps2, pick->v_mps, pick->l_m}, pick->vehicles, pick->merged);
+      const dmdp::Problem problem = sim::problem_at(s, *pick);
       dmdp::PlanOptions po;
       po.keep_values = true;
       const dmdp::PlanResult r = dmdp::plan(problem, s.planner.lattice, po);

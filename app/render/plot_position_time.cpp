@@ -28,6 +28,9 @@ FigureLayout plot_position_time(ImDrawList* dl, ImVec2 min, ImVec2 max, const Fi
     SeriesStyle m{st.text, 0.0f, LineStyle::kSolid, Marker::kDiamond, 10.0f};
     c.add_legend_line("merge point (lane change)", m);
   }
+  bool any_unsafe = false;
+  for (const auto& e : d.egos) any_unsafe = any_unsafe || !e.unsafe_t_s.empty();
+  if (any_unsafe) c.add_legend_line("UNSAFE (zone before merge, lane end, collision)", st.unsafe);
 
   DataBounds b;
   detail::add_time_range(b, d);
@@ -49,6 +52,9 @@ FigureLayout plot_position_time(ImDrawList* dl, ImVec2 min, ImVec2 max, const Fi
   if (std::isfinite(d.lane_end_m)) c.hline(d.lane_end_m, st.limit);
   for (std::size_t i = d.egos.size(); i-- > 0;)
     c.line(d.egos[i].t_s, d.egos[i].l_m, ego_style(st, d, i), detail::marker_phase(i));
+  for (const EgoTrack& e : d.egos)
+    for (std::size_t k = 0; k < e.unsafe_t_s.size(); ++k)
+      c.marker(e.unsafe_t_s[k], e.unsafe_l_m[k], st.unsafe.marker, st.unsafe.colour, st.unsafe.marker_px);
   for (std::size_t i = 0; i < d.egos.size(); ++i) {
     const EgoTrack& e = d.egos[i];
     if (!e.merged) continue;

@@ -69,6 +69,7 @@ struct PlotStyle {
   std::uint32_t caution_fill = with_alpha(okabe_ito::kYellow, 140);
   SeriesStyle merge_point{okabe_ito::kBluishGreen, 2.5f, LineStyle::kDashDot, Marker::kNone};
   SeriesStyle limit{okabe_ito::kBlack, 2.5f, LineStyle::kDashed, Marker::kNone};
+  SeriesStyle unsafe{rgba(215, 0, 0), 0.0f, LineStyle::kSolid, Marker::kCross, 6.0f};  // unsafe steps
   SeriesStyle statistic{rgba(90, 90, 90), 2.0f, LineStyle::kDotted, Marker::kNone};
 
   /// The style of the ego's series number `index` (0 = first planner), by planner name.

@@ -52,7 +52,7 @@ class BruteForce {
         limit_(problem.speed_limit.points),
         zones_from_(problem.zones_from_m),
         j_max_(params.j_max_mps3),
-        bands_(problem.terminal_bands),
+        terminal_(problem.terminal),
         ego_{problem.ego.a_mps2, problem.ego.v_mps, problem.ego.l_m} {
     n_j_ = static_cast<int>(std::floor(params.j_max_mps3 / dj_));
     const double qa = dj_ * dt_;
@@ -81,10 +81,15 @@ class BruteForce {
   /// In S_Tp at step k: inside some [pr, pf] (where zones act) or above the speed limit.
   bool prohibited(int k, const Phys& s) const {
     if (s.v > vmax(s.l)) return true;
-    if (k == n_t_) {  // end-of-horizon bands: the settled speed v + a|a|/(2 j_max) in [lo, hi]
+    if (k == n_t_ && !terminal_.forbidden.empty()) {
+      // End-of-horizon condition: the settled speed v + a|a|/(2 j_max) picks a row (rows of
+      // speed_step from 0, clamped to the first and last); its intervals are prohibited.
       const double settled = s.v + s.a * std::fabs(s.a) / (2.0 * j_max_);
-      for (const merge::dmdp::TerminalBand& b : bands_)
-        if (s.l >= b.l_lo_m && s.l <= b.l_hi_m && (settled < b.v_lo_mps || settled > b.v_hi_mps)) return true;
+      const int rows = static_cast<int>(terminal_.forbidden.size());
+      int row = static_cast<int>(std::floor(settled / terminal_.speed_step_mps));
+      row = std::max(0, std::min(rows - 1, row));
+      for (const merge::dmdp::PositionInterval& b : terminal_.forbidden[static_cast<std::size_t>(row)])
+        if (s.l >= b.lo_m && s.l <= b.hi_m) return true;
     }
     if (s.l < zones_from_) return false;
     for (const auto& z : zones_) {
@@ -201,7 +206,7 @@ class BruteForce {
   std::vector<std::vector<ZoneBounds>> zones_;
   double zones_from_;
   double j_max_;
-  std::vector<merge::dmdp::TerminalBand> bands_;
+  merge::dmdp::TerminalSet terminal_;
   Phys ego_;
 };
 

@@ -162,26 +162,29 @@ TEST(BruteForce, RandomSmallProblemsWithTwoThreads) {
   check_random_cases(rng, 60, [](Case& c) { c.params.threads = 2; });
 }
 
-// End-of-horizon bands (Problem::terminal_bands) on other random problems: one to three bands
-// around the free-motion end position, asking for a settled speed near the initial speed.
-TEST(BruteForce, TerminalBandsMatchExhaustiveEnumeration) {
+// End-of-horizon condition (Problem::terminal) on other random problems: speed rows of 0.5 to
+// 2 m/s, each row forbidding zero to three position intervals around the free-motion end position.
+TEST(BruteForce, TerminalSetMatchesExhaustiveEnumeration) {
   std::mt19937_64 rng(31337);
   const std::array<int, 3> counts = check_random_cases(rng, 400, [&rng](Case& c) {
     const double t_end = c.params.horizon_steps * c.params.dt_s;
     const double l_end = merge_test::free_position(c.problem.ego, t_end);
-    const int bands = merge_test::uni_int(rng, 1, 3);
-    for (int b = 0; b < bands; ++b) {
-      TerminalBand band;
-      band.l_lo_m = l_end + merge_test::uni(rng, -3.0, 1.0) * c.params.dt_s;
-      band.l_hi_m = band.l_lo_m + merge_test::uni(rng, 0.5, 6.0);
-      const double v = c.problem.ego.v_mps + c.problem.ego.a_mps2 * t_end;
-      band.v_lo_mps = v + merge_test::uni(rng, -2.0, 0.5);
-      band.v_hi_mps = band.v_lo_mps + merge_test::uni(rng, 0.2, 3.0);
-      c.problem.terminal_bands.push_back(band);
+    TerminalSet& ts = c.problem.terminal;
+    ts.speed_step_mps = merge_test::uni(rng, 0.5, 2.0);
+    const double v_end = c.problem.ego.v_mps + c.problem.ego.a_mps2 * t_end;
+    const int rows = static_cast<int>(std::ceil((v_end + 4.0) / ts.speed_step_mps));
+    ts.forbidden.resize(static_cast<std::size_t>(std::max(rows, 1)));
+    for (auto& row : ts.forbidden) {
+      double lo = l_end + merge_test::uni(rng, -4.0, 0.0) * c.params.dt_s;
+      for (int b = merge_test::uni_int(rng, 0, 3); b > 0; --b) {
+        const double hi = lo + merge_test::uni(rng, 0.3, 4.0);
+        row.push_back({lo, hi});
+        lo = hi + merge_test::uni(rng, 0.3, 4.0);
+      }
     }
   });
   if (HasFatalFailure()) return;
-  std::printf("[ brute force ] terminal bands: %d feasible, %d no safe sequence, %d initial prohibited\n",
+  std::printf("[ brute force ] terminal set: %d feasible, %d no safe sequence, %d initial prohibited\n",
               counts[2], counts[1], counts[0]);
   EXPECT_GE(counts[2], 100);
   EXPECT_GE(counts[1], 40);

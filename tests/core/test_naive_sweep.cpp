@@ -83,8 +83,17 @@ TEST(NaiveSweep, EqualsThePlannerOnThinnedRoadProblems) {
                                                     p.horizon_steps));
     if (i % 3 == 1) {
       const double l_end = pr.ego.l_m + pr.ego.v_mps * p.horizon_steps * p.dt_s;
-      pr.terminal_bands.push_back({l_end - 4 + 4 * u(rng), l_end + 6 * u(rng), 0.0, pr.ego.v_mps + u(rng)});
-      pr.terminal_bands.push_back({l_end + 5, l_end + 40, pr.ego.v_mps + 1.0, 40.0});
+      // Rows of 0.5 m/s: settled speeds above the initial speed + 1 are forbidden from l_end + 5
+      // to l_end + 40, those between it and + 1 on a stretch around l_end.
+      TerminalSet& ts = pr.terminal;
+      ts.speed_step_mps = 0.5;
+      ts.forbidden.resize(80);
+      const double lo = l_end - 4 + 4 * u(rng), hi = l_end + 6 * u(rng);
+      for (std::size_t r = 0; r < ts.forbidden.size(); ++r) {
+        const double v_row = 0.5 * static_cast<double>(r);
+        if (v_row > pr.ego.v_mps + 1.0) ts.forbidden[r].push_back({l_end + 5, l_end + 40});
+        else if (v_row > pr.ego.v_mps) ts.forbidden[r].push_back({lo, std::max(lo, hi)});
+      }
     }
     const PlanResult fast = plan(pr, p);
     const NaiveResult slow = naive_sweep(pr, p);

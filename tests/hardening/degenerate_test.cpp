@@ -12,6 +12,7 @@
 #include "merge/dmdp.hpp"
 #include "merge/scenario/scenario_io.hpp"
 #include "merge/sim/metrics.hpp"
+#include "merge/sim/problem_builder.hpp"
 #include "merge/sim/run_io.hpp"
 
 namespace fs = std::filesystem;
@@ -35,7 +36,8 @@ merge::sim::Run checked_run(const Scenario& s, merge::sim::PlannerKind kind) {
   merge::sim::SimOptions opt;
   opt.planner = kind;
   bool plans_finite = true;
-  opt.on_plan = [&](const merge::sim::StepRecord&, const merge::dmdp::PlanResult& r) {
+  opt.on_plan = [&](const merge::sim::StepRecord&, const merge::dmdp::Problem&,
+                    const merge::dmdp::PlanResult& r) {
     plans_finite = plans_finite && std::isfinite(r.value);
     for (double j : r.jerk_mps3) plans_finite = plans_finite && std::isfinite(j);
     for (const auto& t : r.trajectory)
@@ -71,8 +73,7 @@ TEST(Infeasible, InitialStateProhibitedSaysWhyAndFallsBack) {
   s.sim.duration_s = 6.0;
   merge::scenario::validate_scenario(s);
 
-  std::vector<merge::sim::VehicleSample> at0{{310.0, 20.0, 0.0}};
-  const auto problem = merge::sim::make_problem(s, {0.5, 25.0, 300.0}, at0, false);
+  const auto problem = merge::sim::initial_problem(s);
   const auto plan = merge::dmdp::plan(problem, s.planner.lattice);
   ASSERT_TRUE(plan.status.ok()) << plan.status.message;
   EXPECT_FALSE(plan.feasible());
@@ -80,25 +81,43 @@ TEST(Infeasible, InitialStateProhibitedSaysWhyAndFallsBack) {
   EXPECT_STREQ(merge::dmdp::to_string(plan.feasibility), "initial_state_prohibited");
   EXPECT_EQ(plan.value, 0.0);
 
-  const auto run = checked_run(s, merge::sim::PlannerKind::kDmdp);
-  ASSERT_GT(run.fallbacks, 0);
-  EXPECT_EQ(run.first_fallback_t_s, 0.0);
-  EXPECT_FALSE(run.steps.front().feasible);
-  // Nothing was committed before the first plan: the braking fallback.
-  EXPECT_TRUE(run.steps.front().braking);
-  EXPECT_GT(run.braking_fallbacks, 0);
-  // The fallback: -j_max until a = -a_max (the last period's jerk lands on it exactly), then hold.
-  const double T = s.planner.control_period_s, jmax = s.planner.lattice.j_max_mps3,
-               amax = s.planner.lattice.a_max_mps2;
-  for (const auto& r : run.steps) {
-    if (!r.planned || !r.braking) continue;
-    EXPECT_FALSE(r.feasible);  // braking only when no plan was feasible and none committed
-    EXPECT_DOUBLE_EQ(r.j_mps3, merge::sim::fallback_jerk(r.a_mps2, jmax, amax, T));
-    EXPECT_GE(r.j_mps3, -jmax - 1e-12);
-    EXPECT_GE(r.a_mps2, -amax - 1e-9);
+  const double jmax = s.planner.lattice.j_max_mps3, amax = s.planner.lattice.a_max_mps2;
+  {
+    // The safe model: nothing can be verified from inside a zone, so the ego takes the graded
+    // fallback: the motion that leaves the zone soonest (within its jerk and acceleration
+    // limits), and never the blind firmest braking.
+    const auto run = checked_run(s, merge::sim::PlannerKind::kDmdp);
+    ASSERT_GT(run.fallbacks, 0);
+    EXPECT_EQ(run.first_fallback_t_s, 0.0);
+    EXPECT_FALSE(run.steps.front().feasible);
+    EXPECT_EQ(run.steps.front().decision, merge::sim::Decision::kUnverified);
+    EXPECT_EQ(run.braking_steps, 0);
+    for (const auto& r : run.steps) {
+      EXPECT_LE(std::abs(r.j_mps3), jmax + 1e-9);
+      EXPECT_LE(std::abs(r.a_mps2), amax + 1e-9);
+    }
+    // The ego at 25 m/s, 10 m behind a vehicle at 20 m/s: leaving the zone [295, 325] means
+    // falling back behind 295 + 20 t, which the graded choice does instead of staying in it.
+    const auto m = merge::sim::compute_metrics(run, s);
+    EXPECT_LT(m.prohibited_steps, static_cast<int>(run.steps.size()));
+    EXPECT_EQ(m.fallbacks, run.fallbacks);
   }
-  EXPECT_DOUBLE_EQ(run.steps.front().j_mps3, -jmax);
-  EXPECT_EQ(merge::sim::compute_metrics(run, s).fallbacks, run.fallbacks);
+  {
+    // The paper model: no feasible plan means the firmest braking, -j_max until a = -a_max (the
+    // last period's jerk lands on it exactly), then hold.
+    s.planner.model = merge::scenario::PlannerModel::kPaper;
+    const auto run = checked_run(s, merge::sim::PlannerKind::kDmdp);
+    EXPECT_EQ(run.steps.front().decision, merge::sim::Decision::kBraking);
+    EXPECT_GT(run.braking_steps, 0);
+    const double T = s.planner.control_period_s;
+    for (const auto& r : run.steps) {
+      if (!r.planned || r.decision != merge::sim::Decision::kBraking) continue;
+      EXPECT_FALSE(r.feasible);
+      EXPECT_DOUBLE_EQ(r.j_mps3, merge::sim::fallback_jerk(r.a_mps2, jmax, amax, T));
+      EXPECT_GE(r.a_mps2, -amax - 1e-9);
+    }
+    EXPECT_DOUBLE_EQ(run.steps.front().j_mps3, -jmax);
+  }
 }
 
 TEST(Infeasible, NoSafeSequenceBrakesToAStopWithoutNaN) {
@@ -111,10 +130,7 @@ TEST(Infeasible, NoSafeSequenceBrakesToAStopWithoutNaN) {
     s.vehicles.push_back(vehicle(numbered("w", i), 220.0 + 40.0 * i, 0.0));
   s.sim.duration_s = 30.0;
   merge::scenario::validate_scenario(s);
-  std::vector<merge::sim::VehicleSample> at0;
-  for (const auto& v : s.vehicles) at0.push_back({v.l_m, 0.0, 0.0});
-  const auto plan =
-      merge::dmdp::plan(merge::sim::make_problem(s, {0.0, 30.0, 150.0}, at0, false), s.planner.lattice);
+  const auto plan = merge::dmdp::plan(merge::sim::initial_problem(s), s.planner.lattice);
   ASSERT_TRUE(plan.status.ok());
   EXPECT_EQ(plan.feasibility, merge::dmdp::Feasibility::kNoSafeSequence);
 
@@ -137,7 +153,7 @@ TEST(Infeasible, OverTheMemoryBudgetIsRefusedBeforeAllocating) {
   p.thinning = {1, 0.0};
   p.memory_budget_bytes = std::size_t{64} << 20;
   merge::scenario::validate_scenario(s);
-  const auto problem = merge::sim::make_problem(s, {0.0, 22.0, 0.0}, {}, false);
+  const auto problem = merge::sim::initial_problem(s);
 
   const long rss0 = max_rss_kib();
   const auto t0 = std::chrono::steady_clock::now();
@@ -191,21 +207,29 @@ TEST(Extreme, NoVehiclesMergesAtTheSectionStart) {
   }
 }
 
+// Thirty vehicles at 21 m/s. 45 m apart (40 m bumper gaps) they leave no gap the merge rule
+// accepts: an ego of 5 m needs the RSS distance, 20.1 m at 21 m/s, on both sides. 65 m apart
+// (60 m gaps) every gap is wide enough.
 TEST(Extreme, ThirtyVehicles) {
-  Scenario s = coarse_scenario();
-  s.name = "thirty";
-  for (int i = 0; i < 30; ++i)
-    s.vehicles.push_back(vehicle(numbered("v", i), 600.0 - 45.0 * i, 21.0));
-  s.sim.duration_s = 30.0;
-  merge::scenario::validate_scenario(s);
-  for (auto kind : {merge::sim::PlannerKind::kDmdp, merge::sim::PlannerKind::kIdm}) {
-    const auto run = checked_run(s, kind);
-    EXPECT_FALSE(run.failed()) << merge::sim::to_string(run.end) << " " << run.error;
-    EXPECT_EQ(run.steps.front().vehicles.size(), 30u);
-    if (kind == merge::sim::PlannerKind::kDmdp) {
+  for (const double spacing : {45.0, 65.0}) {
+    SCOPED_TRACE(spacing);
+    Scenario s = coarse_scenario();
+    s.name = "thirty";
+    for (int i = 0; i < 30; ++i)
+      s.vehicles.push_back(vehicle(numbered("v", i), 600.0 - spacing * i, 21.0));
+    s.sim.duration_s = 40.0;
+    merge::scenario::validate_scenario(s);
+    for (auto kind : {merge::sim::PlannerKind::kDmdp, merge::sim::PlannerKind::kIdm}) {
+      const auto run = checked_run(s, kind);
+      EXPECT_FALSE(run.failed()) << merge::sim::to_string(run.end) << " " << run.error;
+      EXPECT_EQ(run.steps.front().vehicles.size(), 30u);
       const auto m = merge::sim::compute_metrics(run, s);
-      EXPECT_FALSE(m.entered_prohibited);
-      EXPECT_TRUE(m.merged);
+      if (kind == merge::sim::PlannerKind::kDmdp) {
+        EXPECT_FALSE(m.entered_prohibited);
+        EXPECT_EQ(m.merged, spacing > 50.0);
+      }
+      EXPECT_FALSE(m.safety.collision);
+      if (!m.merged) EXPECT_LT(run.steps.back().l_m, s.road.lane_end_m);
     }
   }
 }
@@ -222,7 +246,6 @@ TEST(Extreme, SpeedLimitZeroAtTheLaneEndOfAnOpenSection) {
   const auto run = checked_run(s, merge::sim::PlannerKind::kDmdp);
   EXPECT_FALSE(run.failed());
   EXPECT_TRUE(run.merge.merged);
-  EXPECT_FALSE(run.merge.at_lane_end);
   for (const auto& r : run.steps) EXPECT_LE(r.v_mps, r.v_max_mps + 1e-6) << "t " << r.t_s;
 }
 

@@ -62,6 +62,30 @@ TEST(Cli, BadScenarioFileNamesFilePointerReason) {
   std::filesystem::remove(err);
 }
 
+// compare --planners runs each planner on each scenario; safety runs a small campaign and
+// exits 0 only when the safe model had no unsafe run.
+TEST(Cli, ComparePlannersAndASafetyCampaign) {
+  if (!std::filesystem::exists(kBin)) GTEST_SKIP();
+  const auto dir = std::filesystem::temp_directory_path();
+  const std::string out = dir / "merge_cli_compare.md";
+  EXPECT_EQ(run("compare " + kScn + "empty_road.json --planners safe,paper,idm" + kCoarse +
+                " --out " + out),
+            0);
+  const std::string t = slurp(out);
+  EXPECT_NE(t.find("| dmdp |"), std::string::npos);
+  EXPECT_NE(t.find("| dmdp-paper |"), std::string::npos);
+  EXPECT_NE(t.find("| idm |"), std::string::npos);
+  EXPECT_EQ(run("compare " + kScn + "empty_road.json --planners safe,fast"), 2);
+  const std::string md = dir / "merge_cli_safety.md";
+  EXPECT_EQ(run("safety --grid coarse --runs 4 --planners safe,idm --out " + md), 0);
+  const std::string s = slurp(md);
+  EXPECT_NE(s.find("| dmdp | 4 | 0 |"), std::string::npos) << s;
+  EXPECT_NE(s.find("| idm | 4 |"), std::string::npos);
+  EXPECT_EQ(run("safety --grid R7"), 2);
+  std::filesystem::remove(out);
+  std::filesystem::remove(md);
+}
+
 TEST(Cli, SimulateWritesRunAndBatchSweeps) {
   if (!std::filesystem::exists(kBin)) GTEST_SKIP();
   const auto dir = std::filesystem::temp_directory_path();

@@ -6,6 +6,7 @@
 
 #include "merge/scenario/scenario_io.hpp"
 #include "merge/sim/metrics.hpp"
+#include "merge/sim/problem_builder.hpp"
 #include "merge/sim/simulator.hpp"
 
 using namespace merge;
@@ -81,7 +82,7 @@ TEST(Metrics, HandMadeRun) {
   run.steps.push_back(step(0.1, 0.1, 20, 110, -2.0, 25, 1.0, {{152, 20, 0}, {100, 20, 0}}));
   run.steps.push_back(step(0.2, -0.1, 22, 120, 0.0, 25, 2.0, {{154, 20, 0}, {104, 10, 0}}, false));
   run.steps[1].in_prohibited = true;
-  run.merge = {true, false, false, 2, 0.2, 120};
+  run.merge = {true, false, 2, 0.2, 120};
   run.end = sim::EndReason::kAfterMerge;
   const auto m = sim::compute_metrics(run, s);
   EXPECT_TRUE(m.merged);
@@ -131,11 +132,13 @@ TEST(Simulator, ClosedLoopEgoFollowsItsPlannedJerkExactly) {
   }
 }
 
-// The end-of-horizon safe set (docs/simulation.md): behind a vehicle no faster than it, ahead of
-// it no slower (0.25 m/s tolerance); before the section also anything that can stop before it.
-TEST(Simulator, TerminalBandsAskForASafeContinuation) {
+// The end-of-horizon condition (docs/simulation.md), against hand-computed cases. Coarse grid:
+// horizon 8 s, 1 m cells. One vehicle at 100 m, 20 m/s, zone offsets [-15, 15]: at t = 8 s its
+// prohibited zone is [245, 275], widened by the settling margin a^3/(6 j^2) + 0.01 = 0.343 m, a
+// cell and 0.05 m: [243.61, 276.39]. The continuation is held for T = 20 s.
+TEST(Simulator, TerminalSetAsksForASafeContinuation) {
   scenario::Scenario s;
-  s.road = {200.0, 250.0, 550.0, 27.78};
+  s.road = {200.0, 350.0, 550.0, 27.78};
   s.ego = {50.0, 20.0, 0.0, 5.0};
   auto& lat = s.planner.lattice;
   lat.dt_s = 1.0;
@@ -148,26 +151,40 @@ TEST(Simulator, TerminalBandsAskForASafeContinuation) {
   v.v_mps = 20.0;
   v.zones.offsets = {-35.0, -15.0, 15.0, 35.0};
   s.vehicles = {v};
-  const auto bands = sim::terminal_bands(s, 50.0, {{100.0, 20.0, 0.0}});
-  auto ok = [&](double vs, double l) { return !dmdp::terminal_excluded(bands, vs, l); };
-  // At t = 8 s the vehicle's zone is [245, 275] (plus margins under a metre).
+  const auto pred = sim::predict(s, {{100.0, 20.0, 0.0}});
+  const auto ts = sim::terminal_set(s, 50.0, pred, false, 20.0);
+  auto ok = [&](double u, double l) { return !ts.excludes(l, u); };
   EXPECT_TRUE(ok(20.0, 230.0));   // behind it at its speed
   EXPECT_TRUE(ok(0.0, 230.0));    // ... or slower
-  EXPECT_FALSE(ok(21.0, 230.0));  // faster: would run into it
+  EXPECT_FALSE(ok(21.0, 230.0));  // faster: 230 + 21 t reaches 243.6 + 20 t within 20 s
   EXPECT_TRUE(ok(20.0, 290.0));   // ahead of it at its speed
   EXPECT_TRUE(ok(30.0, 290.0));
-  EXPECT_FALSE(ok(19.0, 290.0));  // slower: it would catch up
-  // Before the section, behind the zone: its speed or slower, or stopping before 200 m.
-  EXPECT_TRUE(ok(20.0, 199.0));
-  EXPECT_FALSE(ok(21.0, 199.0));  // too close to the section to stop, faster than the vehicle
-  // Beside the zone before the section (l = 250 is not in the section here, so a wider ramp
-  // start): only stopping counts. With the section at 300 m an end state at 250 m beside the
-  // zone can stop from 10 m/s (at most 41 m) but not from 20 m/s (at most 131 m).
+  EXPECT_FALSE(ok(19.0, 290.0));  // slower: caught at 290 + 19 t = 276.4 + 20 t, t < 20 s
+  EXPECT_TRUE(ok(19.0, 300.0));   // ... but not within 20 s from 300 m
+  // Before the section: entering it behind the zone is safe (15 m/s from 190 m: at 200 m after
+  // 0.66 s the zone's rear is at 256.9 m and stays ahead), entering into it is not.
+  EXPECT_TRUE(ok(15.0, 190.0));
+  EXPECT_FALSE(ok(30.0, 150.0));  // enters at 200 m after 1.7 s, behind it, then overtakes it
+  // Beside the zone before the section, slower than the vehicle: it pulls away before the ego
+  // reaches the section (now at 300 m), so holding 10 m/s is safe; 20 m/s is not, and the ego
+  // cannot stop from 20 m/s within 48.5 m.
   s.road = {300.0, 350.0, 550.0, 27.78};
-  const auto b2 = sim::terminal_bands(s, 50.0, {{100.0, 20.0, 0.0}});
-  EXPECT_FALSE(dmdp::terminal_excluded(b2, 10.0, 250.0));
-  EXPECT_TRUE(dmdp::terminal_excluded(b2, 20.0, 250.0));
-  EXPECT_TRUE(dmdp::terminal_excluded(b2, 5.0, 299.0));  // no room to stop at all
+  const auto beside = sim::terminal_set(s, 50.0, pred, false, 20.0);
+  EXPECT_FALSE(beside.excludes(250.0, 10.0));
+  EXPECT_TRUE(beside.excludes(250.0, 20.0));
+  // Near the lane end (550 m) while not merged: from 20 m/s the stop takes at most 132 m, so past
+  // 416 m the ego must surely merge: past merge_by (350 m) with the RSS gap to the vehicle (now
+  // starting at 300 m: front at 460 m at t = 8 s; behind the ego: rss(20, 20) = 18.8 m).
+  s.road = {200.0, 350.0, 550.0, 27.78};
+  const auto pred2 = sim::predict(s, {{300.0, 20.0, 0.0}});
+  const auto end = sim::terminal_set(s, 250.0, pred2, false, 20.0);
+  EXPECT_TRUE(end.excludes(480.0, 20.0));   // 480 - 5 - 460 = 15 m < 18.8 m: may not merge
+  EXPECT_FALSE(end.excludes(490.0, 20.0));  // 25 m: it merges
+  EXPECT_FALSE(end.excludes(400.0, 20.0));  // can still stop before the lane end
+  // Once merged the zones act everywhere and the lane end no longer matters.
+  const auto merged = sim::terminal_set(s, 250.0, pred2, true, 20.0);
+  EXPECT_FALSE(merged.excludes(480.0, 20.0));
+  EXPECT_TRUE(merged.excludes(470.0, 20.0));  // inside the zone
 }
 
 TEST(Simulator, BlockedRampStopsBeforeTheMergeSection) {
@@ -245,10 +262,10 @@ TEST(Simulator, ReusedPlannerEqualsFreshPlannersOverAClosedLoop) {
     int plans = 0, differ = 0;
     sim::SimOptions opt;
     opt.planner = sim::PlannerKind::kDmdp;
-    opt.on_plan = [&](const sim::StepRecord& rec, const dmdp::PlanResult& r) {
+    opt.on_plan = [&](const sim::StepRecord& rec, const dmdp::Problem& given, const dmdp::PlanResult& r) {
       if (plans++ % 2 != 0) return;  // every other re-plan keeps the suite fast
-      const dmdp::Problem problem =
-          sim::make_problem(s, {rec.a_mps2, rec.v_mps, rec.l_m}, rec.vehicles, rec.merged);
+      const dmdp::Problem problem = sim::problem_at(s, rec);
+      if (problem.obstacles.size() != given.obstacles.size()) ++differ;
       const dmdp::PlanResult fresh = dmdp::plan(problem, p);
       if (fresh.value != r.value || fresh.stats.states != r.stats.states ||
           fresh.stats.state_action_pairs != r.stats.state_action_pairs)

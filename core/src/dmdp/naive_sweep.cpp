@@ -79,7 +79,7 @@ NaiveResult naive_sweep(const Problem& problem, const LatticeParams& params) {
           double best = 0.0;
           if (k == n_t) {
             const double settled = settled_speed(f.accel(g), speed, params.j_max_mps3);
-            if (terminal_excluded(problem.terminal_bands, settled, l)) continue;  // prohibited
+            if (problem.terminal.excludes(l, settled)) continue;  // prohibited
             best = rs * (1.0 / (1.0 - gamma));
           } else {
             for (int ij = -n_j; ij <= n_j; ++ij) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <sstream>
 
 namespace merge::dmdp {
@@ -28,6 +29,22 @@ Obstacle predict_constant_speed(double position_m, double speed_mps, const ZoneO
                                               p + offsets.cf_m};
   }
   return o;
+}
+
+const std::vector<PositionInterval>& TerminalSet::row(double v_settled_mps) const {
+  static const std::vector<PositionInterval> none;
+  if (forbidden.empty()) return none;
+  const double x = v_settled_mps / speed_step_mps;
+  const double last = static_cast<double>(forbidden.size() - 1);
+  const auto i = static_cast<std::size_t>(x <= 0 ? 0.0 : (x >= last ? last : std::floor(x)));
+  return forbidden[i];
+}
+
+bool TerminalSet::excludes(double l_m, double v_settled_mps) const {
+  const auto& r = row(v_settled_mps);
+  auto it = std::upper_bound(r.begin(), r.end(), l_m,
+                             [](double l, const PositionInterval& p) { return l < p.lo_m; });
+  return it != r.begin() && l_m <= std::prev(it)->hi_m;
 }
 
 Status validate(const Problem& problem, int horizon_steps, double v_cap_mps) {
@@ -59,13 +76,19 @@ Status validate(const Problem& problem, int horizon_steps, double v_cap_mps) {
   if (std::isnan(problem.zones_from_m) || problem.zones_from_m == std::numeric_limits<double>::infinity())
     return err(E::kInvalidObstacle, "zones_from_m = ", problem.zones_from_m, ": must be a number or -infinity");
 
-  for (std::size_t i = 0; i < problem.terminal_bands.size(); ++i) {
-    const TerminalBand& b = problem.terminal_bands[i];
-    if (std::isnan(b.l_lo_m) || std::isnan(b.l_hi_m) || std::isnan(b.v_lo_mps) || std::isnan(b.v_hi_mps))
-      return err(E::kInvalidObstacle, "terminal_bands[", i, "]: bounds must not be NaN");
-    if (!(b.l_lo_m <= b.l_hi_m) || !(b.v_lo_mps <= b.v_hi_mps))
-      return err(E::kInvalidObstacle, "terminal_bands[", i, "]: needs l_lo_m <= l_hi_m and v_lo_mps <= v_hi_mps (got [",
-                 b.l_lo_m, ", ", b.l_hi_m, "] m, [", b.v_lo_mps, ", ", b.v_hi_mps, "] m/s)");
+  const TerminalSet& ts = problem.terminal;
+  if (!ts.empty() && !(ts.speed_step_mps > 0 && std::isfinite(ts.speed_step_mps)))
+    return err(E::kInvalidObstacle, "terminal.speed_step_mps = ", ts.speed_step_mps, ": must be finite and > 0");
+  for (std::size_t i = 0; i < ts.forbidden.size(); ++i) {
+    const auto& row = ts.forbidden[i];
+    for (std::size_t k = 0; k < row.size(); ++k) {
+      if (std::isnan(row[k].lo_m) || std::isnan(row[k].hi_m) || !(row[k].lo_m <= row[k].hi_m))
+        return err(E::kInvalidObstacle, "terminal.forbidden[", i, "][", k, "] = [", row[k].lo_m, ", ",
+                   row[k].hi_m, "]: needs lo_m <= hi_m");
+      if (k > 0 && !(row[k].lo_m > row[k - 1].hi_m))
+        return err(E::kInvalidObstacle, "terminal.forbidden[", i, "][", k,
+                   "]: intervals must be sorted and disjoint");
+    }
   }
   for (std::size_t i = 0; i < problem.obstacles.size(); ++i) {
     const auto& steps = problem.obstacles[i].at_step;

@@ -238,9 +238,9 @@ void set_zero_row(WorkLayer& L, const RowSpan& r) {
   rv.nz_hi = -1;
 }
 
-// The cells of an end-of-horizon row (k = n_t) that Problem::terminal_bands exclude: for each
-// band that the row's settled speed fails, the cells whose position lies in the band, found by
-// bisection (positions increase with the cell) with the same predicate as terminal_excluded.
+// The cells of an end-of-horizon row (k = n_t) that Problem::terminal excludes: for each
+// forbidden interval of the row's settled speed, the cells whose position lies in it, found by
+// bisection (positions increase with the cell) with the same predicate as TerminalSet::excludes.
 // Appends intervals [c0, c1] relative to r.lo; returns true if they cover the whole row.
 bool excluded_cells(const PlanContext& ctx, const WorkLayer& L, int g, std::int64_t v,
                     const RowSpan& r, std::vector<std::pair<std::int64_t, std::int64_t>>& out) {
@@ -249,19 +249,18 @@ bool excluded_cells(const PlanContext& ctx, const WorkLayer& L, int g, std::int6
   auto position = [&](std::int64_t c) {
     return ctx.frame.position(L.k, ctx.position_index(L.k, g, c));
   };
-  for (const TerminalBand& b : ctx.problem->terminal_bands) {
-    if (b.allows(settled)) continue;
-    // first cell with position >= l_lo, last cell with position <= l_hi (TerminalBand::covers)
+  for (const PositionInterval& b : ctx.problem->terminal.row(settled)) {
+    // first cell with position >= lo_m, last cell with position <= hi_m
     std::int64_t lo = r.lo, hi = r.hi + 1;
     while (lo < hi) {
       const std::int64_t mid = lo + (hi - lo) / 2;
-      if (position(mid) >= b.l_lo_m) hi = mid; else lo = mid + 1;
+      if (position(mid) >= b.lo_m) hi = mid; else lo = mid + 1;
     }
     const std::int64_t first = lo;
     lo = r.lo - 1, hi = r.hi;
     while (lo < hi) {
       const std::int64_t mid = hi - (hi - lo) / 2;
-      if (position(mid) <= b.l_hi_m) lo = mid; else hi = mid - 1;
+      if (position(mid) <= b.hi_m) lo = mid; else hi = mid - 1;
     }
     const std::int64_t last = lo;
     if (first <= last) out.push_back({first - r.lo, last - r.lo});
@@ -300,7 +299,7 @@ std::int64_t value_sweep(const PlanContext& ctx, std::vector<WorkLayer>& layers,
   const int n_j = ctx.quanta.n_j;
   const double gamma = ctx.params.gamma;
   const int workers = pool.size();
-  const auto& bands = ctx.problem->terminal_bands;
+  const bool has_terminal_set = !ctx.problem->terminal.empty();
 
   std::size_t longest = 1;
   for (const WorkLayer& L : layers)
@@ -332,12 +331,12 @@ std::int64_t value_sweep(const PlanContext& ctx, std::vector<WorkLayer>& layers,
       // Cells computed per cell (relative): all of a terminal row, the hull of the actions'
       // slices otherwise (below).
       std::int64_t h0 = terminal ? 0 : n, h1 = terminal ? n - 1 : -1;
-      // End-of-horizon bands: a row they exclude whole is uniform with value 0 (terminal and
+      // End-of-horizon condition: a row it excludes whole is uniform with value 0 (terminal and
       // prohibited); one they exclude in part is computed per cell and then zeroed there.
       bool excluded_whole = false;
       std::vector<std::pair<std::int64_t, std::int64_t>>& excluded = cuts[static_cast<std::size_t>(worker)];
       excluded.clear();
-      if (terminal && !bands.empty()) {
+      if (terminal && has_terminal_set) {
         excluded_whole = excluded_cells(ctx, L, g, v, r, excluded);
         if (!excluded_whole && !excluded.empty()) uniform = false;
       }

@@ -172,6 +172,22 @@ void parse_zones(const json& j, const std::string& ptr, const std::string& file,
   o.finish();
 }
 
+void parse_prediction(const json& j, const std::string& file, PredictionSettings& p) {
+  Obj o(j, "/planner/prediction", file);
+  std::string type;
+  o.string("type", type, true);
+  if (type == "constant") {
+    p.kind = PredictionKind::kConstantSpeed;
+  } else if (type == "bounded") {
+    p.kind = PredictionKind::kBoundedAcceleration;
+    o.number("accel_mps2", p.accel_mps2);
+    o.number("decel_mps2", p.decel_mps2);
+  } else {
+    o.fail("type", "must be \"constant\" or \"bounded\", got \"" + type + "\"");
+  }
+  o.finish();
+}
+
 void parse_behaviour(const json& j, const std::string& ptr, const std::string& file,
                      Behaviour& b) {
   Obj o(j, ptr, file);
@@ -362,6 +378,8 @@ void validate_scenario(const Scenario& s, const std::string& file) {
     c.fail("/planner/lattice" + (f.empty() ? std::string() : "/" + f), st.message);
   }
   c.positive("/planner/control_period_s", s.planner.control_period_s);
+  c.non_negative("/planner/prediction/accel_mps2", s.planner.prediction.accel_mps2);
+  c.non_negative("/planner/prediction/decel_mps2", s.planner.prediction.decel_mps2);
 
   const IdmParams& m = s.idm;
   c.non_negative("/idm/time_gap_s", m.time_gap_s);
@@ -370,6 +388,16 @@ void validate_scenario(const Scenario& s, const std::string& file) {
   c.positive("/idm/delta", m.delta);
   c.non_negative("/idm/min_gap_m", m.min_gap_m);
   c.positive("/idm/max_decel_mps2", m.max_decel_mps2);
+
+  const RssParams& rss = s.merge_rule.rss;
+  c.non_negative("/merge_rule/rss/response_time_s", rss.response_time_s);
+  c.non_negative("/merge_rule/rss/accel_during_response_mps2", rss.accel_during_response_mps2);
+  c.positive("/merge_rule/rss/min_brake_rear_mps2", rss.min_brake_rear_mps2);
+  c.positive("/merge_rule/rss/max_brake_front_mps2", rss.max_brake_front_mps2);
+  if (rss.max_brake_front_mps2 < rss.min_brake_rear_mps2)
+    c.fail("/merge_rule/rss/max_brake_front_mps2",
+           "must be >= min_brake_rear_mps2 = " + fmt(rss.min_brake_rear_mps2) + ", got " +
+               fmt(rss.max_brake_front_mps2));
 
   c.positive("/sim/duration_s", s.sim.duration_s);
   c.non_negative("/sim/after_merge_s", s.sim.after_merge_s);
@@ -438,6 +466,12 @@ Scenario scenario_from_json(const json& j, const std::string& file) {
     Obj o(*pl, "/planner", file);
     if (const json* l = o.get("lattice", false)) parse_lattice(*l, "/planner/lattice", file, s.planner.lattice);
     o.number("control_period_s", s.planner.control_period_s);
+    std::string model = s.planner.model == PlannerModel::kPaper ? "paper" : "safe";
+    o.string("model", model);
+    if (model == "paper") s.planner.model = PlannerModel::kPaper;
+    else if (model == "safe") s.planner.model = PlannerModel::kSafe;
+    else o.fail("model", "must be \"safe\" or \"paper\", got \"" + model + "\"");
+    if (const json* pr = o.get("prediction", false)) parse_prediction(*pr, file, s.planner.prediction);
     o.finish();
   }
   if (const json* idm = top.get("idm", false)) {
@@ -448,6 +482,19 @@ Scenario scenario_from_json(const json& j, const std::string& file) {
     o.number("delta", s.idm.delta);
     o.number("min_gap_m", s.idm.min_gap_m);
     o.number("max_decel_mps2", s.idm.max_decel_mps2);
+    o.finish();
+  }
+  if (const json* mr = top.get("merge_rule", false)) {
+    Obj o(*mr, "/merge_rule", file);
+    if (const json* rss = o.get("rss", false)) {
+      Obj r(*rss, "/merge_rule/rss", file);
+      RssParams& p = s.merge_rule.rss;
+      r.number("response_time_s", p.response_time_s);
+      r.number("accel_during_response_mps2", p.accel_during_response_mps2);
+      r.number("min_brake_rear_mps2", p.min_brake_rear_mps2);
+      r.number("max_brake_front_mps2", p.max_brake_front_mps2);
+      r.finish();
+    }
     o.finish();
   }
   if (const json* sim = top.get("sim", false)) {
@@ -507,10 +554,24 @@ json scenario_to_json(const Scenario& s) {
               {"origin", p.origin == dmdp::Origin::kAnchored ? "anchored" : "global"}};
   if (p.thinning.cell_m > 0) lat["thinning"] = {{"cell_m", p.thinning.cell_m}};
   else lat["thinning"] = {{"factor", p.thinning.factor}};
-  j["planner"] = {{"lattice", lat}, {"control_period_s", s.planner.control_period_s}};
+  const PredictionSettings& pr = s.planner.prediction;
+  json prediction = {{"type", pr.kind == PredictionKind::kBoundedAcceleration ? "bounded" : "constant"}};
+  if (pr.kind == PredictionKind::kBoundedAcceleration) {
+    prediction["accel_mps2"] = pr.accel_mps2;
+    prediction["decel_mps2"] = pr.decel_mps2;
+  }
+  j["planner"] = {{"lattice", lat},
+                  {"control_period_s", s.planner.control_period_s},
+                  {"model", s.planner.model == PlannerModel::kPaper ? "paper" : "safe"},
+                  {"prediction", prediction}};
   j["idm"] = {{"time_gap_s", s.idm.time_gap_s},       {"max_accel_mps2", s.idm.max_accel_mps2},
               {"comfort_decel_mps2", s.idm.comfort_decel_mps2}, {"delta", s.idm.delta},
               {"min_gap_m", s.idm.min_gap_m},         {"max_decel_mps2", s.idm.max_decel_mps2}};
+  const RssParams& rss = s.merge_rule.rss;
+  j["merge_rule"] = {{"rss", {{"response_time_s", rss.response_time_s},
+                              {"accel_during_response_mps2", rss.accel_during_response_mps2},
+                              {"min_brake_rear_mps2", rss.min_brake_rear_mps2},
+                              {"max_brake_front_mps2", rss.max_brake_front_mps2}}}};
   j["sim"] = {{"duration_s", s.sim.duration_s}, {"after_merge_s", s.sim.after_merge_s},
               {"standstill_stop_s", s.sim.standstill_stop_s}};
   return j;

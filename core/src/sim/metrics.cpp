@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "merge/sim/rss.hpp"
+
 namespace merge::sim {
 
 TimingStats timing_stats(std::vector<double> ms) {
@@ -21,44 +23,105 @@ TimingStats timing_stats(std::vector<double> ms) {
   return t;
 }
 
+namespace {
+
+double min_nan(double a, double b) { return std::isnan(a) || b < a ? b : a; }
+double max_nan(double a, double b) { return std::isnan(a) || b > a ? b : a; }
+
+// The nearest vehicle whose front is ahead of l_m (front) and at or behind it (rear), or -1.
+void neighbours(const StepRecord& r, int& front, int& rear) {
+  front = rear = -1;
+  for (std::size_t i = 0; i < r.vehicles.size(); ++i) {
+    const double p = r.vehicles[i].l_m;
+    if (p > r.l_m) {
+      if (front < 0 || p < r.vehicles[static_cast<std::size_t>(front)].l_m) front = static_cast<int>(i);
+    } else if (rear < 0 || p > r.vehicles[static_cast<std::size_t>(rear)].l_m) {
+      rear = static_cast<int>(i);
+    }
+  }
+}
+
+void merge_gaps(const Run& run, const scenario::Scenario& s, Metrics& m) {
+  const StepRecord& r = run.steps[static_cast<std::size_t>(run.merge.step)];
+  m.merge_time_s = r.t_s;
+  m.merge_position_m = r.l_m;
+  int fi, ri;
+  neighbours(r, fi, ri);
+  if (fi >= 0) {
+    const auto i = static_cast<std::size_t>(fi);
+    m.front.id = s.vehicles[i].id;
+    m.front.m = r.vehicles[i].l_m - s.vehicles[i].length_m - r.l_m;
+    m.front.s = r.v_mps > 0 ? m.front.m / r.v_mps : std::numeric_limits<double>::infinity();
+  }
+  if (ri >= 0) {
+    const auto i = static_cast<std::size_t>(ri);
+    m.rear.id = s.vehicles[i].id;
+    m.rear.m = r.l_m - s.ego.length_m - r.vehicles[i].l_m;
+    m.rear.s = r.vehicles[i].v_mps > 0 ? m.rear.m / r.vehicles[i].v_mps
+                                       : std::numeric_limits<double>::infinity();
+  }
+  if (fi >= 0 && ri >= 0) m.gap_ratio = m.front.m / m.rear.m;
+}
+
+// TTC, RSS margins and DRAC of one step after the merge.
+void after_merge_step(const StepRecord& r, const scenario::Scenario& s, SafetyMeasures& q) {
+  int fi, ri;
+  neighbours(r, fi, ri);
+  if (fi >= 0) {
+    const auto i = static_cast<std::size_t>(fi);
+    const double gap = r.vehicles[i].l_m - s.vehicles[i].length_m - r.l_m;
+    const double closing = r.v_mps - r.vehicles[i].v_mps;
+    if (closing > 0 && gap > 0) q.min_ttc_s = min_nan(q.min_ttc_s, gap / closing);
+    q.min_rss_margin_front_m = min_nan(
+        q.min_rss_margin_front_m, gap - rss_safe_distance_m(s.merge_rule.rss, r.v_mps, r.vehicles[i].v_mps));
+  }
+  if (ri >= 0) {
+    const auto i = static_cast<std::size_t>(ri);
+    const double gap = r.l_m - s.ego.length_m - r.vehicles[i].l_m;
+    const double closing = r.vehicles[i].v_mps - r.v_mps;
+    if (closing > 0 && gap > 0) {
+      q.min_ttc_s = min_nan(q.min_ttc_s, gap / closing);
+      q.max_drac_mps2 = max_nan(q.max_drac_mps2, closing * closing / (2.0 * gap));
+    }
+    q.min_rss_margin_rear_m = min_nan(
+        q.min_rss_margin_rear_m, gap - rss_safe_distance_m(s.merge_rule.rss, r.vehicles[i].v_mps, r.v_mps));
+  }
+}
+
+void safety_measures(const Run& run, const scenario::Scenario& s, Metrics& m) {
+  SafetyMeasures& q = m.safety;
+  const double T = s.planner.control_period_s;
+  for (const StepRecord& r : run.steps) {
+    if (r.in_prohibited) ++(r.merged ? q.prohibited_steps_after_merge : q.prohibited_steps_before_merge);
+    if (r.in_caution) q.caution_time_s += T;
+    if (r.merged) after_merge_step(r, s, q);
+    if (r.collision_with >= 0 && !q.collision) {
+      const auto i = static_cast<std::size_t>(r.collision_with);
+      q.collision = true;
+      q.collision_id = s.vehicles[i].id;
+      q.collision_t_s = r.t_s;
+      q.ego_at_fault = r.vehicles[i].l_m > r.l_m;  // the vehicle's front is ahead: the ego hit its rear
+    }
+  }
+  q.unsafe = q.prohibited_steps_before_merge > 0 || m.lane_end_violation || q.collision;
+}
+
+}  // namespace
+
 Metrics compute_metrics(const Run& run, const scenario::Scenario& s) {
   Metrics m;
   m.merged = run.merge.merged;
-  m.merged_at_lane_end = run.merge.merged && run.merge.at_lane_end;
   m.lane_end_violation = run.merge.violation;
   m.fallbacks = run.fallbacks;
+  m.relaxed_steps = run.relaxed_steps;
+  m.backup_steps = run.backup_steps;
+  m.nominal_steps = run.nominal_steps;
+  m.unverified_steps = run.unverified_steps;
+  m.braking_steps = run.braking_steps;
   m.end_reason = to_string(run.end);
   if (run.steps.empty()) return m;
   m.sim_time_s = run.steps.back().t_s;
-  const double Le = s.ego.length_m;
-
-  if (run.merge.merged && run.merge.step >= 0) {
-    const StepRecord& r = run.steps[static_cast<std::size_t>(run.merge.step)];
-    m.merge_time_s = r.t_s;
-    m.merge_position_m = r.l_m;
-    int fi = -1, ri = -1;
-    for (std::size_t i = 0; i < r.vehicles.size(); ++i) {
-      const double p = r.vehicles[i].l_m;
-      if (p > r.l_m) {
-        if (fi < 0 || p < r.vehicles[static_cast<std::size_t>(fi)].l_m) fi = static_cast<int>(i);
-      } else if (ri < 0 || p > r.vehicles[static_cast<std::size_t>(ri)].l_m) {
-        ri = static_cast<int>(i);
-      }
-    }
-    if (fi >= 0) {
-      const auto& v = r.vehicles[static_cast<std::size_t>(fi)];
-      m.front.id = s.vehicles[static_cast<std::size_t>(fi)].id;
-      m.front.m = v.l_m - s.vehicles[static_cast<std::size_t>(fi)].length_m - r.l_m;
-      m.front.s = r.v_mps > 0 ? m.front.m / r.v_mps : std::numeric_limits<double>::infinity();
-    }
-    if (ri >= 0) {
-      const auto& v = r.vehicles[static_cast<std::size_t>(ri)];
-      m.rear.id = s.vehicles[static_cast<std::size_t>(ri)].id;
-      m.rear.m = r.l_m - Le - v.l_m;
-      m.rear.s = v.v_mps > 0 ? m.rear.m / v.v_mps : std::numeric_limits<double>::infinity();
-    }
-    if (fi >= 0 && ri >= 0) m.gap_ratio = m.front.m / m.rear.m;
-  }
+  if (run.merge.merged && run.merge.step >= 0) merge_gaps(run, s, m);
 
   double jsum = 0, verr = 0;
   int periods = 0;
@@ -67,6 +130,7 @@ Metrics compute_metrics(const Run& run, const scenario::Scenario& s) {
   for (const StepRecord& r : run.steps) {
     m.max_abs_accel_mps2 = std::max(m.max_abs_accel_mps2, std::abs(r.a_mps2));
     verr += std::abs(r.v_mps - r.v_max_mps);
+    m.max_speed_excess_mps = std::max(m.max_speed_excess_mps, r.v_mps - r.v_max_mps);
     if (r.planned) {
       m.max_abs_jerk_mps3 = std::max(m.max_abs_jerk_mps3, std::abs(r.j_mps3));
       jsum += r.j_mps3 * r.j_mps3;
@@ -83,11 +147,12 @@ Metrics compute_metrics(const Run& run, const scenario::Scenario& s) {
     if (r.l_m >= s.road.merge_start_m) {
       for (std::size_t i = 0; i < r.vehicles.size(); ++i) {
         const double p = r.vehicles[i].l_m;
-        const double g = p > r.l_m ? p - s.vehicles[i].length_m - r.l_m : r.l_m - Le - p;
-        if (std::isnan(m.min_gap_m) || g < m.min_gap_m) m.min_gap_m = g;
+        const double g = p > r.l_m ? p - s.vehicles[i].length_m - r.l_m : r.l_m - s.ego.length_m - p;
+        m.min_gap_m = min_nan(m.min_gap_m, g);
       }
     }
   }
+  safety_measures(run, s, m);
   m.mean_abs_speed_error_mps = verr / static_cast<double>(run.steps.size());
   if (periods > 0) {
     m.rms_jerk_mps3 = std::sqrt(jsum / periods);

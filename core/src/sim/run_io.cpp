@@ -19,9 +19,23 @@ std::string cell(double x) {
 }
 }  // namespace
 
+json safety_to_json(const SafetyMeasures& q) {
+  return {{"unsafe", q.unsafe},
+          {"prohibited_steps_before_merge", q.prohibited_steps_before_merge},
+          {"prohibited_steps_after_merge", q.prohibited_steps_after_merge},
+          {"collision", q.collision},
+          {"collision_id", q.collision_id},
+          {"ego_at_fault", q.ego_at_fault},
+          {"collision_t_s", num(q.collision_t_s)},
+          {"min_ttc_s", num(q.min_ttc_s)},
+          {"min_rss_margin_front_m", num(q.min_rss_margin_front_m)},
+          {"min_rss_margin_rear_m", num(q.min_rss_margin_rear_m)},
+          {"max_drac_mps2", num(q.max_drac_mps2)},
+          {"caution_time_s", q.caution_time_s}};
+}
+
 json metrics_to_json(const Metrics& m) {
   return {{"merged", m.merged},
-          {"merged_at_lane_end", m.merged_at_lane_end},
           {"lane_end_violation", m.lane_end_violation},
           {"merge_time_s", num(m.merge_time_s)},
           {"merge_position_m", num(m.merge_position_m)},
@@ -36,10 +50,12 @@ json metrics_to_json(const Metrics& m) {
           {"entered_prohibited", m.entered_prohibited},
           {"prohibited_steps", m.prohibited_steps},
           {"first_prohibited_t_s", num(m.first_prohibited_t_s)},
+          {"safety", safety_to_json(m.safety)},
           {"max_abs_accel_mps2", m.max_abs_accel_mps2},
           {"max_abs_jerk_mps3", m.max_abs_jerk_mps3},
           {"rms_jerk_mps3", m.rms_jerk_mps3},
           {"mean_abs_speed_error_mps", m.mean_abs_speed_error_mps},
+          {"max_speed_excess_mps", m.max_speed_excess_mps},
           {"plans", m.plan_time.count},
           {"plan_ms_min", m.plan_time.min_ms},
           {"plan_ms_avg", m.plan_time.avg_ms},
@@ -48,6 +64,11 @@ json metrics_to_json(const Metrics& m) {
           {"states_avg", m.states_avg},
           {"states_max", m.states_max},
           {"fallbacks", m.fallbacks},
+          {"relaxed_steps", m.relaxed_steps},
+          {"backup_steps", m.backup_steps},
+          {"nominal_steps", m.nominal_steps},
+          {"unverified_steps", m.unverified_steps},
+          {"braking_steps", m.braking_steps},
           {"sim_time_s", m.sim_time_s},
           {"end_reason", m.end_reason}};
 }
@@ -58,8 +79,7 @@ json run_to_json(const Run& run, const scenario::Scenario& s, const Metrics& m) 
   j["planner"] = to_string(run.planner);
   j["end_reason"] = to_string(run.end);
   j["error"] = run.error;
-  j["merge"] = {{"merged", run.merge.merged}, {"at_lane_end", run.merge.at_lane_end},
-                {"violation", run.merge.violation}, {"step", run.merge.step},
+  j["merge"] = {{"merged", run.merge.merged}, {"violation", run.merge.violation}, {"step", run.merge.step},
                 {"t_s", run.merge.t_s}, {"l_m", run.merge.l_m}};
   j["metrics"] = metrics_to_json(m);
   j["vehicles"] = json::array();
@@ -72,7 +92,9 @@ json run_to_json(const Run& run, const scenario::Scenario& s, const Metrics& m) 
     steps.push_back({{"t_s", r.t_s}, {"a_mps2", r.a_mps2}, {"v_mps", r.v_mps}, {"l_m", r.l_m},
                      {"j_mps3", r.j_mps3}, {"v_max_mps", r.v_max_mps}, {"merged", r.merged},
                      {"in_prohibited", r.in_prohibited}, {"in_caution", r.in_caution},
-                     {"planned", r.planned}, {"feasible", r.feasible}, {"plan_ms", r.plan_ms},
+                     {"collision_with", r.collision_with}, {"planned", r.planned},
+                     {"feasible", r.feasible}, {"decision", to_string(r.decision)},
+                     {"plan_ms", r.plan_ms},
                      {"states", r.states}, {"vehicles", vs}});
   }
   j["steps"] = std::move(steps);

@@ -58,32 +58,34 @@ struct Obstacle {
 Obstacle predict_constant_speed(double position_m, double speed_mps, const ZoneOffsets& offsets,
                                 double dt_s, int horizon_steps);
 
-/// A condition on the end of the horizon (k = n_t), the project's addition to the model page
-/// (README, "Decisions"): an end state whose position lies in [l_lo_m, l_hi_m] must have a
-/// settled speed within [v_lo_mps, v_hi_mps], else it is prohibited (value 0). The settled speed
-/// is v + a|a| / (2 j_max): the speed once the acceleration is brought to 0 at the largest jerk.
-/// Used to ask that a plan end where a safe continuation exists (docs/hardening.md).
-struct TerminalBand {
-  double l_lo_m = -std::numeric_limits<double>::infinity();  // [m]
-  double l_hi_m = std::numeric_limits<double>::infinity();   // [m]
-  double v_lo_mps = 0.0;                                     // [m/s]
-  double v_hi_mps = std::numeric_limits<double>::infinity();  // [m/s]
+/// A closed interval of positions.
+struct PositionInterval {
+  double lo_m = 0;  // [m]
+  double hi_m = 0;  // [m], >= lo_m
+};
 
-  bool covers(double l_m) const { return l_m >= l_lo_m && l_m <= l_hi_m; }
-  bool allows(double v_settled_mps) const { return v_settled_mps >= v_lo_mps && v_settled_mps <= v_hi_mps; }
+/// A condition on the end of the horizon (k = n_t), the project's addition to the model
+/// (docs/model.md, "End-of-horizon condition"): which end states are prohibited (value 0), by
+/// position and *settled speed* v + a|a| / (2 j_max), the speed once the acceleration is brought
+/// to 0 at the largest jerk. Settled speeds are cut into rows of `speed_step_mps` from 0: row i
+/// covers [i step, (i+1) step); a settled speed below 0 uses row 0 and one beyond the last row
+/// uses the last. `forbidden[i]` lists the prohibited position intervals of row i (sorted by
+/// lo_m, disjoint). Empty (the default): no condition, as in the paper. Used to ask that a plan
+/// end where a safe continuation exists (docs/simulation.md).
+struct TerminalSet {
+  double speed_step_mps = 0.1;                            // [m/s], > 0
+  std::vector<std::vector<PositionInterval>> forbidden;  // one list a speed row
+
+  bool empty() const { return forbidden.empty(); }
+  /// The forbidden intervals of the row of a settled speed (an empty set has none).
+  const std::vector<PositionInterval>& row(double v_settled_mps) const;
+  /// True if an end state at l_m with this settled speed is prohibited.
+  bool excludes(double l_m, double v_settled_mps) const;
 };
 
 /// [m/s] v + a|a| / (2 j_max).
 inline double settled_speed(double a_mps2, double v_mps, double j_max_mps3) {
   return v_mps + a_mps2 * (a_mps2 < 0 ? -a_mps2 : a_mps2) / (2.0 * j_max_mps3);
-}
-
-/// True if some band excludes an end state of settled speed v_settled_mps at position l_m.
-inline bool terminal_excluded(const std::vector<TerminalBand>& bands, double v_settled_mps,
-                              double l_m) {
-  for (const TerminalBand& b : bands)
-    if (b.covers(l_m) && !b.allows(v_settled_mps)) return true;
-  return false;
 }
 
 struct Problem {
@@ -93,8 +95,8 @@ struct Problem {
   /// [m] zones act only at positions >= this (where the ramp runs beside the target lane);
   /// -infinity (the default) makes them act everywhere, as in the paper.
   double zones_from_m = -std::numeric_limits<double>::infinity();
-  /// End-of-horizon conditions (empty, the default: none, as in the paper).
-  std::vector<TerminalBand> terminal_bands;
+  /// End-of-horizon condition (empty, the default: none, as in the paper).
+  TerminalSet terminal;
 };
 
 /// Checks the problem against the parameters (initial state, speed limit, obstacle bounds).

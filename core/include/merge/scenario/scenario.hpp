@@ -32,10 +32,32 @@ struct Ego {
   double length_m = 5.0;  // [m] length, > 0
 };
 
-/// The DMDP planner's settings: the lattice (mirrors dmdp::LatticeParams) and the control period.
+/// Which closed loop the DMDP ego runs (docs/simulation.md).
+enum class PlannerModel {
+  kSafe,   // the product's: widened zones, end-of-horizon condition, verified committed plans,
+           // graded fallbacks (the default)
+  kPaper,  // the paper's: the zones as given, no end-of-horizon condition, the new plan executed
+           // whenever it is feasible, else the firmest braking
+};
+
+/// How the DMDP ego predicts the other vehicles (docs/simulation.md, "Prediction").
+enum class PredictionKind {
+  kConstantSpeed,        // the paper's linear prediction from the measured speed
+  kBoundedAcceleration,  // every motion with acceleration in [-decel, +accel], speed in [0, v_cap]
+};
+struct PredictionSettings {
+  PredictionKind kind = PredictionKind::kConstantSpeed;
+  double accel_mps2 = 2.0;  // [m/s^2] kBoundedAcceleration: largest acceleration, >= 0
+  double decel_mps2 = 2.0;  // [m/s^2] kBoundedAcceleration: largest braking, >= 0
+};
+
+/// The DMDP planner's settings: the lattice (mirrors dmdp::LatticeParams), the control period,
+/// the closed-loop model and the prediction.
 struct PlannerSettings {
   dmdp::LatticeParams lattice = default_lattice();
   double control_period_s = 0.1;  // [s] re-plan every period, > 0
+  PlannerModel model = PlannerModel::kSafe;
+  PredictionSettings prediction;
 
   /// The project's reference grid: dt 0.5, dj 0.5, j_max 2, a_max 2, v_cap 35, 10 s horizon,
   /// gamma 0.95, 0.5 m position cells, 2 threads.
@@ -66,10 +88,26 @@ struct IdmParams {
   double max_decel_mps2 = 9.0;      // [m/s^2] the output is clamped to >= -max_decel (physics)
 };
 
+/// The parameters of the RSS safe distance (merge/sim/rss.hpp) the merge rule asks of the gap to
+/// the new leader and to the new follower. Defaults: a mild highway setting (docs/simulation.md,
+/// "Merge rule"); larger response times and accelerations, a smaller b_min or a larger b_max
+/// are stricter.
+struct RssParams {
+  double response_time_s = 0.5;             // [s] rho, >= 0
+  double accel_during_response_mps2 = 1.0;  // [m/s^2] a_acc, >= 0
+  double min_brake_rear_mps2 = 5.0;         // [m/s^2] b_min, > 0: the rear vehicle brakes at least this
+  double max_brake_front_mps2 = 6.0;        // [m/s^2] b_max, >= b_min: the front one at most this
+};
+
+/// When the ego may change lanes (docs/simulation.md, "Merge rule").
+struct MergeRule {
+  RssParams rss;  // the gap to the new leader and to the new follower is at least the RSS distance
+};
+
 /// The closed-loop run.
 struct SimSettings {
   double duration_s = 40.0;         // [s] longest simulated time, > 0
-  double after_merge_s = 5.0;       // [s] keep simulating this long after the merge, >= 0
+  double after_merge_s = 10.0;      // [s] keep simulating (and controlling) this long after the merge, >= 0
   double standstill_stop_s = 5.0;   // [s] stop after the unmerged ego stood still this long
                                     //     before the lane end (0: never)
 };
@@ -84,6 +122,7 @@ struct Scenario {
   std::vector<Vehicle> vehicles;  // the target-lane vehicles (ids unique)
   PlannerSettings planner;
   IdmParams idm;
+  MergeRule merge_rule;
   SimSettings sim;
 };
 

@@ -11,12 +11,15 @@
 
 namespace merge::sim {
 
-/// The metrics as a flat JSON object (the keys of docs/simulation.md).
+/// The surrogate safety measures as a JSON object (the keys of docs/simulation.md).
+nlohmann::json safety_to_json(const SafetyMeasures& q);
+
+/// The metrics as a JSON object (the keys of docs/simulation.md; "safety" holds safety_to_json).
 nlohmann::json metrics_to_json(const Metrics& m);
 
 /// The whole run: {"scenario", "planner", "end_reason", "error", "merge", "metrics", "vehicles",
 /// "steps": [{t_s, a_mps2, v_mps, l_m, j_mps3, v_max_mps, merged, in_prohibited, in_caution,
-/// feasible, plan_ms, states, vehicles: [{l_m, v_mps}]}]}.
+/// collision_with, planned, feasible, decision, plan_ms, states, vehicles: [{l_m, v_mps}]}]}.
 nlohmann::json run_to_json(const Run& run, const scenario::Scenario& s, const Metrics& m);
 
 /// One header row, then one row a step: t_s,a_mps2,v_mps,l_m,j_mps3,v_max_mps,merged,

@@ -2,14 +2,15 @@
 // The closed-loop simulator (docs/simulation.md). Every control period T (scenario
 // planner.control_period_s, 0.1 s by default):
 //   1. the vehicles' states are measured (exact, from their behaviour);
-//   2. the merge rule and the stop rules are checked;
-//   3. the ego's planner decides: DMDP plans from the ego's exact state with every vehicle predicted
-//      at constant speed (its measured speed) and executes, for T, the new plan if it verifies
-//      (plan + continuation clear of the predicted zones to the end of the run), else the
-//      committed plan (docs/simulation.md, "Which plan is executed"); the IDM baseline commands an
-//      acceleration held for T;
-//   4. the ego is integrated exactly over T (constant jerk, resp. constant acceleration), never
-//      below v = 0.
+//   2. the merge rule (merge_rule.hpp), the collision check and the stop rules are applied;
+//   3. the ego's planner decides: the DMDP ego (safe model) plans from its exact state with the
+//      predicted vehicles and executes the first motion that verifies (committed_plan.hpp): the
+//      new plan, else the committed one, else a relaxed plan, else a backup speed change; the
+//      paper model executes every feasible new plan and brakes otherwise; the IDM baseline
+//      commands an acceleration held for T;
+//   4. the ego is integrated exactly over T (constant jerk), never below v = 0.
+// Before and after the merge the ego stays under control until the run ends.
+#include <cstdint>
 #include <functional>
 #include <string>
 #include <vector>
@@ -17,18 +18,29 @@
 #include "merge/dmdp/planner.hpp"
 #include "merge/scenario/scenario.hpp"
 #include "merge/sim/behaviour.hpp"
+#include "merge/sim/kinematics.hpp"
+#include "merge/sim/merge_rule.hpp"
+#include "merge/sim/prediction.hpp"
 
 namespace merge::sim {
 
 enum class PlannerKind { kDmdp, kIdm };
 const char* to_string(PlannerKind k);  // "dmdp", "idm"
 
-/// One vehicle's measured state at a control step.
-struct VehicleSample {
-  double l_m = 0;    // [m] front-bumper position
-  double v_mps = 0;  // [m/s]
-  double a_mps2 = 0; // [m/s^2]
+/// What the ego executed at a control step.
+enum class Decision {
+  kNewPlan,      // DMDP: the new plan (feasible and verified)
+  kCommitted,    // DMDP: the committed motion (still verified; the new plan was not)
+  kRelaxedPlan,  // DMDP: the plan of the problem without the end-of-horizon condition, verified
+  kBackup,       // DMDP: a verified backup speed change (no plan verified)
+  kNominalOnly,  // DMDP, bounded prediction: nothing verified against it; the first motion
+                 // verified against the constant-speed prediction
+  kUnverified,   // DMDP: nothing verified; the motion that stays safe longest
+  kBraking,      // DMDP paper model: no feasible plan, the firmest braking
+  kIdm,          // the IDM baseline's command
+  kNone,         // no decision (the last record)
 };
+const char* to_string(Decision d);
 
 /// One control step: the state at t_s and what was decided there.
 struct StepRecord {
@@ -41,13 +53,11 @@ struct StepRecord {
   bool merged = false;     // merged at or before this step
   bool in_prohibited = false;  // inside a real vehicle's prohibited zone (only where l >= merge start)
   bool in_caution = false;     // inside a real vehicle's caution zone (idem), not prohibited
+  int collision_with = -1;     // merged and the bodies overlap this vehicle's (index), else -1
   bool planned = false;    // a decision was made at this step (false at the last record)
-  bool feasible = true;    // DMDP: the plan was feasible (false: a fallback was applied: the
-                           // committed plan, else braking)
-  bool adopted = true;     // DMDP: the new plan was executed (false: the committed plan, its
-                           // continuation or the braking fallback; docs/simulation.md)
-  bool braking = false;    // DMDP: the braking fallback was applied (nothing was committed)
-  double plan_ms = 0;      // [ms] planner time (DMDP: PlanStats::total_ms; IDM: measured)
+  bool feasible = true;    // DMDP: the new plan was feasible
+  Decision decision = Decision::kNone;
+  double plan_ms = 0;      // [ms] planner time (DMDP: PlanStats::total_ms of the new plan; IDM: measured)
   std::int64_t states = 0; // DMDP: PlanStats::states
   std::vector<VehicleSample> vehicles;  // every vehicle, in scenario order
 };
@@ -55,8 +65,7 @@ struct StepRecord {
 /// When and how the ego merged.
 struct MergeEvent {
   bool merged = false;       // the ego changed lanes
-  bool at_lane_end = false;  // it happened at the lane end (the last chance)
-  bool violation = false;    // it reached the lane end inside a prohibited zone: not merged
+  bool violation = false;    // it reached the lane end unmerged
   int step = -1;             // index into Run::steps
   double t_s = 0, l_m = 0;   // [s], [m]
 };
@@ -65,7 +74,8 @@ enum class EndReason {
   kDuration,      // sim.duration_s reached
   kAfterMerge,    // sim.after_merge_s elapsed after the merge
   kStandstill,    // unmerged ego stood still for sim.standstill_stop_s
-  kLaneEnd,       // reached the lane end inside a prohibited zone (a violation)
+  kLaneEnd,       // reached the lane end unmerged (a violation)
+  kCollision,     // merged, and its body overlapped another vehicle's
   kPlannerError,  // the DMDP planner refused a request (status not ok): see Run::error
 };
 const char* to_string(EndReason r);
@@ -77,56 +87,33 @@ struct Run {
   MergeEvent merge;
   EndReason end = EndReason::kDuration;
   std::string error;               // planner refusal message (kPlannerError)
-  int fallbacks = 0;               // DMDP plans that were not feasible (a fallback was applied)
+  int fallbacks = 0;               // DMDP plans that were not feasible
   double first_fallback_t_s = -1;  // [s] first of them, -1 none
-  int braking_fallbacks = 0;       // steps where the braking fallback was applied
-  int kept_plans = 0;              // feasible plans set aside for the committed plan (which
-                                   // still verified; the new one did not)
-  bool failed() const { return end == EndReason::kPlannerError || end == EndReason::kLaneEnd; }
+  int kept_plans = 0;              // feasible plans set aside for the committed motion
+  int relaxed_steps = 0;           // steps that adopted a relaxed plan
+  int backup_steps = 0;            // steps that adopted a backup speed change
+  int nominal_steps = 0;           // bounded prediction: steps verified at constant speed only
+  int unverified_steps = 0;        // steps where nothing verified
+  int braking_steps = 0;           // paper model: steps of the firmest braking
+  bool failed() const {
+    return end == EndReason::kPlannerError || end == EndReason::kLaneEnd ||
+           end == EndReason::kCollision;
+  }
 };
 
 struct SimOptions {
   PlannerKind planner = PlannerKind::kDmdp;
-  /// Called after every DMDP plan (the plan is valid only during the call), e.g. for figures.
-  std::function<void(const StepRecord&, const dmdp::PlanResult&)> on_plan;
+  /// Called after every DMDP plan with its problem (both valid only during the call).
+  std::function<void(const StepRecord&, const dmdp::Problem&, const dmdp::PlanResult&)> on_plan;
 };
-
-/// The state of the ego after `T` seconds of constant jerk `j` from (a, v, l), exactly; if the
-/// speed would become negative the ego stops at the first time v = 0 and stays (a = 0).
-struct EgoKinematics {
-  double a_mps2 = 0, v_mps = 0, l_m = 0;
-};
-EgoKinematics integrate_jerk(const EgoKinematics& s, double j_mps3, double T_s);
-
-/// The firmest braking the limits allow for one period: jerk -j_max until a = -a_max
-/// (the jerk that reaches -a_max exactly at the period's end when that is gentler).
-double fallback_jerk(double a_mps2, double j_max_mps3, double a_max_mps2, double T_s);
-
-/// The merge rule's zone test: the ego's relation to one vehicle's real zones.
-enum class ZoneRelation { kFree, kCaution, kProhibited };
-ZoneRelation zone_relation(const dmdp::ZoneBounds& z, double l_m);
 
 /// Every vehicle's state at t = 0, from its behaviour (scenario order): what the planner is
 /// given at the first control step.
 std::vector<VehicleSample> initial_samples(const scenario::Scenario& s);
 
-/// The bounds around every vehicle at its measured state (scenario order).
-std::vector<dmdp::ZoneBounds> real_zones(const scenario::Scenario& s,
-                                         const std::vector<VehicleSample>& vehicles);
-
-/// The end-of-horizon safe set make_problem asks for (docs/simulation.md, "Committed plan and
-/// safe continuation"): at t = n_t dt, an end state between the predicted (inflated) prohibited
-/// zones must have a settled speed no faster than every vehicle ahead and no slower than every
-/// vehicle behind (+-0.25 m/s), so that holding that speed stays clear; before the merge section
-/// it may instead be able to stop (jerk-limited) before merge_start_m.
-std::vector<dmdp::TerminalBand> terminal_bands(const scenario::Scenario& s, double ego_l_m,
-                                               const std::vector<VehicleSample>& vehicles);
-
-/// The planner's problem at one step (exposed for tests and the plan command). Its zones are
-/// inflated to cover the motion between lattice times (see docs/simulation.md) and it carries
-/// terminal_bands().
-dmdp::Problem make_problem(const scenario::Scenario& s, const EgoKinematics& ego,
-                           const std::vector<VehicleSample>& vehicles, bool merged);
+/// The problem the DMDP ego of the scenario's model was given at a recorded step (the same as
+/// during the run: for figures, benchmarks and tests).
+dmdp::Problem problem_at(const scenario::Scenario& s, const StepRecord& r);
 
 /// Runs the closed loop. Never throws for a valid scenario.
 Run simulate(const scenario::Scenario& s, const SimOptions& options = {});

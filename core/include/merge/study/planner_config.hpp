@@ -1,0 +1,34 @@
+#pragma once
+// Which planner drives the ego in a run: the DMDP planner (safe model with constant-speed or
+// bounded prediction, or the paper's model) or the IDM baseline. One run function for every
+// front end (compare, batch, safety campaigns): run_planner.
+#include <string>
+#include <vector>
+
+#include "merge/scenario/scenario.hpp"
+#include "merge/sim/simulator.hpp"
+
+namespace merge::study {
+
+struct PlannerConfig {
+  sim::PlannerKind kind = sim::PlannerKind::kDmdp;
+  scenario::PlannerModel model = scenario::PlannerModel::kSafe;
+  scenario::PredictionSettings prediction;  // the safe model's
+
+  /// "dmdp" (safe model, constant speed), "dmdp-bounded", "dmdp-paper", "idm".
+  std::string label() const;
+};
+
+/// Parses "safe", "bounded", "paper" or "idm" (comma-separated: a list). Throws
+/// std::invalid_argument naming the item.
+PlannerConfig parse_planner(const std::string& name);
+std::vector<PlannerConfig> parse_planner_list(const std::string& list);
+
+/// The scenario with the configuration's model and prediction (IDM: unchanged).
+scenario::Scenario configured(scenario::Scenario s, const PlannerConfig& p);
+
+/// One closed-loop run of the scenario with the configuration.
+sim::Run run_planner(const scenario::Scenario& s, const PlannerConfig& p,
+                     const sim::SimOptions& hooks = {});
+
+}  // namespace merge::study
