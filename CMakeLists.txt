@@ -36,6 +36,28 @@ find_package(Threads REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
 
+# ---- SUMO (optional): co-simulation with reactive traffic (docs/sumo.md) ------------------------
+# Debian: libsumocpp in package sumo, its SUMOConfig.cmake in sumo-tools. AUTO builds with SUMO
+# when it is found; ON requires it; OFF never uses it.
+set(MERGE_STUDIO_WITH_SUMO AUTO CACHE STRING "Build the SUMO co-simulation: AUTO, ON or OFF")
+set_property(CACHE MERGE_STUDIO_WITH_SUMO PROPERTY STRINGS AUTO ON OFF)
+set(MERGE_SUMO_ENABLED OFF)
+if(NOT MERGE_STUDIO_WITH_SUMO STREQUAL "OFF")
+  find_package(SUMO CONFIG QUIET)
+  if(SUMO_FOUND AND TARGET SUMO::libsumocpp)
+    set(MERGE_SUMO_ENABLED ON)
+    message(STATUS "SUMO: found (${SUMO_DIR}); building the SUMO worker and its tests")
+  elseif(MERGE_STUDIO_WITH_SUMO STREQUAL "ON")
+    message(FATAL_ERROR "MERGE_STUDIO_WITH_SUMO=ON but SUMO was not found: install the Debian "
+                        "packages sumo and sumo-tools (scripts/setup.sh)")
+  endif()
+endif()
+if(NOT MERGE_SUMO_ENABLED)
+  message(STATUS "SUMO: not used (MERGE_STUDIO_WITH_SUMO=${MERGE_STUDIO_WITH_SUMO}); missing for it: "
+                 "SUMOConfig.cmake (package sumo-tools) and libsumocpp (package sumo). The build "
+                 "goes on without SUMO co-simulation; its tests are skipped.")
+endif()
+
 add_subdirectory(core)
 if(MERGE_STUDIO_BUILD_APP AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/app/CMakeLists.txt)
   add_subdirectory(app)

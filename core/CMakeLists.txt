@@ -2,6 +2,9 @@
 #   dmdp/     the DMDP speed planner (lattice, reachable set, value sweep, plan extraction)
 #   scenario/ scenarios and their JSON files        (depends on dmdp)
 #   sim/      IDM baseline, closed-loop simulator, metrics (depends on dmdp, scenario)
+#   sumo/     SUMO network and route generation, the World that runs SUMO in a child process
+#             (depends on scenario; never links libsumo)
+#   worker/   merge-studio-sumo-worker, the child process: libsumo (only with SUMO)
 file(GLOB MERGE_DMDP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/dmdp/*.cpp)
 add_library(merge_dmdp STATIC ${MERGE_DMDP_SOURCES})
 target_include_directories(merge_dmdp PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
@@ -19,4 +22,24 @@ if(MERGE_SIM_SOURCES)
   add_library(merge_sim STATIC ${MERGE_SIM_SOURCES})
   target_include_directories(merge_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
   target_link_libraries(merge_sim PUBLIC merge_scenario merge_dmdp PRIVATE Eigen3::Eigen merge_warnings)
+endif()
+
+# The SUMO layer. merge_sumo_protocol is all the worker needs of it.
+add_library(merge_sumo_protocol STATIC ${CMAKE_CURRENT_SOURCE_DIR}/src/sumo/protocol.cpp)
+target_include_directories(merge_sumo_protocol PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(merge_sumo_protocol PRIVATE merge_warnings)
+
+file(GLOB MERGE_SUMO_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/sumo/*.cpp)
+list(FILTER MERGE_SUMO_SOURCES EXCLUDE REGEX "protocol\\.cpp$")
+add_library(merge_sumo STATIC ${MERGE_SUMO_SOURCES})
+target_include_directories(merge_sumo PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(merge_sumo PUBLIC merge_scenario merge_sumo_protocol PRIVATE merge_warnings)
+
+if(MERGE_SUMO_ENABLED)
+  file(GLOB MERGE_SUMO_WORKER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/worker/*.cpp)
+  add_executable(merge-studio-sumo-worker ${MERGE_SUMO_WORKER_SOURCES})
+  target_link_libraries(merge-studio-sumo-worker PRIVATE merge_sumo_protocol SUMO::libsumocpp merge_warnings)
+  set_target_properties(merge-studio-sumo-worker PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+  target_compile_definitions(merge_sumo PRIVATE MERGE_STUDIO_WITH_SUMO=1
+    MERGE_SUMO_WORKER_BUILD_PATH="$<TARGET_FILE:merge-studio-sumo-worker>")
 endif()

@@ -7,8 +7,11 @@ PACKAGES=(
   libimgui-dev libglfw3-dev libosmesa6-dev libeigen3-dev nlohmann-json3-dev
   libgtest-dev libbenchmark-dev libstb-dev fonts-dejavu-core xvfb
   clang libclang-rt-14-dev
+  sumo sumo-tools
 )
 # clang and libclang-rt-14-dev build the libFuzzer target (scripts/fuzz.sh, docs/hardening.md).
+# sumo (libsumocpp, netconvert) and sumo-tools (SUMOConfig.cmake) build the SUMO co-simulation
+# (docs/sumo.md); without them the build goes on without it.
 # Optional extras, asked for with MERGE_STUDIO_EXTRAS="ffmpeg".
 read -r -a EXTRAS <<< "${MERGE_STUDIO_EXTRAS:-}"
 missing=()
