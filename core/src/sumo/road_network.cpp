@@ -114,11 +114,17 @@ std::string node_line(const std::string& id, double x, double y) {
 
 std::string edge_line(const EdgeSpan& e, const std::string& from, const std::string& to,
                       int priority) {
+  // The edge's speed is its leftmost lane's (a main lane's); only a lane that differs (the
+  // acceleration lane) gets its own. (Lane speeds on every lane would hide the acceleration lane
+  // from netconvert, which then does not mark it acceleration="1".)
+  const double edge_speed = e.lane_speed_mps.back();
   std::string s = "  <edge id=\"" + e.id + "\" from=\"" + from + "\" to=\"" + to +
                   "\" numLanes=\"" + std::to_string(e.lanes) + "\" priority=\"" +
-                  std::to_string(priority) + "\" length=\"" + xml_number(e.length_m()) + "\">\n";
+                  std::to_string(priority) + "\" length=\"" + xml_number(e.length_m()) +
+                  "\" speed=\"" + xml_number(edge_speed) + "\">\n";
   for (std::size_t k = 0; k < e.lane_speed_mps.size(); ++k)
-    s += "    <lane index=\"" + std::to_string(k) + "\" speed=\"" + xml_number(e.lane_speed_mps[k]) + "\"/>\n";
+    if (e.lane_speed_mps[k] != edge_speed)
+      s += "    <lane index=\"" + std::to_string(k) + "\" speed=\"" + xml_number(e.lane_speed_mps[k]) + "\"/>\n";
   return s + "  </edge>\n";
 }
 
