@@ -3,11 +3,21 @@
 #include <libsumo/libsumo.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <stdexcept>
 
 namespace merge::sumo::worker {
 
 using namespace libsumo;
+
+namespace {
+/// A double as text that reads back to the same double (std::to_string keeps 6 decimals).
+std::string exact(double x) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", x);
+  return buf;
+}
+}  // namespace
 
 SumoSession::~SumoSession() {
   if (started_) {
@@ -43,8 +53,7 @@ protocol::Snapshot SumoSession::insert(const protocol::InsertRequest& r) {
   for (const auto& p : r.add) {
     const std::string route = "route_" + p.id;
     Route::add(route, p.edges);
-    Vehicle::add(p.id, route, p.type_id, "now", std::to_string(p.lane), std::to_string(p.pos_m),
-                 std::to_string(p.speed_mps));
+    Vehicle::add(p.id, route, p.type_id, "now", std::to_string(p.lane), exact(p.pos_m), exact(p.speed_mps));
     if (p.max_speed_mps > 0) Vehicle::setMaxSpeed(p.id, p.max_speed_mps);
     if (p.length_m > 0) Vehicle::setLength(p.id, p.length_m);
   }

@@ -114,6 +114,8 @@ struct World::Impl {
 void World::Impl::fail(const std::string& what) {
   const std::string tail = detail::file_tail(log(), 1500);
   last_failure = what + (tail.empty() ? std::string() : "; the end of SUMO's log:\n" + tail);
+  if (pid > 0) detail::kill_and_reap(pid);  // a worker that failed is not asked to close
+  pid = -1;
   stop_worker();
   throw WorldError(last_failure);
 }
@@ -186,7 +188,11 @@ protocol::Snapshot World::Impl::request(Type type, const std::string& payload, d
                      (last_failure.empty() ? std::string() : " (it failed: " + last_failure + ")"));
   if (!protocol::write_frame(fd, type, payload)) receive(timeout_s, what);  // reports why it is gone
   const protocol::Frame f = receive(timeout_s, what);
-  if (f.type == Type::kError) throw WorldError(std::string("SUMO refused ") + what + ": " + protocol::decode_text(f.payload));
+  if (f.type == Type::kError) {  // the worker goes on; SUMO's own message is in its log
+    const std::string tail = detail::file_tail(log(), 800);
+    throw WorldError(std::string("SUMO refused ") + what + ": " + protocol::decode_text(f.payload) +
+                     (tail.empty() ? std::string() : "; the end of SUMO's log:\n" + tail));
+  }
   if (f.type != Type::kSnapshot) fail(std::string("SUMO worker: unexpected answer to ") + what);
   try {
     return protocol::decode_snapshot(f.payload);
