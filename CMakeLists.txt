@@ -52,10 +52,13 @@ if(NOT MERGE_STUDIO_WITH_SUMO STREQUAL "OFF")
                         "packages sumo and sumo-tools (scripts/setup.sh)")
   endif()
 endif()
-if(NOT MERGE_SUMO_ENABLED)
-  message(STATUS "SUMO: not used (MERGE_STUDIO_WITH_SUMO=${MERGE_STUDIO_WITH_SUMO}); missing for it: "
-                 "SUMOConfig.cmake (package sumo-tools) and libsumocpp (package sumo). The build "
-                 "goes on without SUMO co-simulation; its tests are skipped.")
+if(MERGE_STUDIO_WITH_SUMO STREQUAL "OFF")
+  message(STATUS "SUMO: off (MERGE_STUDIO_WITH_SUMO=OFF); building without SUMO co-simulation, "
+                 "its tests are skipped")
+elseif(NOT MERGE_SUMO_ENABLED)
+  message(STATUS "SUMO: not found; missing: SUMOConfig.cmake (Debian package sumo-tools) and "
+                 "libsumocpp (package sumo), see scripts/setup.sh. Building without SUMO "
+                 "co-simulation; its tests are skipped.")
 endif()
 
 add_subdirectory(core)

@@ -77,7 +77,11 @@ bool read_choice(const json& j, const char* key, std::initializer_list<const cha
   const auto it = j.find(key);
   if (it == j.end()) return false;
   std::string all;
-  for (const char* n : names) all += std::string(all.empty() ? "" : " or ") + "\"" + n + "\"";
+  for (const char* n : names) {
+    all += all.empty() ? "\"" : " or \"";
+    all += n;
+    all += '"';
+  }
   if (!it->is_string()) w.fail(key, "must be " + all + ", got " + it->dump());
   int i = 0;
   for (const char* n : names) {

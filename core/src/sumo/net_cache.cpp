@@ -50,9 +50,10 @@ void write_text(const fs::path& path, const std::string& text) {
 fs::path scratch_dir_for(const fs::path& final_dir) {
   std::random_device rd;
   for (int attempt = 0; attempt < 16; ++attempt) {
-    const fs::path p = final_dir.parent_path() /
-                       ("." + final_dir.filename().string() + ".tmp" + std::to_string(::getpid()) +
-                        "-" + std::to_string(rd()));
+    std::string name = ".";  // appended piece by piece: GCC 12 warns falsely on "." + string
+    name += final_dir.filename().string();
+    name += ".tmp" + std::to_string(::getpid()) + "-" + std::to_string(rd());
+    const fs::path p = final_dir.parent_path() / name;
     if (fs::create_directory(p)) return p;
   }
   throw std::runtime_error(final_dir.parent_path().string() + ": cannot create a folder");

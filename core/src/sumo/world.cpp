@@ -188,14 +188,14 @@ protocol::Snapshot World::Impl::request(Type type, const std::string& payload, d
                      (last_failure.empty() ? std::string() : " (it failed: " + last_failure + ")"));
   if (!protocol::write_frame(fd, type, payload)) receive(timeout_s, what);  // reports why it is gone
   const protocol::Frame f = receive(timeout_s, what);
-  if (f.type == Type::kError) {  // the worker goes on; SUMO's own message is in its log
+  if (f.type != Type::kSnapshot && f.type != Type::kError)
+    fail(std::string("SUMO worker: unexpected answer to ") + what);
+  try {
+    if (f.type == Type::kSnapshot) return protocol::decode_snapshot(f.payload);
+    // An Error: the worker goes on; SUMO's own message is in its log.
     const std::string tail = detail::file_tail(log(), 800);
     throw WorldError(std::string("SUMO refused ") + what + ": " + protocol::decode_text(f.payload) +
                      (tail.empty() ? std::string() : "; the end of SUMO's log:\n" + tail));
-  }
-  if (f.type != Type::kSnapshot) fail(std::string("SUMO worker: unexpected answer to ") + what);
-  try {
-    return protocol::decode_snapshot(f.payload);
   } catch (const protocol::ProtocolError& e) {
     fail(std::string("SUMO worker: a malformed answer to ") + what + ": " + e.what());
   }
