@@ -174,12 +174,7 @@ TEST(SumoEpisode, TheLaneEndIsAWallThatSumoDoesNotCallACollision) {
 TEST(SumoEpisode, ACollisionIsReported) {
   MERGE_REQUIRE_SUMO();
   // A vehicle level with the ego in the merge section; the ego changes lanes into it.
-  scenario::Scenario s = sumo_test::paper_scenario(1);
-  s.vehicles.resize(1);
-  s.vehicles[0].l_m = 302.0;
-  s.vehicles[0].v_mps = 20.0;
-  s.ego.l_m = 300.0;
-  s.ego.v_mps = 20.0;
+  const scenario::Scenario s = sumo_test::ego_and_one_vehicle(300.0, 302.0);
   sumo::World w;
   sumo::WorldState st = w.load(episode(s, 0, 1));
   ASSERT_EQ(find(st, "v1")->lane, 1);
@@ -224,12 +219,7 @@ TEST(SumoEpisode, SumosOwnDriverMergesTheEgo) {
 TEST(SumoEpisode, CooperativeFollowersOpenAGap) {
   MERGE_REQUIRE_SUMO();
   // The ego on the acceleration lane holds 20 m/s with a target-lane vehicle 5 m behind its rear.
-  scenario::Scenario s = sumo_test::paper_scenario(1);
-  s.vehicles.resize(1);
-  s.vehicles[0].l_m = 240.0;
-  s.vehicles[0].v_mps = 20.0;
-  s.ego.l_m = 250.0;
-  s.ego.v_mps = 20.0;
+  const scenario::Scenario s = sumo_test::ego_and_one_vehicle(250.0, 240.0);
   auto follower_speed_after_3s = [&](bool cooperative) {
     scenario::TrafficSpec t = sumo_test::sumo_traffic(0, 1);
     t.cooperation.enabled = cooperative;

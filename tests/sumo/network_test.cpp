@@ -17,16 +17,7 @@ using sumo::EdgeSpan;
 namespace {
 
 sumo::RoadGeometry geometry() {
-  sumo::RoadGeometry g;
-  g.merge_start_m = 200;
-  g.lane_end_m = 550;
-  g.target_speed_mps = 27.78;
-  g.ramp_limit = dmdp::SpeedLimit{{{0, 16.7}, {100, 22.2}, {400, 27.78}}};
-  g.main_lanes = 2;
-  g.ramp_start_m = -50;
-  g.main_start_m = -630;
-  g.main_end_m = 1150;
-  return g;
+  return sumo_test::test_road(dmdp::SpeedLimit{{{0, 16.7}, {100, 22.2}, {400, 27.78}}}, -630, 1150);
 }
 
 /// Every <lane id=... length=...> of a .net.xml, and the acceleration flag.

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include "merge/sumo/position_map.hpp"
+#include "sumo_test_util.hpp"
 
 using namespace merge;
 using sumo::LanePosition;
@@ -10,15 +11,8 @@ using sumo::RoadPosition;
 namespace {
 
 sumo::Network network() {
-  sumo::RoadGeometry g;
-  g.merge_start_m = 200;
-  g.lane_end_m = 550;
-  g.ramp_limit = dmdp::SpeedLimit{{{0, 20}, {300, 27}}};  // cuts the ramp at 0, the section at 300 m
-  g.main_lanes = 2;
-  g.ramp_start_m = -50;
-  g.main_start_m = -600;
-  g.main_end_m = 1100;
-  return sumo::make_network(g);
+  // The limit points cut the ramp at 0 m and the section at 300 m.
+  return sumo::make_network(sumo_test::test_road(dmdp::SpeedLimit{{{0, 20}, {300, 27}}}, -600, 1100));
 }
 
 void expect_at(const LanePosition& p, const std::string& edge, int lane, double pos_m) {
