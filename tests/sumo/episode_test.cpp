@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <thread>
 
 #include "merge/sumo/world.hpp"
 #include "sumo_test_util.hpp"
@@ -41,8 +42,7 @@ sumo::EgoCommand policy(const sumo::WorldState& w) {
   return {w.ego.v_mps + a * kDt, std::abs(w.t_s - 11.0) < 1e-6};
 }
 
-std::string run_trace(const sumo::Episode& e, int steps) {
-  sumo::World w;
+std::string run_trace_in(sumo::World& w, const sumo::Episode& e, int steps) {
   sumo::WorldState s = w.load(e);
   std::string trace = trace_line(s);
   for (int k = 0; k < steps; ++k) {
@@ -50,6 +50,11 @@ std::string run_trace(const sumo::Episode& e, int steps) {
     trace += trace_line(s);
   }
   return trace;
+}
+
+std::string run_trace(const sumo::Episode& e, int steps) {
+  sumo::World w;
+  return run_trace_in(w, e, steps);
 }
 
 const sumo::VehicleState* find(const sumo::WorldState& w, const std::string& id) {
@@ -142,6 +147,10 @@ TEST(SumoEpisode, SameSeedSameTracesByteForByte) {
   const std::string a = run_trace(e, 200), b = run_trace(e, 200);
   EXPECT_GT(a.size(), 20000u);
   EXPECT_TRUE(a == b) << "traces differ";
+  // A worker that ran another episode before (SUMO reloaded in the same process) gives it too.
+  sumo::World reused;
+  EXPECT_EQ(run_trace_in(reused, episode(s, 2400, 9), 50).empty(), false);
+  EXPECT_TRUE(run_trace_in(reused, e, 200) == a) << "a reloaded SUMO gives another trace";
   // The seed matters: another one gives other traffic (the speed factors are drawn).
   EXPECT_NE(run_trace(episode(s, 1200, 8), 200), a);
 }
@@ -234,4 +243,44 @@ TEST(SumoEpisode, CooperativeFollowersOpenAGap) {
   const double yielding = follower_speed_after_3s(true);
   EXPECT_LT(yielding, 19.0);
   EXPECT_GE(yielding, 20.0 - 2.0 * 3.0 - 1e-6);
+}
+
+TEST(SumoEpisode, WorldsSideBySideAndOnOtherThreadsDoNotInterfere) {
+  MERGE_REQUIRE_SUMO();
+  const auto s = sumo_test::paper_scenario(1);
+  const sumo::Episode e1 = episode(s, 1200, 11), e2 = episode(s, 1600, 12);
+  const std::string alone1 = run_trace(e1, 100), alone2 = run_trace(e2, 100);
+  // Two worlds stepped in turn on this thread.
+  sumo::World w1, w2;
+  sumo::WorldState s1 = w1.load(e1), s2 = w2.load(e2);
+  std::string t1 = trace_line(s1), t2 = trace_line(s2);
+  for (int k = 0; k < 100; ++k) {
+    s1 = w1.step(policy(s1));
+    s2 = w2.step(policy(s2));
+    t1 += trace_line(s1);
+    t2 += trace_line(s2);
+  }
+  EXPECT_TRUE(t1 == alone1);
+  EXPECT_TRUE(t2 == alone2);
+  // Two worlds on two threads at once.
+  std::string r1, r2;
+  std::thread a([&] { r1 = run_trace(e1, 100); });
+  std::thread b([&] { r2 = run_trace(e2, 100); });
+  a.join();
+  b.join();
+  EXPECT_TRUE(r1 == alone1);
+  EXPECT_TRUE(r2 == alone2);
+}
+
+TEST(SumoEpisode, NamesSumoUsesAreRefused) {
+  scenario::Scenario s = sumo_test::ego_and_one_vehicle(0.0, 50.0);
+  for (const char* id : {"ego", "flow0.3", "flow12"}) {
+    s.vehicles[0].id = id;
+    try {
+      sumo::make_episode(s, sumo_test::sumo_traffic(1200, 1), sumo::EgoDriver::kExternal, sumo_test::files());
+      ADD_FAILURE() << id << " accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(std::string("\"") + id + "\""), std::string::npos) << e.what();
+    }
+  }
 }

@@ -29,8 +29,26 @@ RoadGeometry road_geometry(const scenario::Scenario& s, const scenario::TrafficS
   return g;
 }
 
+namespace {
+
+/// SUMO names the flow vehicles "flow<lane>.<n>" and the ego "ego": a listed vehicle must not.
+void check_ids(const scenario::Scenario& s) {
+  for (const auto& v : s.vehicles) {
+    const bool flow_like = v.id.rfind("flow", 0) == 0 &&
+                           v.id.find_first_not_of("0123456789.", 4) == std::string::npos;
+    if (v.id == "ego" || flow_like)
+      throw std::invalid_argument("vehicle id \"" + v.id + "\" is taken by SUMO's own vehicles "
+                                  "(\"ego\", \"flow<lane>.<n>\"); rename it");
+  }
+  if (s.ego.l_m >= s.road.lane_end_m)
+    throw std::invalid_argument("the ego starts at or beyond the lane end; SUMO has no lane for it");
+}
+
+}  // namespace
+
 Episode make_episode(const scenario::Scenario& s, const scenario::TrafficSpec& t, EgoDriver driver,
                      const EpisodeFiles& files) {
+  check_ids(s);
   Episode e;
   e.network = make_network(road_geometry(s, t));
   e.net_file = build_network(e.network, files.cache_dir, files.netconvert).net_file;
@@ -44,8 +62,6 @@ Episode make_episode(const scenario::Scenario& s, const scenario::TrafficSpec& t
   e.clear_gap_m = t.car_following.min_gap_m;
   for (const auto& v : s.vehicles) e.vehicles.push_back({v.id, 1, v.l_m, v.v_mps, v.length_m});
   e.ego = {"ego", 0, s.ego.l_m, s.ego.v_mps, s.ego.length_m};
-  if (s.ego.l_m >= s.road.lane_end_m)
-    throw std::invalid_argument("the ego starts at or beyond the lane end; SUMO has no lane for it");
   return e;
 }
 

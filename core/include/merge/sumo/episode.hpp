@@ -55,8 +55,9 @@ struct EpisodeFiles {
 };
 
 /// Builds (or finds in the cache) the network and route files and places the vehicles. Throws
-/// std::runtime_error when netconvert fails, std::invalid_argument for a road SUMO cannot model
-/// (for instance a listed vehicle beyond the generated road).
+/// std::runtime_error when netconvert fails, std::invalid_argument for what SUMO cannot model
+/// (the ego at or beyond the lane end, a listed vehicle named "ego" or like a flow vehicle,
+/// "flow<lane>.<n>").
 Episode make_episode(const scenario::Scenario& s, const scenario::TrafficSpec& t, EgoDriver driver,
                      const EpisodeFiles& files = {});
 
