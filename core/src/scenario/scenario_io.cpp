@@ -1,5 +1,7 @@
 #include "merge/scenario/scenario_io.hpp"
 
+#include "merge/scenario/traffic_io.hpp"
+
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -287,9 +289,10 @@ void parse_lattice(const json& j, const std::string& ptr, const std::string& fil
 
 void validate_scenario(const Scenario& s, const std::string& file) {
   Checker c{file};
-  if (s.version != kFormatVersion)
+  if (s.version < kOldestFormatVersion || s.version > kFormatVersion)
     c.fail("/version", "unsupported format version " + std::to_string(s.version) +
-                           " (this program reads version " + std::to_string(kFormatVersion) + ")");
+                           " (this program reads versions " + std::to_string(kOldestFormatVersion) +
+                           " to " + std::to_string(kFormatVersion) + ")");
   const Road& r = s.road;
   c.finite("/road/merge_start_m", r.merge_start_m);
   c.finite("/road/lane_end_m", r.lane_end_m);
@@ -402,6 +405,7 @@ void validate_scenario(const Scenario& s, const std::string& file) {
   c.positive("/sim/duration_s", s.sim.duration_s);
   c.non_negative("/sim/after_merge_s", s.sim.after_merge_s);
   c.non_negative("/sim/standstill_stop_s", s.sim.standstill_stop_s);
+  validate_traffic(s.traffic, "/traffic", file);
   if (s.sim.duration_s / s.planner.control_period_s > 1e7)
     c.fail("/sim/duration_s", "more than 1e7 control periods");
 }
@@ -410,9 +414,10 @@ Scenario scenario_from_json(const json& j, const std::string& file) {
   Scenario s;
   Obj top(j, "", file);
   top.integer("version", s.version, true);
-  if (s.version != kFormatVersion)
+  if (s.version < kOldestFormatVersion || s.version > kFormatVersion)
     top.fail("version", "unsupported format version " + std::to_string(s.version) +
-                            " (this program reads version " + std::to_string(kFormatVersion) + ")");
+                            " (this program reads versions " + std::to_string(kOldestFormatVersion) +
+                            " to " + std::to_string(kFormatVersion) + ")");
   top.string("name", s.name);
   top.string("description", s.description, true);
   {
@@ -504,6 +509,8 @@ Scenario scenario_from_json(const json& j, const std::string& file) {
     o.number("standstill_stop_s", s.sim.standstill_stop_s);
     o.finish();
   }
+  // Read whatever the version, so that `--set traffic.engine=sumo` works on version 1 files.
+  if (const json* t = top.get("traffic", false)) s.traffic = traffic_from_json(*t, "/traffic", file);
   top.finish();
   validate_scenario(s, file);
   return s;
@@ -511,7 +518,7 @@ Scenario scenario_from_json(const json& j, const std::string& file) {
 
 json scenario_to_json(const Scenario& s) {
   json j;
-  j["version"] = s.version;
+  j["version"] = kFormatVersion;  // a version 1 scenario is saved as version 2
   j["name"] = s.name;
   j["description"] = s.description;
   j["road"] = {{"merge_start_m", s.road.merge_start_m},
@@ -574,6 +581,7 @@ json scenario_to_json(const Scenario& s) {
                               {"max_brake_front_mps2", rss.max_brake_front_mps2}}}};
   j["sim"] = {{"duration_s", s.sim.duration_s}, {"after_merge_s", s.sim.after_merge_s},
               {"standstill_stop_s", s.sim.standstill_stop_s}};
+  j["traffic"] = traffic_to_json(s.traffic);
   return j;
 }
 

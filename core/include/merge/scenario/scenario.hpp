@@ -7,12 +7,15 @@
 
 #include "merge/dmdp/lattice_params.hpp"
 #include "merge/dmdp/problem.hpp"
+#include "merge/scenario/traffic.hpp"
 #include "merge/scenario/vehicle.hpp"
 
 namespace merge::scenario {
 
-/// The version of the scenario file format written by save_scenario and accepted by the loader.
-inline constexpr int kFormatVersion = 1;
+/// The version of the scenario file format written by save_scenario; the loader reads
+/// kOldestFormatVersion..kFormatVersion (version 1 has no "traffic" block).
+inline constexpr int kFormatVersion = 2;
+inline constexpr int kOldestFormatVersion = 1;
 
 /// The road on the common longitudinal axis (the ramp projected onto the target lane).
 struct Road {
@@ -124,6 +127,7 @@ struct Scenario {
   IdmParams idm;
   MergeRule merge_rule;
   SimSettings sim;
+  TrafficSpec traffic;            // where the other vehicles come from (docs/sumo.md)
 };
 
 }  // namespace merge::scenario
