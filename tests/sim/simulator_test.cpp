@@ -187,6 +187,28 @@ TEST(Simulator, TerminalSetAsksForASafeContinuation) {
   EXPECT_TRUE(merged.excludes(470.0, 20.0));  // inside the zone
 }
 
+// While not merged the planner keeps, from the merge start on, the lower of the ramp's and the
+// target lane's limits (the ego may merge anywhere there), and sees the lane end as a wall.
+TEST(Simulator, UnmergedProblemKeepsTheLowerLimitInTheSectionAndTheWall) {
+  scenario::Scenario s;
+  s.road = {200.0, 250.0, 550.0, 20.0};
+  s.speed_limit.points = {{0.0, 30.0}, {400.0, 10.0}};  // falls through 20 m/s at 200 m
+  const auto p = sim::make_problem(s, {0.0, 20.0, 0.0}, {}, false, 0.0);
+  EXPECT_DOUBLE_EQ(p.speed_limit.at(100.0), 25.0);        // the ramp's before the section
+  EXPECT_NEAR(p.speed_limit.at(199.98), 20.001, 1e-9);     // ramp: 30 - 20 * 199.98 / 400
+  EXPECT_NEAR(p.speed_limit.at(300.0), 15.0, 1e-9);        // the ramp's, below the lane's
+  s.speed_limit.points = {{0.0, 30.0}};                    // a ramp faster than the lane
+  const auto q = sim::make_problem(s, {0.0, 20.0, 0.0}, {}, false, 0.0);
+  EXPECT_DOUBLE_EQ(q.speed_limit.at(150.0), 30.0);
+  EXPECT_DOUBLE_EQ(q.speed_limit.at(200.0), 20.0);
+  EXPECT_DOUBLE_EQ(q.speed_limit.at(500.0), 20.0);
+  ASSERT_EQ(q.obstacles.size(), 1u);                       // the wall
+  EXPECT_DOUBLE_EQ(q.obstacles[0].at_step[3].pr_m, 550.0);
+  const auto merged = sim::make_problem(s, {0.0, 20.0, 300.0}, {}, true, 0.0);
+  EXPECT_TRUE(merged.obstacles.empty());
+  EXPECT_DOUBLE_EQ(merged.speed_limit.at(0.0), 20.0);
+}
+
 TEST(Simulator, BlockedRampStopsBeforeTheMergeSection) {
   const auto s = load("blocked_ramp.json");
   const auto run = sim::simulate(s);

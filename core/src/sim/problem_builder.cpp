@@ -73,6 +73,40 @@ dmdp::Obstacle lane_end_wall(const scenario::Scenario& s) {
   return ob;
 }
 
+// The ramp's limit before the section and, from the merge start on, the lower of it and the
+// target lane's: the ego may merge anywhere in the section, and merging must not leave it above
+// the limit it then has.
+dmdp::SpeedLimit section_limit(const scenario::Scenario& s) {
+  const double ms = s.road.merge_start_m, lane = s.road.target_lane_speed_limit_mps;
+  const dmdp::SpeedLimit& ramp = s.speed_limit;
+  std::vector<double> xs{ms};
+  for (const auto& p : ramp.points) xs.push_back(p.l_m);
+  // Where a segment of the ramp's profile beyond ms crosses the target lane's limit.
+  for (std::size_t i = 0; i + 1 < ramp.points.size(); ++i) {
+    const auto& a = ramp.points[i];
+    const auto& b = ramp.points[i + 1];
+    if ((a.v_mps - lane) * (b.v_mps - lane) < 0)
+      xs.push_back(a.l_m + (lane - a.v_mps) * (b.l_m - a.l_m) / (b.v_mps - a.v_mps));
+  }
+  std::sort(xs.begin(), xs.end());
+  dmdp::SpeedLimit out;
+  const double before = ms - 0.01;  // the step down at ms, over 1 cm
+  auto add = [&out](double l, double v) {
+    if (out.points.empty() || l > out.points.back().l_m) out.points.push_back({l, v});
+  };
+  for (const double x : xs) {
+    if (x < before) {
+      add(x, ramp.at(x));
+    } else if (x == ms) {
+      add(before, ramp.at(before));
+      add(ms, std::min(ramp.at(ms), lane));
+    } else if (x > ms) {
+      add(x, std::min(ramp.at(x), lane));
+    }
+  }
+  return out;
+}
+
 dmdp::Problem base_problem(const scenario::Scenario& s, const EgoKinematics& ego, bool merged) {
   dmdp::Problem p;
   p.ego = {ego.a_mps2, ego.v_mps, ego.l_m};
@@ -92,6 +126,7 @@ double continuation_horizon_s(const scenario::Scenario& s, double t_s) {
 dmdp::Problem make_relaxed_problem(const scenario::Scenario& s, const EgoKinematics& ego,
                                    const std::vector<PredictedVehicle>& vehicles, bool merged) {
   dmdp::Problem p = base_problem(s, ego, merged);
+  if (!merged) p.speed_limit = section_limit(s);
   for (const PredictedVehicle& v : vehicles) p.obstacles.push_back(widened_obstacle(s, ego, v, merged));
   if (!merged) p.obstacles.push_back(lane_end_wall(s));
   return p;

@@ -63,6 +63,8 @@ void add(PlannerSummary& p, const sim::Metrics& m) {
   if (!std::isnan(q.max_drac_mps2)) p.max_drac_mps2 = max_nan(p.max_drac_mps2, q.max_drac_mps2);
   p.rms_jerk_sum += m.rms_jerk_mps3;
   p.max_speed_excess_mps = std::max(p.max_speed_excess_mps, m.max_speed_excess_mps);
+  p.plan_ms_sum += m.plan_time.avg_ms * m.plan_time.count;
+  p.plans += m.plan_time.count;
   p.runs_with_relaxed += m.relaxed_steps > 0;
   p.runs_with_backup += m.backup_steps > 0;
   p.runs_with_nominal += m.nominal_steps > 0;
@@ -121,8 +123,8 @@ std::string summary_markdown(const CampaignResult& r) {
   os << "| planner | runs | unsafe | prohibited before merge | lane end | collisions (ego at fault) "
         "| too close after merge | merged | mean merge t [s] | min TTC [s] | min RSS margin front / "
         "rear [m] | max DRAC [m/s^2] | mean RMS jerk [m/s^3] | max v - v_max [m/s] | runs with "
-        "relaxed / backup / nominal-only / unverified / braking |\n"
-        "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+        "relaxed / backup / nominal-only / unverified / braking | mean plan [ms] |\n"
+        "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   for (const PlannerSummary& p : r.summaries) {
     os << "| " << p.label << " | " << p.runs << " | " << p.unsafe << " | "
        << p.prohibited_before_merge << " | " << p.lane_end << " | " << p.collisions << " ("
@@ -131,9 +133,9 @@ std::string summary_markdown(const CampaignResult& r) {
        << num(p.min_ttc_s, 2) << " | " << num(p.min_rss_margin_front_m, 1) << " / "
        << num(p.min_rss_margin_rear_m, 1) << " | " << num(p.max_drac_mps2, 2) << " | "
        << num(p.runs ? p.rms_jerk_sum / p.runs : NAN, 2) << " | " << num(p.max_speed_excess_mps, 2)
-       << " | " << p.runs_with_relaxed << " / "
-       << p.runs_with_backup << " / " << p.runs_with_nominal << " / " << p.runs_with_unverified << " / " << p.runs_with_braking
-       << " |\n";
+       << " | " << p.runs_with_relaxed << " / " << p.runs_with_backup << " / "
+       << p.runs_with_nominal << " / " << p.runs_with_unverified << " / " << p.runs_with_braking
+       << " | " << num(p.mean_plan_ms(), 2) << " |\n";
   }
   return os.str();
 }

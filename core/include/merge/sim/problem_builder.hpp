@@ -5,7 +5,8 @@
 //   - every prohibited zone contains the bodies' overlap (a collision) and is widened for the
 //     motion between lattice times and for the entry into the merge section;
 //   - while not merged, the end of the lane is a wall: a standing prohibited zone from
-//     lane_end_m on (the last obstacle);
+//     lane_end_m on (the last obstacle), and in the section the limit is the lower of the
+//     ramp's and the target lane's (merging never leaves the ego above its new limit);
 //   - the end of the horizon must admit a safe continuation (terminal_set()).
 // The paper model asks exactly the paper's problem: the zones as given at the predicted
 // positions, no wall, no end-of-horizon condition.

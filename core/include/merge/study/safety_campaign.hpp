@@ -51,6 +51,9 @@ struct PlannerSummary {
   double max_drac_mps2 = NAN;
   double rms_jerk_sum = 0;         // over every run
   double max_speed_excess_mps = 0; // largest v - v_max(l) of any run
+  double plan_ms_sum = 0;          // DMDP: the per-plan times of every run, summed
+  long plans = 0;                  // and counted
+  double mean_plan_ms() const { return plans ? plan_ms_sum / static_cast<double>(plans) : NAN; }
   int runs_with_relaxed = 0, runs_with_backup = 0, runs_with_nominal = 0, runs_with_unverified = 0,
       runs_with_braking = 0;
   int runs_with_fallbacks = 0;     // an infeasible plan at some step
