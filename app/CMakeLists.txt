@@ -35,6 +35,14 @@ set_source_files_properties(${MERGE_IMGUI_OPENGL3_SOURCE} PROPERTIES
   COMPILE_OPTIONS "-include;${CMAKE_CURRENT_SOURCE_DIR}/render/gl_backend_prefix.h;-w")
 target_include_directories(merge_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
                                                ${PROJECT_SOURCE_DIR}/core/include)
+# The backend and gl_loader.cpp include the loader header from a patched copy in the build tree
+# (cmake/PatchImGuiLoader.cmake), found before Debian's own.
+include(${PROJECT_SOURCE_DIR}/cmake/PatchImGuiLoader.cmake)
+set(MERGE_IMGUI_LOADER_DIR ${CMAKE_CURRENT_BINARY_DIR}/imgui_loader)
+file(MAKE_DIRECTORY ${MERGE_IMGUI_LOADER_DIR})
+merge_patch_imgui_loader(${MERGE_IMGUI_INCLUDE_DIR}/backends/imgui_impl_opengl3_loader.h
+                         ${MERGE_IMGUI_LOADER_DIR})
+target_include_directories(merge_render SYSTEM BEFORE PRIVATE ${MERGE_IMGUI_LOADER_DIR})
 target_include_directories(merge_render SYSTEM PUBLIC ${MERGE_IMGUI_INCLUDE_DIR}
   ${MERGE_IMGUI_INCLUDE_DIR}/backends ${MERGE_STB_INCLUDE_DIR} ${MERGE_OSMESA_INCLUDE_DIRS})
 target_link_libraries(merge_render PUBLIC ${MERGE_IMGUI_LIBRARY} ${MERGE_STB_LIBRARY}

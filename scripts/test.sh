@@ -28,13 +28,10 @@ env -u DISPLAY ctest --test-dir "$build" --output-on-failure -j2
 stage "release tests"
 
 if [ "${MERGE_SKIP_ASAN:-0}" != 1 ]; then
-  # The benchmarks are not tests. Excluded from this stage (they run in the Release stage):
-  # every test that creates an OpenGL context (RenderTest, RenderScenario, GuiOffscreen, GuiWindow,
-  # NoNaN.FiguresOfAnInfeasibleScenario), because UBSan stops them at a real out-of-bounds write
-  # in Debian's Dear ImGui 1.86 header /usr/include/imgui/backends/imgui_impl_opengl3_loader.h:751
-  # (load_procs stores 54 GL entry points into GL3WProcs::ptr[53]; reported, docs/hardening.md).
-  # Remove the exclusion when app/render no longer compiles that loader as is.
-  # Leaks inside Mesa/LLVM, if any, are suppressed by scripts/lsan.supp, nothing of ours.
+  # Every test runs here, the OpenGL (OSMesa) and GUI tests included: app/render compiles Dear
+  # ImGui's GL loader from a patched copy of Debian's header (cmake/PatchImGuiLoader.cmake).
+  # The benchmarks are not tests and are not built. Leaks inside Mesa/LLVM and fontconfig, if
+  # any, are suppressed by scripts/lsan.supp, nothing of ours.
   cmake -S . -B build/asan -DMERGE_STUDIO_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DMERGE_STUDIO_BUILD_BENCH=OFF
   cmake --build build/asan -j2
@@ -42,9 +39,7 @@ if [ "${MERGE_SKIP_ASAN:-0}" != 1 ]; then
   export ASAN_OPTIONS="halt_on_error=1:abort_on_error=1:detect_leaks=1:strict_string_checks=1:detect_stack_use_after_return=1"
   export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1"
   export LSAN_OPTIONS="suppressions=$root/scripts/lsan.supp:print_suppressions=0"
-  env -u DISPLAY ctest --test-dir build/asan --output-on-failure -j2 \
-    -E '^(RenderTest|RenderScenario|GuiOffscreen|GuiWindow)\.|^NoNaN\.FiguresOfAnInfeasibleScenario$' \
-    ${MERGE_ASAN_CTEST_ARGS:-}
+  env -u DISPLAY ctest --test-dir build/asan --output-on-failure -j2 ${MERGE_ASAN_CTEST_ARGS:-}
   stage "asan tests"
   unset ASAN_OPTIONS UBSAN_OPTIONS LSAN_OPTIONS
 fi

@@ -7,7 +7,15 @@
 #include <vector>
 
 #define IMGL3W_IMPL
-#include "imgui_impl_opengl3_loader.h"
+#include "imgui_impl_opengl3_loader.h"  // the patched copy (cmake/PatchImGuiLoader.cmake)
+
+// load_procs stores one pointer per name into imgl3wProcs.ptr: the table must hold them all
+// (Debian's unpatched 1.86 header declares one entry too few).
+static_assert(sizeof(proc_names) / sizeof(proc_names[0]) ==
+                  sizeof(imgl3wProcs.ptr) / sizeof(imgl3wProcs.ptr[0]),
+              "the gl3w pointer table must hold every entry of proc_names");
+static_assert(sizeof(imgl3wProcs.ptr) == sizeof(imgl3wProcs.gl),
+              "the gl3w pointer table must cover every named entry point");
 
 #ifndef GL_RENDERER
 #define GL_RENDERER 0x1F01
