@@ -1,4 +1,5 @@
 # app/: the merge-studio program.
+#   assets/  finding the run-time files of the top-level assets/ folder, the text fonts
 #   cli/     command-line commands (plan, simulate, compare, batch, render, bench): one file each
 #   render/  plots on ImDrawList, the OSMesa offscreen context, PNG output (shared with the GUI)
 #   gui/     the interactive Dear ImGui front end (GLFW window, or offscreen for tests)
@@ -24,6 +25,21 @@ if(NOT EXISTS ${MERGE_IMGUI_BACKEND_SOURCE_DIR}/imgui_impl_opengl3.cpp)
                       "(install libimgui-dev or set MERGE_IMGUI_BACKEND_SOURCE_DIR)")
 endif()
 
+# ---- merge_assets: the assets folder (build or installed tree) and the text fonts ---------------
+# Fonts are found through fontconfig from the patterns of assets/fonts.json.
+pkg_check_modules(MERGE_FONTCONFIG REQUIRED fontconfig)
+add_library(merge_assets STATIC ${CMAKE_CURRENT_SOURCE_DIR}/assets/asset_dir.cpp
+                                ${CMAKE_CURRENT_SOURCE_DIR}/assets/fonts.cpp)
+target_include_directories(merge_assets PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(merge_assets SYSTEM PUBLIC ${MERGE_IMGUI_INCLUDE_DIR}
+                                           PRIVATE ${MERGE_FONTCONFIG_INCLUDE_DIRS})
+target_link_libraries(merge_assets PUBLIC ${MERGE_IMGUI_LIBRARY} ${MERGE_STB_LIBRARY}
+                                   PRIVATE ${MERGE_FONTCONFIG_LINK_LIBRARIES}
+                                           nlohmann_json::nlohmann_json merge_warnings)
+# The build tree's programs find the source tree's assets/ through a link next to them
+# (assets/asset_dir.hpp); an installed program finds <prefix>/share/merge-studio/assets.
+file(CREATE_LINK ${PROJECT_SOURCE_DIR}/assets ${PROJECT_BINARY_DIR}/assets SYMBOLIC)
+
 # ---- merge_render: the plots, the offscreen context, PNG files, the report ---------------------
 file(GLOB MERGE_RENDER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/render/*.cpp)
 # The adapter from simulator runs to figure data needs merge_sim.
@@ -45,9 +61,10 @@ merge_patch_imgui_loader(${MERGE_IMGUI_INCLUDE_DIR}/backends/imgui_impl_opengl3_
 target_include_directories(merge_render SYSTEM BEFORE PRIVATE ${MERGE_IMGUI_LOADER_DIR})
 target_include_directories(merge_render SYSTEM PUBLIC ${MERGE_IMGUI_INCLUDE_DIR}
   ${MERGE_IMGUI_INCLUDE_DIR}/backends ${MERGE_STB_INCLUDE_DIR} ${MERGE_OSMESA_INCLUDE_DIRS})
-target_link_libraries(merge_render PUBLIC ${MERGE_IMGUI_LIBRARY} ${MERGE_STB_LIBRARY}
+target_link_libraries(merge_render PUBLIC merge_assets ${MERGE_IMGUI_LIBRARY} ${MERGE_STB_LIBRARY}
                                           ${MERGE_OSMESA_LINK_LIBRARIES}
-                                          ${CMAKE_DL_LIBS} Threads::Threads PRIVATE merge_warnings)
+                                          ${CMAKE_DL_LIBS} Threads::Threads
+                                   PRIVATE nlohmann_json::nlohmann_json merge_warnings)
 if(TARGET merge_sim)
   target_sources(merge_render PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/render/figure_data_sim.cpp)
   target_link_libraries(merge_render PUBLIC merge_sim)

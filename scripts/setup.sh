@@ -5,10 +5,11 @@ set -euo pipefail
 PACKAGES=(
   cmake g++ make pkg-config git
   libimgui-dev libglfw3-dev libosmesa6-dev libeigen3-dev nlohmann-json3-dev
-  libgtest-dev libbenchmark-dev libstb-dev fonts-dejavu-core xvfb
+  libgtest-dev libbenchmark-dev libstb-dev libfontconfig1-dev fonts-dejavu-core xvfb
   clang libclang-rt-14-dev
 )
-# clang and libclang-rt-14-dev build the libFuzzer target (scripts/fuzz.sh, docs/hardening.md).
+# clang and libclang-rt-14-dev build the libFuzzer target (scripts/fuzz.sh, docs/hardening.md);
+# libfontconfig1-dev finds the fonts of assets/fonts.json.
 # Optional extras, asked for with MERGE_STUDIO_EXTRAS="ffmpeg".
 read -r -a EXTRAS <<< "${MERGE_STUDIO_EXTRAS:-}"
 missing=()

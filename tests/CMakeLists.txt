@@ -1,6 +1,8 @@
 # One GoogleTest executable a layer; a layer's tests are every tests/<layer>/*.cpp.
 find_package(GTest REQUIRED)
 include(GoogleTest)
+# Test programs that render find the source tree's assets/ next to them, as merge-studio does.
+file(CREATE_LINK ${PROJECT_SOURCE_DIR}/assets ${CMAKE_CURRENT_BINARY_DIR}/assets SYMBOLIC)
 
 function(merge_add_test_suite name dir)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)
@@ -23,7 +25,9 @@ if(TARGET merge_sim)
 endif()
 if(TARGET merge_render)
   merge_add_test_suite(test_render render merge_render)
+  merge_add_test_suite(test_assets assets merge_render)
 endif()
 if(TARGET merge_gui)
   merge_add_test_suite(test_gui gui merge_gui)
 endif()
+

@@ -87,9 +87,9 @@ int run_render(const std::vector<std::string>& args) {
 
   std::string err;
   const auto t_ctx = std::chrono::steady_clock::now();
-  auto ctx = render::OffscreenContext::create({w, h, 0.0f}, &err);
+  auto ctx = render::OffscreenContext::create({w, h, 0.0f, {}}, &err);
   if (!ctx) {
-    std::cerr << "render: cannot create the offscreen OpenGL context: " << err << "\n";
+    std::cerr << "render: " << err << "\n";
     return kExitFailed;
   }
   const double ctx_ms =

@@ -15,6 +15,7 @@
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
+#include <filesystem>
 #include <functional>
 #include <map>
 #include <memory>
@@ -24,6 +25,7 @@
 #include <thread>
 #include <vector>
 
+#include "assets/fonts.hpp"
 #include "merge/dmdp/planner.hpp"
 #include "merge/scenario/scenario.hpp"
 #include "render/figure_data.hpp"
@@ -86,11 +88,18 @@ struct Document {
   std::vector<scenario::Scenario> undo, redo;
 };
 
+/// What the GUI reads from the assets folder at start-up.
+struct GuiAssets {
+  std::filesystem::path dir;    // fonts.json, theme.json, icon.png
+  render::PlotStyle theme;      // theme.json: the plots' colours, shared with the PNG figures
+  assets::FontFiles fonts;      // the fonts fonts.json names ("" when not installed)
+};
+
 struct GuiFonts {
   ImFont* ui = nullptr;          // widgets
   ImFont* ui_large = nullptr;    // presentation mode
   render::Fonts plot, plot_large;
-  bool dejavu = false;
+  bool text_font = false;        // the fonts of assets/fonts.json (else ImGui's built-in font)
 };
 
 struct Playback {
@@ -139,6 +148,8 @@ struct AppState {
   float ui_scale = 1.0f;
   bool fonts_dirty = false;     // rebuild fonts (UI scale changed)
   GuiFonts fonts;
+  GuiAssets assets;             // the theme, the fonts, the icon (load_assets)
+  const render::PlotStyle& theme() const { return assets.theme; }
 
   // Messages and modals.
   std::string status;           // last action ("Saved x.json")
@@ -220,8 +231,11 @@ std::string default_state_dir();
 void draw_ui(AppState& app);
 /// After the frame was rendered into the framebuffer: export frames.
 void after_render(AppState& app);
-/// Fonts (fonts.cpp): loads DejaVu Sans (or ImGui's font) at the UI scale into the current
-/// context's atlas; the platform rebuilds the texture.
+/// Assets (fonts.cpp): finds the assets folder (assets::find_assets_dir), reads the plot theme
+/// and matches the fonts of fonts.json. Returns false and sets *error on failure.
+bool load_assets(GuiAssets* out, std::string* error);
+/// Loads the fonts of assets/fonts.json (or ImGui's built-in font when none is installed) at the
+/// UI scale into the current context's atlas; the platform rebuilds the texture.
 void load_fonts(AppState& app);
 /// Rebuilds the fonts and the font texture when app.fonts_dirty (call before NewFrame).
 void rebuild_fonts_if_needed(AppState& app);

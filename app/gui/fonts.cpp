@@ -1,11 +1,15 @@
-// Fonts: DejaVu Sans when installed (fonts-dejavu-core), ImGui's own font otherwise.
+// The GUI's assets: the plot theme, and the fonts through the one text font loader shared with
+// the PNG figures (assets/fonts.hpp, render/plot_fonts.hpp).
 #include <imgui.h>
 #include <imgui_impl_opengl3.h>
 
 #include <cmath>
 
 #include "app_state.hpp"
-#include "render/osmesa_context.hpp"  // find_font_file
+#include "assets/asset_dir.hpp"
+#include "assets/fonts.hpp"
+#include "render/plot_fonts.hpp"
+#include "render/theme.hpp"
 
 namespace merge::gui {
 
@@ -20,13 +24,33 @@ void apply_style(float scale) {
   ImGui::GetStyle() = st;
 }
 
+bool load_assets(GuiAssets* out, std::string* error) {
+  GuiAssets a;
+  a.dir = assets::find_assets_dir(error);
+  if (a.dir.empty() || !render::load_theme(a.dir / "theme.json", &a.theme, error) ||
+      !assets::find_fonts(a.dir / "fonts.json", &a.fonts, error))
+    return false;
+  *out = std::move(a);
+  return true;
+}
+
+namespace {
+
+// The fonts of assets/fonts.json at the UI scale; false (atlas to be cleared) if one is missing.
+bool add_text_fonts(ImFontAtlas& atlas, const assets::FontFiles& files, float s, GuiFonts& f) {
+  f.ui = assets::add_font(atlas, files.regular, std::round(16 * s));
+  f.ui_large = assets::add_font(atlas, files.regular, std::round(28 * s));
+  return f.ui != nullptr && f.ui_large != nullptr &&
+         render::add_plot_fonts(atlas, files, &f.plot) &&
+         render::add_plot_fonts(atlas, files, &f.plot_large);
+}
+
+}  // namespace
+
 void load_fonts(AppState& app) {
   ImGuiIO& io = ImGui::GetIO();
   io.Fonts->Clear();
   const float s = app.ui_scale;
-  const std::string regular = render::find_font_file(false);
-  std::string bold = render::find_font_file(true);
-  if (bold.empty()) bold = regular;
   GuiFonts f;
   auto px = [&](float v) { return std::round(v * s); };
   f.plot.tick_px = px(14);
@@ -35,28 +59,8 @@ void load_fonts(AppState& app) {
   f.plot_large.tick_px = px(22);
   f.plot_large.label_px = px(24);
   f.plot_large.title_px = px(28);
-  // ImGui aborts on a missing font file: only pass paths that exist.
-  if (!regular.empty()) {
-    ImFontConfig cfg;
-    cfg.OversampleH = 2;
-    cfg.OversampleV = 2;
-    static const ImWchar ranges[] = {0x0020, 0x00FF, 0x0370, 0x03FF, 0x2010, 0x2027,
-                                     0x2070, 0x209F, 0x2190, 0x21FF, 0x2212, 0x2212, 0};
-    f.ui = io.Fonts->AddFontFromFileTTF(regular.c_str(), px(16), &cfg, ranges);
-    f.ui_large = io.Fonts->AddFontFromFileTTF(regular.c_str(), px(28), &cfg, ranges);
-    f.plot.tick = io.Fonts->AddFontFromFileTTF(regular.c_str(), f.plot.tick_px, &cfg, ranges);
-    f.plot.label = io.Fonts->AddFontFromFileTTF(regular.c_str(), f.plot.label_px, &cfg, ranges);
-    f.plot.title = io.Fonts->AddFontFromFileTTF(bold.c_str(), f.plot.title_px, &cfg, ranges);
-    f.plot_large.tick =
-        io.Fonts->AddFontFromFileTTF(regular.c_str(), f.plot_large.tick_px, &cfg, ranges);
-    f.plot_large.label =
-        io.Fonts->AddFontFromFileTTF(regular.c_str(), f.plot_large.label_px, &cfg, ranges);
-    f.plot_large.title =
-        io.Fonts->AddFontFromFileTTF(bold.c_str(), f.plot_large.title_px, &cfg, ranges);
-    f.dejavu = f.ui != nullptr && f.ui_large != nullptr && f.plot.tick != nullptr &&
-               f.plot.title != nullptr && f.plot_large.title != nullptr;
-  }
-  if (!f.dejavu) {
+  f.text_font = add_text_fonts(*io.Fonts, app.assets.fonts, s, f);
+  if (!f.text_font) {
     io.Fonts->Clear();
     ImFontConfig cfg;
     cfg.SizePixels = px(13);

@@ -50,6 +50,12 @@ void set_key_map(ImGuiIO& io) {
 
 int run_offscreen(const GuiOptions& o, const std::function<void(AppState&)>& on_exit) {
   const int W = o.width, H = o.height;
+  GuiAssets assets;
+  std::string error;
+  if (!load_assets(&assets, &error)) {
+    std::cerr << "merge-studio: " << error << "\n";
+    return 1;
+  }
   const int attribs[] = {OSMESA_FORMAT, OSMESA_RGBA, OSMESA_DEPTH_BITS, 0, OSMESA_STENCIL_BITS, 0,
                          OSMESA_PROFILE, OSMESA_CORE_PROFILE, OSMESA_CONTEXT_MAJOR_VERSION, 3,
                          OSMESA_CONTEXT_MINOR_VERSION, 3, 0};
@@ -77,6 +83,7 @@ int run_offscreen(const GuiOptions& o, const std::function<void(AppState&)>& on_
   {
     AppState app;
     app.offscreen = true;
+    app.assets = std::move(assets);
     init_app(app, o);
     load_fonts(app);
     ImGui_ImplOpenGL3_Init("#version 330 core");

@@ -23,6 +23,17 @@ render::GlProc glfw_proc(const char* name) {
 void glfw_error(int code, const char* text) {
   std::cerr << "GLFW error " << code << ": " << text << "\n";
 }
+// The window icon, assets/icon.png. A window without it still works: a bad file only warns.
+void set_window_icon(GLFWwindow* window, const std::filesystem::path& png) {
+  render::Image icon;
+  std::string error;
+  if (!render::read_png(png.string(), &icon, &error)) {
+    std::cerr << "merge-studio: window icon: " << error << "\n";
+    return;
+  }
+  GLFWimage image{icon.width, icon.height, icon.rgba.data()};
+  glfwSetWindowIcon(window, 1, &image);
+}
 std::string title_of(const AppState& app) {
   const std::string name = app.doc.path.empty()
                                ? std::string("untitled")
@@ -32,6 +43,12 @@ std::string title_of(const AppState& app) {
 }  // namespace
 
 int run_window(const GuiOptions& o) {
+  GuiAssets assets;
+  std::string error;
+  if (!load_assets(&assets, &error)) {
+    std::cerr << "merge-studio: " << error << "\n";
+    return 1;
+  }
   glfwSetErrorCallback(glfw_error);
   if (glfwInit() == GLFW_FALSE) {
     std::cerr << "merge-studio: cannot open a window (no display?). Use --offscreen.\n";
@@ -47,6 +64,7 @@ int run_window(const GuiOptions& o) {
     glfwTerminate();
     return 2;
   }
+  set_window_icon(window, assets.dir / "icon.png");
   glfwMakeContextCurrent(window);
   glfwSwapInterval(1);
   if (!render::load_gl(&glfw_proc)) {
@@ -61,6 +79,7 @@ int run_window(const GuiOptions& o) {
   int rc = 0;
   {
     AppState app;
+    app.assets = std::move(assets);
     GuiOptions opt = o;
     if (opt.ui_scale <= 0) {
       float sx = 1, sy = 1;

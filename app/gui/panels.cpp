@@ -288,7 +288,7 @@ void panel_speed_limit(AppState& app) {
   for (std::size_t i = 0; i < pts.size(); ++i) {
     const bool sel = static_cast<int>(i) == app.selected_point;
     c.marker(pts[i].l_m, pts[i].v_mps * kKmh, render::Marker::kCircle,
-             sel ? render::okabe_ito::kVermillion : render::okabe_ito::kBlue, sel ? 8.0f : 6.0f);
+             sel ? app.theme().palette.vermillion : app.theme().palette.blue, sel ? 8.0f : 6.0f);
   }
   c.end();
   // Plot mapping in data units (l [m], v [km/h]) for scripts.
@@ -445,7 +445,7 @@ void panel_planner(AppState& app) {
   } else if (!app.validation_error.empty()) {
     ImGui::TextDisabled("No estimate: the scenario is invalid.");
   } else {
-    spinner(7 * app.ui_scale, IM_COL32(0, 114, 178, 255));
+    spinner(7 * app.ui_scale, app.theme().palette.blue);
     ImGui::SameLine();
     ImGui::TextUnformatted("estimating states and memory...");
   }

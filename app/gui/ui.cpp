@@ -156,7 +156,7 @@ void status_bar(AppState& app, float y, float h) {
     ImGui::Text("Invalid: %s", app.validation_error.c_str());
     ImGui::PopStyleColor();
   } else if (!plan_idle(app)) {
-    ui::spinner(6 * app.ui_scale, IM_COL32(0, 114, 178, 255));
+    ui::spinner(6 * app.ui_scale, app.theme().palette.blue);
     ImGui::SameLine();
     ImGui::TextUnformatted("Planning and simulating in the background...");
   } else if (app.result && !app.result->error.empty()) {

@@ -46,7 +46,7 @@ Units units(FigureKind k, std::size_t panel) {
 }  // namespace
 
 render::PlotStyle plot_style(const AppState& app, bool large) {
-  render::PlotStyle st;
+  render::PlotStyle st = app.theme();
   st.fonts = large ? app.fonts.plot_large : app.fonts.plot;
   st.scale = st.fonts.label_px / 20.0f;
   return st;
@@ -113,7 +113,7 @@ void interactive_figure(AppState& app, FigureKind k, const std::string& id, ImVe
     for (const auto& m : layout.panels) {
       const float x = m.to_pixel(app.play.t_s, 0).x;
       if (x >= m.min.x && x <= m.max.x)
-        dl->AddLine(ImVec2(x, m.min.y), ImVec2(x, m.max.y), IM_COL32(0, 158, 115, 200),
+        dl->AddLine(ImVec2(x, m.min.y), ImVec2(x, m.max.y), render::with_alpha(st.palette.bluish_green, 200),
                     2.0f * st.scale);
     }
   }
@@ -311,9 +311,9 @@ void draw_birdseye(AppState& app, ImDrawList* dl, ImVec2 a, ImVec2 b, bool large
     const float zy0 = y_top + lane * 0.84f, zy1 = y_top + lane * 1.0f;
     if (cr < l_end) {
       dl->AddRectFilled(ImVec2(X(cr), zy0), ImVec2(X(std::min(cf, l_end)), zy1),
-                        render::with_alpha(render::okabe_ito::kYellow, 170));
+                        render::with_alpha(app.theme().palette.yellow, 170));
       dl->AddRectFilled(ImVec2(X(pr), zy0), ImVec2(X(std::min(pf, l_end)), zy1),
-                        render::with_alpha(render::okabe_ito::kReddishPurple, 210));
+                        render::with_alpha(app.theme().palette.reddish_purple, 210));
     }
     const double len = s.vehicles[i].length_m;
     const ImVec2 p(X(l - len), y_top + lane * 0.15f), q(X(l), y_top + lane * 0.75f);
@@ -329,7 +329,7 @@ void draw_birdseye(AppState& app, ImDrawList* dl, ImVec2 a, ImVec2 b, bool large
     const double l = interp(eg.t_s, eg.l_m, t);
     const bool merged = eg.merged && t >= eg.merge_t_s;
     const float y = merged ? y_top : y_ramp + ramp_gap(l);
-    const std::uint32_t c = e == 0 ? render::okabe_ito::kBlue : render::okabe_ito::kVermillion;
+    const std::uint32_t c = e == 0 ? app.theme().palette.blue : app.theme().palette.vermillion;
     const float inset = e == 0 ? 0.15f : 0.22f;
     const ImVec2 p(X(l - s.ego.length_m), y + lane * inset), q(X(l), y + lane * (1 - inset));
     if (e == 0) dl->AddRectFilled(p, q, c, 2);

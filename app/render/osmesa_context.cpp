@@ -6,10 +6,12 @@
 
 #include <algorithm>
 #include <cmath>
-#include <filesystem>
 #include <vector>
 
+#include "assets/asset_dir.hpp"
 #include "render/gl_loader.hpp"
+#include "render/plot_fonts.hpp"
+#include "render/theme.hpp"
 
 namespace merge::render {
 
@@ -36,12 +38,30 @@ struct OffscreenContext::Impl {
   }
 };
 
-std::string find_font_file(bool bold) {
-  const char* path = bold ? "/usr/share/fonts/truetype/dejavu/DejaVuSans-Bold.ttf"
-                          : "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
-  std::error_code ec;
-  return std::filesystem::is_regular_file(path, ec) ? std::string(path) : std::string();
+namespace {
+// The theme and the fonts of the assets folder into *style (fonts scaled by `scale`).
+bool load_assets(const OffscreenOptions& options, float scale, PlotStyle* style,
+                 bool* has_text_font, std::string* error) {
+  std::filesystem::path dir = options.assets_dir;
+  if (dir.empty()) dir = assets::find_assets_dir(error);
+  if (dir.empty()) return false;
+  if (!load_theme(dir / "theme.json", style, error)) return false;
+  assets::FontFiles files;
+  if (!assets::find_fonts(dir / "fonts.json", &files, error)) return false;
+  Fonts& fonts = style->fonts;
+  fonts.tick_px = std::round(fonts.tick_px * scale);
+  fonts.label_px = std::round(fonts.label_px * scale);
+  fonts.title_px = std::round(fonts.title_px * scale);
+  ImFontAtlas& atlas = *ImGui::GetIO().Fonts;
+  *has_text_font = add_plot_fonts(atlas, files, &fonts);
+  if (!*has_text_font) {
+    atlas.Clear();
+    add_builtin_plot_fonts(atlas, fonts.label_px, &fonts);
+  }
+  style->scale = fonts.label_px / 20.0f;
+  return true;
 }
+}  // namespace
 
 std::unique_ptr<OffscreenContext> OffscreenContext::create(const OffscreenOptions& options,
                                                            std::string* error) {
@@ -88,35 +108,11 @@ std::unique_ptr<OffscreenContext> OffscreenContext::create(const OffscreenOption
     scale = std::clamp(std::min(static_cast<float>(options.width) / 1600.0f,
                                 static_cast<float>(options.height) / 900.0f),
                        0.6f, 2.5f);
-  Fonts fonts;
-  fonts.tick_px = std::round(fonts.tick_px * scale);
-  fonts.label_px = std::round(fonts.label_px * scale);
-  fonts.title_px = std::round(fonts.title_px * scale);
-  const std::string regular = find_font_file(false);
-  std::string bold = find_font_file(true);
-  if (bold.empty()) bold = regular;
-  // ImGui asserts (aborts) on a missing font file: only ever pass paths that exist.
-  // Latin-1 (superscripts, +-), general punctuation (dashes) and the minus sign.
-  static const ImWchar kRanges[] = {0x0020, 0x00FF, 0x2010, 0x2027, 0x2212, 0x2212, 0};
-  if (!regular.empty()) {
-    ImFontConfig cfg;
-    cfg.GlyphRanges = kRanges;
-    cfg.OversampleH = 2;
-    cfg.OversampleV = 2;
-    cfg.PixelSnapH = false;
-    fonts.tick = io.Fonts->AddFontFromFileTTF(regular.c_str(), fonts.tick_px, &cfg);
-    fonts.label = io.Fonts->AddFontFromFileTTF(regular.c_str(), fonts.label_px, &cfg);
-    fonts.title = io.Fonts->AddFontFromFileTTF(bold.c_str(), fonts.title_px, &cfg);
-    self->has_dejavu_ = fonts.tick != nullptr && fonts.label != nullptr && fonts.title != nullptr;
+  std::string assets_error;
+  if (!load_assets(options, scale, &self->style_, &self->has_text_font_, &assets_error)) {
+    if (previous != nullptr) ImGui::SetCurrentContext(previous);
+    return fail(assets_error);
   }
-  if (!self->has_dejavu_) {
-    io.Fonts->Clear();
-    ImFontConfig cfg;
-    cfg.SizePixels = fonts.label_px;
-    ImFont* f = io.Fonts->AddFontDefault(&cfg);
-    fonts.tick = fonts.label = fonts.title = f;
-  }
-  self->fonts_ = fonts;
 
   if (!ImGui_ImplOpenGL3_Init("#version 330 core")) {
     if (previous != nullptr) ImGui::SetCurrentContext(previous);

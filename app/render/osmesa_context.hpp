@@ -6,6 +6,7 @@
 //   auto ctx = merge::render::OffscreenContext::create({1600, 900}, &err);
 //   Image img = ctx->render([&](ImDrawList* dl, ImVec2 size) { ... draw ... });
 //   write_png(img, "out.png", &err);
+#include <filesystem>
 #include <functional>
 #include <memory>
 #include <string>
@@ -23,13 +24,16 @@ struct OffscreenOptions {
   /// Font sizes are the defaults of FontSizes scaled by this; 0 = scale with the image,
   /// min(width/1600, height/900) clamped to [0.6, 2.5].
   float font_scale = 0.0f;
+  /// The assets folder (theme.json, fonts.json); "" = assets::find_assets_dir().
+  std::filesystem::path assets_dir;
 };
 
 class OffscreenContext {
  public:
   /// Creates the OSMesa context, loads GL through OSMesaGetProcAddress, creates an ImGui context,
-  /// loads the fonts (DejaVu Sans if present, ImGui's default font otherwise) and initialises the
-  /// OpenGL3 backend. Returns nullptr and sets *error on failure.
+  /// reads the theme and the fonts of the assets folder (the fonts of assets/fonts.json when
+  /// installed, ImGui's built-in font otherwise) and initialises the OpenGL3 backend. Returns
+  /// nullptr and sets *error on failure (no assets folder, a malformed theme, no GL context).
   static std::unique_ptr<OffscreenContext> create(const OffscreenOptions& options,
                                                   std::string* error);
   ~OffscreenContext();
@@ -38,9 +42,11 @@ class OffscreenContext {
 
   int width() const { return width_; }
   int height() const { return height_; }
-  const Fonts& fonts() const { return fonts_; }
-  /// True when DejaVu Sans was found (otherwise ImGui's built-in font is used, scaled).
-  bool has_dejavu() const { return has_dejavu_; }
+  const Fonts& fonts() const { return style_.fonts; }
+  /// The theme with this context's fonts, sizes scaled like its fonts.
+  const PlotStyle& style() const { return style_; }
+  /// True when a font of assets/fonts.json was found (otherwise ImGui's built-in font is used).
+  bool has_text_font() const { return has_text_font_; }
 
   using DrawFn = std::function<void(ImDrawList* draw_list, float width, float height)>;
   /// Renders `frames` (>= 1) identical ImGui frames on a white background, calling `draw` with
@@ -54,11 +60,8 @@ class OffscreenContext {
   struct Impl;
   std::unique_ptr<Impl> impl_;
   int width_ = 0, height_ = 0;
-  Fonts fonts_;
-  bool has_dejavu_ = false;
+  PlotStyle style_;
+  bool has_text_font_ = false;
 };
-
-/// The DejaVu Sans file used for text, or "" if it is not installed.
-std::string find_font_file(bool bold);
 
 }  // namespace merge::render

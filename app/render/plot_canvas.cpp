@@ -412,7 +412,7 @@ void PlotCanvas::draw_polyline_dashed(const std::vector<ImVec2>& pts, const Seri
 void PlotCanvas::marker(double x, double y, Marker m, std::uint32_t colour, float half_px) {
   const ImVec2 c = map_.to_pixel(x, y);
   const float h = s(half_px);
-  const std::uint32_t edge = rgba(255, 255, 255);
+  const std::uint32_t edge = style_.marker_edge;
   switch (m) {
     case Marker::kNone: return;
     case Marker::kCircle:

@@ -1,6 +1,7 @@
 #pragma once
-// Colours, fonts and sizes of the plots. The palette is Okabe-Ito (colour-blind safe, apart in
-// greyscale print when combined with the line styles and markers below).
+// Colours, fonts and sizes of the plots, shared by the PNG figures and the GUI. The colours and
+// sizes come from the theme file assets/theme.json (render/theme.hpp), their one definition;
+// the fonts from assets/fonts.json (render/plot_fonts.hpp).
 #include <cstdint>
 
 struct ImFont;
@@ -17,16 +18,12 @@ constexpr std::uint32_t with_alpha(std::uint32_t c, std::uint8_t a) {
   return (c & 0x00FFFFFFu) | (std::uint32_t{a} << 24);
 }
 
-namespace okabe_ito {
-inline constexpr std::uint32_t kBlack = rgba(0, 0, 0);
-inline constexpr std::uint32_t kOrange = rgba(230, 159, 0);
-inline constexpr std::uint32_t kSkyBlue = rgba(86, 180, 233);
-inline constexpr std::uint32_t kBluishGreen = rgba(0, 158, 115);
-inline constexpr std::uint32_t kYellow = rgba(240, 228, 66);
-inline constexpr std::uint32_t kBlue = rgba(0, 114, 178);
-inline constexpr std::uint32_t kVermillion = rgba(213, 94, 0);
-inline constexpr std::uint32_t kReddishPurple = rgba(204, 121, 167);
-}  // namespace okabe_ito
+/// The named colours of the theme (assets/theme.json, "palette"): Okabe-Ito, colour-blind safe,
+/// apart in greyscale print when combined with the line styles and markers below.
+struct Palette {
+  std::uint32_t black = 0, orange = 0, sky_blue = 0, bluish_green = 0, yellow = 0, blue = 0,
+                vermillion = 0, reddish_purple = 0;
+};
 
 /// Font handles and the pixel sizes to draw them at. A null font means "ImGui's current font".
 struct Fonts {
@@ -40,36 +37,40 @@ enum class LineStyle { kSolid, kDashed, kDotted, kDashDot };
 enum class Marker { kNone, kCircle, kSquare, kTriangle, kDiamond, kCross };
 
 /// How a series looks: the three attributes differ between series so that they stay apart
-/// without colour.
+/// without colour. Line style, marker and marker sizes default as below when the theme omits them.
 struct SeriesStyle {
-  std::uint32_t colour = okabe_ito::kBlack;
-  float width_px = 2.5f;
+  std::uint32_t colour = 0;
+  float width_px = 0;
   LineStyle line = LineStyle::kSolid;
   Marker marker = Marker::kNone;
   float marker_px = 7.0f;          // marker half-size
   float marker_spacing_px = 90.0f; // distance between markers along the line
 };
 
+/// Every colour and size of a plot. A default-constructed style is all zeros (black, invisible
+/// lines): load the theme (render/theme.hpp) to get the real one.
 struct PlotStyle {
   Fonts fonts;
   float scale = 1.0f;  // multiplies every size below (1 = designed for 1600x900)
-  std::uint32_t background = rgba(255, 255, 255);
-  std::uint32_t plot_background = rgba(255, 255, 255);
-  std::uint32_t text = rgba(20, 20, 20);
-  std::uint32_t axis = rgba(40, 40, 40);
-  std::uint32_t grid = rgba(215, 215, 215);
-  float axis_px = 1.5f, grid_px = 1.0f, tick_len_px = 7.0f, pad_px = 10.0f;
+  Palette palette;
+  std::uint32_t background = 0;
+  std::uint32_t plot_background = 0;
+  std::uint32_t text = 0;
+  std::uint32_t axis = 0;
+  std::uint32_t grid = 0;
+  std::uint32_t marker_edge = 0;  // the outline of markers
+  float axis_px = 0, grid_px = 0, tick_len_px = 0, pad_px = 0;
 
   // Series roles.
-  SeriesStyle ego_dmdp{okabe_ito::kBlue, 3.5f, LineStyle::kSolid, Marker::kCircle};
-  SeriesStyle ego_idm{okabe_ito::kVermillion, 3.5f, LineStyle::kDashed, Marker::kSquare};
-  SeriesStyle ego_other{okabe_ito::kBluishGreen, 3.5f, LineStyle::kDashDot, Marker::kTriangle};
-  SeriesStyle vehicle{rgba(60, 60, 60), 2.0f, LineStyle::kSolid, Marker::kNone};
-  std::uint32_t prohibited_fill = with_alpha(okabe_ito::kReddishPurple, 150);
-  std::uint32_t caution_fill = with_alpha(okabe_ito::kYellow, 140);
-  SeriesStyle merge_point{okabe_ito::kBluishGreen, 2.5f, LineStyle::kDashDot, Marker::kNone};
-  SeriesStyle limit{okabe_ito::kBlack, 2.5f, LineStyle::kDashed, Marker::kNone};
-  SeriesStyle statistic{rgba(90, 90, 90), 2.0f, LineStyle::kDotted, Marker::kNone};
+  SeriesStyle ego_dmdp, ego_idm, ego_other, vehicle;
+  SeriesStyle merge_point, limit, statistic;
+  std::uint32_t prohibited_fill = 0;
+  std::uint32_t caution_fill = 0;
+  // The value-map figure: the optimal trajectory over the heat map, its halo, the zone bounds,
+  // and the fills of zero values and of unreachable cells.
+  SeriesStyle value_trajectory, value_halo, value_prohibited, value_caution;
+  std::uint32_t value_zero_fill = 0;
+  std::uint32_t value_unreachable_fill = 0;
 
   /// The style of the ego's series number `index` (0 = first planner), by planner name.
   SeriesStyle ego(int index, const char* planner_name) const;

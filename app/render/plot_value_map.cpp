@@ -45,11 +45,11 @@ FigureLayout plot_value_map(ImDrawList* dl, ImVec2 min, ImVec2 max, const Figure
               ")");
   c.set_x_label("time since the plan's start [s]");
   c.set_y_label("position l [m]");
-  const std::uint32_t zero = rgba(190, 190, 190);
-  SeriesStyle traj{okabe_ito::kVermillion, 3.5f, LineStyle::kSolid, Marker::kCircle, 6.0f, 60.0f};
-  SeriesStyle halo{rgba(255, 255, 255), 8.0f, LineStyle::kSolid, Marker::kNone};
-  SeriesStyle prohibited{rgba(0, 0, 0), 2.5f, LineStyle::kSolid, Marker::kNone};
-  SeriesStyle caution{rgba(0, 0, 0), 2.0f, LineStyle::kDashed, Marker::kNone};
+  const std::uint32_t zero = st.value_zero_fill;
+  const SeriesStyle& traj = st.value_trajectory;
+  const SeriesStyle& halo = st.value_halo;
+  const SeriesStyle& prohibited = st.value_prohibited;
+  const SeriesStyle& caution = st.value_caution;
   c.add_legend_line("optimal trajectory", traj);
   if (!m.zones.empty()) {
     c.add_legend_line("prohibited-zone bounds", prohibited);
@@ -58,7 +58,7 @@ FigureLayout plot_value_map(ImDrawList* dl, ImVec2 min, ImVec2 max, const Figure
   if (std::isfinite(d.merge_start_m)) c.add_legend_line("zones act from here", st.merge_point);
   c.add_legend_fill("V = 0: every sequence", zero);
   c.add_legend_fill("  ends prohibited", 0);
-  c.add_legend_fill("white: not reachable", rgba(255, 255, 255));
+  c.add_legend_fill("white: not reachable", st.value_unreachable_fill);
 
   const HeatGrid g = value_grid(m);
   // The colour scale spans the positive values (zeros have their own grey), so that the

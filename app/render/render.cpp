@@ -7,12 +7,7 @@
 
 namespace merge::render {
 
-PlotStyle make_style(const OffscreenContext& ctx) {
-  PlotStyle st;
-  st.fonts = ctx.fonts();
-  st.scale = ctx.fonts().label_px / 20.0f;
-  return st;
-}
+PlotStyle make_style(const OffscreenContext& ctx) { return ctx.style(); }
 
 Image render_figure(OffscreenContext& ctx, FigureKind kind, const FigureData& data,
                     FigureLayout* layout, const FigureView& view) {

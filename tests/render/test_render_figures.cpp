@@ -22,7 +22,7 @@ class RenderTest : public ::testing::Test {
     unsetenv("DISPLAY");
     unsetenv("WAYLAND_DISPLAY");
     std::string err;
-    ctx_ = mr::OffscreenContext::create({kGoldenW, kGoldenH, 0.0f}, &err).release();
+    ctx_ = mr::OffscreenContext::create({kGoldenW, kGoldenH, 0.0f, {}}, &err).release();
     ASSERT_NE(ctx_, nullptr) << err;
     std::filesystem::create_directories(kOutDir);
   }
@@ -62,7 +62,9 @@ int nearest_distance(const mr::Image& img, ImVec2 p, mr::Rgba want, int r) {
 
 TEST_F(RenderTest, ContextIsHeadlessAndUsesTheRealRenderer) {
   EXPECT_EQ(std::getenv("DISPLAY"), nullptr);
-  EXPECT_TRUE(ctx_->has_dejavu() || mr::find_font_file(false).empty());
+  // assets/fonts.json names DejaVu Sans, which scripts/setup.sh installs (fonts-dejavu-core).
+  EXPECT_EQ(ctx_->has_text_font(),
+            std::filesystem::exists("/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf"));
   const mr::Image img = ctx_->render([](ImDrawList* dl, float, float) {
     dl->AddRectFilled(ImVec2(10, 10), ImVec2(20, 20), mr::rgba(255, 0, 0));
   });
@@ -115,7 +117,7 @@ TEST_F(RenderTest, ValueMapPixelsShowTheHeatMapAndTrajectory) {
   EXPECT_EQ(pixel_at(img, z), (mr::Rgba{190, 190, 190, 255}));
   // The optimal trajectory is vermillion.
   const ImVec2 p = m.to_pixel(6.0, mr::testing::dmdp_l(6.0));
-  EXPECT_LE(nearest_distance(img, p, to_rgba(mr::okabe_ito::kVermillion), 2), 16);
+  EXPECT_LE(nearest_distance(img, p, mr::Rgba{213, 94, 0, 255}, 2), 16);  // the theme's vermillion
 }
 
 TEST_F(RenderTest, RendersAreDeterministic) {
@@ -128,7 +130,7 @@ TEST_F(RenderTest, RendersAreDeterministic) {
 }
 
 // Goldens: tests/render/golden/<figure>.png, rendered from the synthetic data at 960x540.
-// Regenerate with:  MERGE_UPDATE_GOLDEN=1 ./build-render/tests/test_render --gtest_filter='*Golden*'
+// Regenerate with:  MERGE_UPDATE_GOLDEN=1 build/release/tests/test_render --gtest_filter='*Golden*'
 TEST_F(RenderTest, FiguresMatchTheirGoldenImages) {
   const bool update = std::getenv("MERGE_UPDATE_GOLDEN") != nullptr &&
                       std::string(std::getenv("MERGE_UPDATE_GOLDEN")) == "1";

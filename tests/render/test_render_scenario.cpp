@@ -24,7 +24,7 @@ TEST(RenderScenario, PaperScenario1FiguresRenderHeadless) {
 
   const auto t0 = std::chrono::steady_clock::now();
   std::string err;
-  auto ctx = mr::OffscreenContext::create({1600, 900, 0.0f}, &err);
+  auto ctx = mr::OffscreenContext::create({1600, 900, 0.0f, {}}, &err);
   ASSERT_NE(ctx, nullptr) << err;
   const auto t1 = std::chrono::steady_clock::now();
   const mr::FigureData d = mr::simulate_figure_data(s);
