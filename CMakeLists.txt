@@ -35,6 +35,7 @@ endif()
 find_package(Threads REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
+include(GNUInstallDirs)
 
 add_subdirectory(core)
 if(MERGE_STUDIO_BUILD_APP AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/app/CMakeLists.txt)
@@ -49,4 +50,8 @@ if(MERGE_STUDIO_BUILD_BENCH AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLi
 endif()
 if(MERGE_STUDIO_FUZZ AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/CMakeLists.txt)
   add_subdirectory(fuzz)
+endif()
+# cmake --install, find_package(MergeStudio), cpack -G DEB; MergeStudio:: ALIAS targets.
+if(NOT MERGE_STUDIO_FUZZ)
+  include(cmake/MergeStudioInstall.cmake)
 endif()

@@ -77,6 +77,7 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp AND TARGET merge_sim)
   add_executable(merge-studio ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp ${MERGE_CLI_SOURCES})
   target_include_directories(merge-studio PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(merge-studio PRIVATE merge_sim merge_render merge_warnings)
+  target_compile_definitions(merge-studio PRIVATE MERGE_STUDIO_VERSION="${PROJECT_VERSION}")
   set_target_properties(merge-studio PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 endif()
 

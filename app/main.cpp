@@ -13,6 +13,7 @@ namespace {
 void usage(std::ostream& os) {
   os << "usage: merge-studio [COMMAND [ARGS...]]\n"
         "       merge-studio [GUI OPTIONS] [FILE.json]   (the GUI; see merge-studio gui --help)\n"
+        "       merge-studio --version\n"
         "  With no command, starts the GUI.\n\ncommands:\n";
   for (const auto& c : merge::cli::list_commands()) {
     std::string n = c.name;
@@ -31,6 +32,10 @@ int main(int argc, char** argv) {
   const std::string name = argv[1];
   if (name == "--help" || name == "-h" || name == "help") {
     usage(std::cout);
+    return kExitOk;
+  }
+  if (name == "--version") {
+    std::cout << "merge-studio " << MERGE_STUDIO_VERSION << "\n";  // the CMake project version
     return kExitOk;
   }
   // GUI options (`merge-studio --offscreen --script F`) and a scenario to open

@@ -6,10 +6,11 @@ PACKAGES=(
   cmake g++ make pkg-config git
   libimgui-dev libglfw3-dev libosmesa6-dev libeigen3-dev nlohmann-json3-dev
   libgtest-dev libbenchmark-dev libstb-dev libfontconfig1-dev fonts-dejavu-core xvfb
-  clang libclang-rt-14-dev
+  clang libclang-rt-14-dev dpkg-dev
 )
 # clang and libclang-rt-14-dev build the libFuzzer target (scripts/fuzz.sh, docs/hardening.md);
-# libfontconfig1-dev finds the fonts of assets/fonts.json.
+# libfontconfig1-dev finds the fonts of assets/fonts.json; dpkg-dev gives CPack's Debian package
+# its library dependencies (dpkg-shlibdeps, scripts/package.sh).
 # Optional extras, asked for with MERGE_STUDIO_EXTRAS="ffmpeg".
 read -r -a EXTRAS <<< "${MERGE_STUDIO_EXTRAS:-}"
 missing=()

@@ -31,3 +31,12 @@ if(TARGET merge_gui)
   merge_add_test_suite(test_gui gui merge_gui)
 endif()
 
+# Install and package: the installed program with its assets and scenarios
+# (tests/install/installed_program.sh).
+if(TARGET merge-studio)
+  add_test(NAME Install.InstalledProgramRendersAndOpensTheGui
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/installed_program.sh
+                   ${PROJECT_BINARY_DIR} ${PROJECT_VERSION})
+  set_tests_properties(Install.InstalledProgramRendersAndOpensTheGui PROPERTIES TIMEOUT 900)
+endif()
+
