@@ -31,12 +31,19 @@ if(TARGET merge_gui)
   merge_add_test_suite(test_gui gui merge_gui)
 endif()
 
-# Install and package: the installed program with its assets and scenarios
-# (tests/install/installed_program.sh).
+# Install and package: the installed program with its assets and scenarios, and the examples
+# built against the installed CMake package (tests/install/*.sh).
 if(TARGET merge-studio)
   add_test(NAME Install.InstalledProgramRendersAndOpensTheGui
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/installed_program.sh
                    ${PROJECT_BINARY_DIR} ${PROJECT_VERSION})
-  set_tests_properties(Install.InstalledProgramRendersAndOpensTheGui PROPERTIES TIMEOUT 900)
+  get_directory_property(merge_compile_options COMPILE_OPTIONS)
+  string(REPLACE ";" " " merge_consumer_flags "${merge_compile_options}")
+  add_test(NAME Install.ExamplesBuildAgainstTheInstalledPackage
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/build_against_package.sh
+                   ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${CMAKE_CXX_COMPILER}
+                   "${merge_consumer_flags}")
+  set_tests_properties(Install.InstalledProgramRendersAndOpensTheGui
+                       Install.ExamplesBuildAgainstTheInstalledPackage PROPERTIES TIMEOUT 900)
 endif()
 
