@@ -1,4 +1,4 @@
-// Micro-benchmarks of one plan on the reference grids (README, "Performance").
+// Micro-benchmarks of one plan on the reference grids (docs/performance.md).
 //   build/release/bench_planner [--benchmark_format=json]
 // Counters: states and state-action pairs per plan, ns per pair.
 #include <benchmark/benchmark.h>
@@ -48,7 +48,8 @@ Problem two_vehicles(const LatticeParams& p) {
 void run(benchmark::State& state, const Problem& pr, const LatticeParams& p) {
   Planner planner;
   // One plan before timing: the first plan of a Planner allocates and touches its buffers (page
-  // faults, some 0.2 s on this VM), which a vehicle pays once at start-up, not per plan.
+  // faults, some 0.2 s on the machine measured), which a vehicle pays once at start-up, not per
+  // plan.
   PlanResult r = planner.plan(pr, p);
   for (auto _ : state) {
     r = planner.plan(pr, p);

@@ -1,4 +1,4 @@
-// merge-studio bench: the planner's real-time performance (issue 6, README "Performance").
+// merge-studio bench: the planner's real-time performance (docs/performance.md).
 #include <sys/resource.h>
 
 #include <algorithm>
@@ -172,7 +172,7 @@ nlohmann::json scaling(int threads) {
       p.dt_s = dt;
       p.dj_mps3 = dj;
       p.horizon_steps = static_cast<int>(std::lround(10.0 / dt));
-      p.memory_budget_bytes = std::size_t{8} << 30;  // this machine has 24 GiB
+      p.memory_budget_bytes = std::size_t{8} << 30;  // the largest exact plans here need GiBs
       dmdp::Planner planner;
       const dmdp::StateEstimate e = planner.estimate(pr, p);
       double ms = NAN;

@@ -1,6 +1,6 @@
 #pragma once
-// An independent reference for the DMDP model (docs: /work/shared/docs/dmdp-model.md), written
-// from the model page in plain physical doubles: it integrates (a, v, l) with the equations of
+// An independent reference for the DMDP model (docs/model.md), written from its equations in
+// plain physical doubles: it integrates (a, v, l) with the equations of
 // motion under constant jerk and enumerates every action sequence. It calls nothing of the
 // library except the plain data types (Problem, LatticeParams, ZoneBounds, ...).
 #include <cmath>

@@ -1,4 +1,4 @@
-// The computation (model page, section 3): position thinning, threads, planner reuse, the kept
+// The computation (docs/model.md §4): position thinning, threads, planner reuse, the kept
 // value table and the size of the reachable lattice.
 #include <gtest/gtest.h>
 
@@ -331,9 +331,9 @@ TEST(LatticeSize, StateCountIsTheReachableSet) {
   }
 }
 
-// The model page's count: dt 0.5, dj 1, v0 22, a_max 2, j_max 2, v_cap 35, 10 s: 2.4 million
+// The reachable count of docs/model.md §5: dt 0.5, dj 1, v0 22, a_max 2, j_max 2, v_cap 35, 10 s: 2.4 million
 // (count_reachable above gives exactly 2 412 169; too slow to run here under sanitizers).
-TEST(LatticeSize, ModelPageCount) {
+TEST(LatticeSize, CountOfTheDocumentedCase) {
   LatticeParams p;
   p.dt_s = 0.5;
   p.dj_mps3 = 1.0;
@@ -344,7 +344,7 @@ TEST(LatticeSize, ModelPageCount) {
   Planner planner;
   const StateEstimate est = planner.estimate(pr, p);
   ASSERT_TRUE(est.status.ok()) << est.status.message;
-  std::printf("[ lattice size ] model page case: estimate %lld states (exactly reachable 2412169)\n",
+  std::printf("[ lattice size ] docs/model.md §5 case: estimate %lld states (exactly reachable 2412169)\n",
               static_cast<long long>(est.states));
   EXPECT_GE(est.states, 2412169);
   EXPECT_LE(est.states, 2412169 + 2412169 / 10);

@@ -1,4 +1,4 @@
-// Properties of the model (model page, section 2): termination and feasibility, safety of the
+// Properties of the model (docs/model.md §2, §3): termination and feasibility, safety of the
 // greedy plan, the tie rule, the anchored lattice against an on-lattice start, the prediction.
 #include <gtest/gtest.h>
 
@@ -366,7 +366,7 @@ TEST(Origin, GlobalFrameStartsFromTheRoundedState) {
   EXPECT_NEAR(r.trajectory[0].l_m, 14.0 / 48.0, 1e-12);
 }
 
-// Closed-loop re-planning every 0.1 s (model page, section 1): apply the first jerk of each plan
+// Closed-loop re-planning every 0.1 s (docs/model.md §1.4): apply the first jerk of each plan
 // for 0.1 s (equations of motion), then re-plan from the measured state, which is off every
 // fixed lattice. The ego is 13 m/s below a constant limit with no vehicles, so the plans start by
 // accelerating (j = +1: from (0, 12) the plan is 1 0 0 ... -1). With the anchored lattice the

@@ -1,4 +1,4 @@
-// The lattice transition against the equations of motion under constant jerk (model page, s. 1):
+// The lattice transition against the equations of motion under constant jerk (docs/model.md §1.2):
 //   a' = a + j dt,  v' = v + a dt + j dt^2/2,  l' = l + v dt + a dt^2/2 + j dt^3/6.
 #include <gtest/gtest.h>
 

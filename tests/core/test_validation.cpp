@@ -232,17 +232,17 @@ TEST(Validation, CodesAreDistinctWithDistinctNames) {
 }
 
 // A fine lattice under a small budget: refused before any value is allocated.
-// dt 0.5, dj 0.5, 20 steps, v0 22, no binding limit: 18.4 million states (model page, s. 3).
+// dt 0.5, dj 0.5, 20 steps, v0 22, no binding limit: 18.4 million states (docs/model.md §5).
 TEST(Validation, OverMemoryBudgetIsRefusedAndEstimated) {
   LatticeParams p;
   Problem pr;
   pr.ego = {0, 22, 0};
   pr.speed_limit = SpeedLimit::constant(40);
   Planner planner;
-  // The default budget fits, and the count is the model page's.
+  // The default budget fits, and the count is that of docs/model.md §5.
   const StateEstimate fits = planner.estimate(pr, p);
   EXPECT_TRUE(fits.status.ok()) << fits.status.message;
-  // The page's 18.4 million is the exactly reachable set; the planner counts its row hull,
+  // The 18.4 million is the exactly reachable set; the planner counts its row hull,
   // which may hold a few percent more.
   EXPECT_GE(fits.states, 18350000);
   EXPECT_LE(fits.states, 18400000 * 105 / 100);

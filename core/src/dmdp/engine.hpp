@@ -16,8 +16,9 @@ namespace merge::dmdp::detail {
 
 /// v.resize(n), growing the storage by half as much again when it must grow, and touching it
 /// all then: the next plans of a closed loop, whose layers change size a little, then reuse
-/// memory whose pages are mapped, instead of paying page faults (some 20 us each on this VM;
-/// a plan once spent 15 ms in them) in the middle of a control period.
+/// memory whose pages are mapped, instead of paying page faults (some 20 us each on the machine
+/// measured, docs/performance.md; a plan once spent 15 ms in them) in the middle of a control
+/// period.
 template <class T>
 void resize_with_headroom(std::vector<T>& v, std::size_t n) {
   if (n > v.capacity()) v.resize(n + n / 2);
@@ -228,7 +229,7 @@ std::size_t plan_bytes(const std::vector<WorkLayer>& layers);
 /// Backward pass: V and W of every layer from k = n_t down to 0. Returns state-action pairs.
 std::int64_t value_sweep(const PlanContext& ctx, std::vector<WorkLayer>& layers, ThreadPool& pool);
 
-/// The greedy plan from the initial state (tie rule of the model page).
+/// The greedy plan from the initial state (tie rule: docs/model.md §3.4).
 void extract_plan(const PlanContext& ctx, const std::vector<WorkLayer>& layers, PlanResult& out);
 
 }  // namespace merge::dmdp::detail

@@ -107,7 +107,7 @@ PlanResult Planner::plan(const Problem& problem, const LatticeParams& params,
   // One arena for the values of all layers. Grown with 50 % headroom and touched here, at the
   // first plan that needs it: the next plans of a closed loop (a little more or fewer states,
   // moving between layers) then reuse memory whose pages are already mapped, instead of paying
-  // page faults (about 25 us each on this VM) in the middle of a control period.
+  // page faults (about 25 us each on the machine measured) in the middle of a control period.
   std::size_t total = 0;
   for (const auto& L : layers) total += static_cast<std::size_t>(L.slots);
   auto& arena_v = impl_->arena_v;

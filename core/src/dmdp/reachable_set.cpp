@@ -1,5 +1,5 @@
-// The forward pass (model page, section 3: "only states reachable from the initial state need
-// values"): for every time layer, the (i_g, i_v) rows reachable from the initial state and, per
+// The forward pass (docs/model.md §4.2: only states reachable from the initial state get
+// values): for every time layer, the (i_g, i_v) rows reachable from the initial state and, per
 // row, the hull [lo, hi] of reachable position cells. Prohibited cells at the two ends of a row
 // are trimmed (they are terminal, value 0, and have no successors); a fully prohibited row is
 // dropped. Prohibited cells inside a row stay (value 0).

@@ -1,13 +1,14 @@
-// The backward pass (model page, sections 2 and 3): V at k = n_t is r_s/(1-gamma) (0 where
+// The backward pass (docs/model.md §3 and §4): V at k = n_t is r_s/(1-gamma) (0 where
 // prohibited); below, V(s) = max over available actions of r_a(j)*W(s') + gamma*V(s'), where
 // W(s') = att(s')*r_s(s') if V(s') > 0, else 0 (so Q = 0 through a zero-value successor), and
 // V = 0 on prohibited states and where no action is available. A layer depends only on the next
 // one, so its rows are computed in parallel; each row is written by exactly one thread, with the
 // same arithmetic whatever the thread count, so the results do not depend on it. The threads
 // take blocks of speeds from the two ends of the layer (kSpeedBlock): a row's successors have
-// nearly its speed, so a thread mostly reads values it wrote itself, from its own cache. On this
-// VM, where a value written by the other core costs a transfer between cores, this made the
-// 2-thread sweep 1.4 to 1.5 times faster than handing out rows in turn (README, Performance).
+// nearly its speed, so a thread mostly reads values it wrote itself, from its own cache. On the
+// 2-core machine measured, where a value written by the other core costs a transfer between
+// cores, this made the 2-thread sweep 1.4 to 1.5 times faster than handing out rows in turn
+// (docs/performance.md).
 //
 // A row (k, g, v) and action j lead to the row (k+1, g+j, v+2g+j) with every cell shifted by the
 // same amount (PlanContext::shift), so a row's Q values for one action read one contiguous slice

@@ -1,6 +1,6 @@
 #pragma once
 // The exact integer lattice of (time, acceleration, speed, position) and its transition
-// (model page, section 1). State s = (k, i_g, i_v, i_l): t = k*dt, and
+// (docs/model.md §1). State s = (k, i_g, i_v, i_l): t = k*dt, and
 //   a = a_base + i_g*qa,  v = v_base(k) + i_v*qv,  l = l_base(k) + i_l*ql.
 // Anchored origin: a_base = a0, v_base(k) = v0 + a0*t, l_base(k) = l0 + v0*t + a0*t^2/2 and the
 // initial indices are 0 (free motion of the initial state plus lattice offsets).

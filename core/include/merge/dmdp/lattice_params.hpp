@@ -1,5 +1,5 @@
 #pragma once
-// The parameters of the DMDP lattice and of its computation (model page, sections 1 and 3).
+// The parameters of the DMDP lattice and of its computation (docs/model.md §1 and §4).
 #include <cstddef>
 #include <cstdint>
 
@@ -10,7 +10,7 @@ namespace merge::dmdp {
 inline constexpr int kMaxHorizonSteps = 100000;  // a sanity bound; memory is checked separately
 inline constexpr int kMaxThreads = 256;
 
-/// Position thinning (model page, section 3). Acceleration and speed always stay exact; positions
+/// Position thinning (docs/model.md §4.3). Acceleration and speed always stay exact; positions
 /// are stored on cells of `factor` position quanta. factor 1 is the exact lattice.
 /// If cell_m > 0 it takes precedence: factor = max(1, round(cell_m / ql)).
 struct Thinning {
@@ -41,7 +41,7 @@ struct LatticeParams {
   Origin origin = Origin::kAnchored;
 };
 
-/// Quantities derived from the parameters (model page, section 1).
+/// Quantities derived from the parameters (docs/model.md §1.1).
 struct Quanta {
   double qa_mps2 = 0;  // acceleration quantum dj*dt
   double qv_mps = 0;   // speed quantum dj*dt^2/2

@@ -1,6 +1,6 @@
 #pragma once
 // What the planner is asked: the ego's measured state, its speed-limit profile and the other
-// vehicles' predicted zones (model page, section 2).
+// vehicles' predicted zones (docs/model.md §2).
 #include <limits>
 #include <vector>
 
@@ -58,11 +58,11 @@ struct Obstacle {
 Obstacle predict_constant_speed(double position_m, double speed_mps, const ZoneOffsets& offsets,
                                 double dt_s, int horizon_steps);
 
-/// A condition on the end of the horizon (k = n_t), the project's addition to the model page
-/// (README, "Decisions"): an end state whose position lies in [l_lo_m, l_hi_m] must have a
+/// A condition on the end of the horizon (k = n_t), an addition to the paper's model
+/// (docs/model.md §2.5): an end state whose position lies in [l_lo_m, l_hi_m] must have a
 /// settled speed within [v_lo_mps, v_hi_mps], else it is prohibited (value 0). The settled speed
 /// is v + a|a| / (2 j_max): the speed once the acceleration is brought to 0 at the largest jerk.
-/// Used to ask that a plan end where a safe continuation exists (docs/hardening.md).
+/// Used to ask that a plan end where a safe continuation exists (docs/simulation.md).
 struct TerminalBand {
   double l_lo_m = -std::numeric_limits<double>::infinity();  // [m]
   double l_hi_m = std::numeric_limits<double>::infinity();   // [m]

@@ -1,5 +1,5 @@
 #pragma once
-// The reward terms of the model (model page, section 2), one implementation shared by the sweep,
+// The reward terms of the model (docs/model.md §3.1), one implementation shared by the sweep,
 // the plan extraction and anyone who wants to plot them.
 #include <cmath>
 #include <vector>
