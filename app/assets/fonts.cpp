@@ -53,7 +53,8 @@ std::string match_in(FcConfig* config, const std::string& pattern) {
   return as_chars(file);
 }
 
-// The first pattern of manifest entry `key` that matches, "" if none.
+// Sets *file to the match of the first pattern of manifest entry `key` that has one (left "" if
+// none has); false, with *error, when the entry is not a non-empty list of strings.
 bool first_match(FcConfig* config, const nlohmann::json& manifest, const char* key,
                  std::string* file, std::string* error) {
   const auto it = manifest.find(key);

@@ -121,19 +121,24 @@ void parse_palette(const json& root, PlotStyle& st) {
   }
 }
 
+using ColourField = std::pair<const char*, std::uint32_t PlotStyle::*>;
+
+template <std::size_t N>
+void read_colours(const json& section, const std::string& where, const ColourField (&fields)[N],
+                  PlotStyle& st) {
+  for (const auto& [key, member] : fields)
+    st.*member = colour(field(section, where, key), st.palette, where + "/" + key);
+}
+
 void parse_plot(const json& root, PlotStyle& st) {
   const json& p = object_at(root, "", "plot",
                             {"background", "plot_background", "text", "axis", "grid",
                              "marker_edge", "axis_px", "grid_px", "tick_len_px", "pad_px"});
-  auto c = [&](const char* key) {
-    return colour(field(p, "/plot", key), st.palette, std::string("/plot/") + key);
-  };
-  st.background = c("background");
-  st.plot_background = c("plot_background");
-  st.text = c("text");
-  st.axis = c("axis");
-  st.grid = c("grid");
-  st.marker_edge = c("marker_edge");
+  constexpr ColourField kColours[] = {
+      {"background", &PlotStyle::background}, {"plot_background", &PlotStyle::plot_background},
+      {"text", &PlotStyle::text},              {"axis", &PlotStyle::axis},
+      {"grid", &PlotStyle::grid},              {"marker_edge", &PlotStyle::marker_edge}};
+  read_colours(p, "/plot", kColours, st);
   st.axis_px = number(p, "/plot", "axis_px");
   st.grid_px = number(p, "/plot", "grid_px");
   st.tick_len_px = number(p, "/plot", "tick_len_px");
@@ -162,13 +167,11 @@ void parse_series(const json& root, PlotStyle& st) {
 void parse_fills(const json& root, PlotStyle& st) {
   const json& f = object_at(root, "", "fills",
                             {"prohibited", "caution", "value_zero", "value_unreachable"});
-  auto c = [&](const char* key) {
-    return colour(field(f, "/fills", key), st.palette, std::string("/fills/") + key);
-  };
-  st.prohibited_fill = c("prohibited");
-  st.caution_fill = c("caution");
-  st.value_zero_fill = c("value_zero");
-  st.value_unreachable_fill = c("value_unreachable");
+  constexpr ColourField kFills[] = {{"prohibited", &PlotStyle::prohibited_fill},
+                                    {"caution", &PlotStyle::caution_fill},
+                                    {"value_zero", &PlotStyle::value_zero_fill},
+                                    {"value_unreachable", &PlotStyle::value_unreachable_fill}};
+  read_colours(f, "/fills", kFills, st);
 }
 
 }  // namespace
