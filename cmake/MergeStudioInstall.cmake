@@ -45,8 +45,8 @@ if(TARGET merge-studio)
           PATTERN "README.md" EXCLUDE)
   install(DIRECTORY ${PROJECT_SOURCE_DIR}/scenarios/
           DESTINATION ${CMAKE_INSTALL_DATADIR}/merge-studio/scenarios COMPONENT app)
-  install(FILES ${PROJECT_SOURCE_DIR}/README.md DESTINATION ${CMAKE_INSTALL_DOCDIR} COMPONENT app)
-  install(DIRECTORY ${PROJECT_SOURCE_DIR}/docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR} COMPONENT app)
+  install(FILES ${PROJECT_SOURCE_DIR}/README.md DESTINATION ${CMAKE_INSTALL_DATADIR}/doc/merge-studio COMPONENT app)
+  install(DIRECTORY ${PROJECT_SOURCE_DIR}/docs/ DESTINATION ${CMAKE_INSTALL_DATADIR}/doc/merge-studio COMPONENT app)
 endif()
 
 # ---- Debian packages: cpack -G DEB (scripts/package.sh) ----------------------------------------
@@ -57,7 +57,6 @@ set(CPACK_PACKAGE_VENDOR "Merge Studio")
 set(CPACK_PACKAGE_VERSION ${PROJECT_VERSION})
 set(CPACK_PACKAGE_DESCRIPTION_SUMMARY
     "Automated highway merging: a DMDP speed planner, an IDM baseline, a simulator and an editor")
-set(CPACK_PACKAGE_HOMEPAGE_URL "")
 set(CPACK_GENERATOR DEB)
 set(CPACK_DEB_COMPONENT_INSTALL ON)
 set(CPACK_COMPONENTS_ALL app dev)
