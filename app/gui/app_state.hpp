@@ -15,7 +15,6 @@
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
-#include <filesystem>
 #include <functional>
 #include <map>
 #include <memory>
@@ -25,12 +24,12 @@
 #include <thread>
 #include <vector>
 
-#include "assets/fonts.hpp"
 #include "merge/dmdp/planner.hpp"
 #include "merge/scenario/scenario.hpp"
 #include "render/figure_data.hpp"
 #include "render/figures.hpp"
 #include "render/image.hpp"
+#include "render/plot_assets.hpp"
 #include "render/plot_style.hpp"
 
 namespace merge::gui {
@@ -88,13 +87,6 @@ struct Document {
   std::vector<scenario::Scenario> undo, redo;
 };
 
-/// What the GUI reads from the assets folder at start-up.
-struct GuiAssets {
-  std::filesystem::path dir;    // fonts.json, theme.json, icon.png
-  render::PlotStyle theme;      // theme.json: the plots' colours, shared with the PNG figures
-  assets::FontFiles fonts;      // the fonts fonts.json names ("" when not installed)
-};
-
 struct GuiFonts {
   ImFont* ui = nullptr;          // widgets
   ImFont* ui_large = nullptr;    // presentation mode
@@ -148,7 +140,7 @@ struct AppState {
   float ui_scale = 1.0f;
   bool fonts_dirty = false;     // rebuild fonts (UI scale changed)
   GuiFonts fonts;
-  GuiAssets assets;             // the theme, the fonts, the icon (load_assets)
+  render::PlotAssets assets;    // the assets folder, its theme and fonts (render::load_plot_assets)
   const render::PlotStyle& theme() const { return assets.theme; }
 
   // Messages and modals.
@@ -231,9 +223,6 @@ std::string default_state_dir();
 void draw_ui(AppState& app);
 /// After the frame was rendered into the framebuffer: export frames.
 void after_render(AppState& app);
-/// Assets (fonts.cpp): finds the assets folder (assets::find_assets_dir), reads the plot theme
-/// and matches the fonts of fonts.json. Returns false and sets *error on failure.
-bool load_assets(GuiAssets* out, std::string* error);
 /// Loads the fonts of assets/fonts.json (or ImGui's built-in font when none is installed) at the
 /// UI scale into the current context's atlas; the platform rebuilds the texture.
 void load_fonts(AppState& app);

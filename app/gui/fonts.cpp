@@ -1,15 +1,13 @@
-// The GUI's assets: the plot theme, and the fonts through the one text font loader shared with
-// the PNG figures (assets/fonts.hpp, render/plot_fonts.hpp).
+// The GUI's fonts, through the one text font loader shared with the PNG figures
+// (assets/fonts.hpp, render/plot_fonts.hpp), and its ImGui style.
 #include <imgui.h>
 #include <imgui_impl_opengl3.h>
 
 #include <cmath>
 
 #include "app_state.hpp"
-#include "assets/asset_dir.hpp"
 #include "assets/fonts.hpp"
 #include "render/plot_fonts.hpp"
-#include "render/theme.hpp"
 
 namespace merge::gui {
 
@@ -22,16 +20,6 @@ void apply_style(float scale) {
   st.FrameBorderSize = 1;
   st.ScaleAllSizes(scale);
   ImGui::GetStyle() = st;
-}
-
-bool load_assets(GuiAssets* out, std::string* error) {
-  GuiAssets a;
-  a.dir = assets::find_assets_dir(error);
-  if (a.dir.empty() || !render::load_theme(a.dir / "theme.json", &a.theme, error) ||
-      !assets::find_fonts(a.dir / "fonts.json", &a.fonts, error))
-    return false;
-  *out = std::move(a);
-  return true;
 }
 
 namespace {

@@ -50,9 +50,9 @@ void set_key_map(ImGuiIO& io) {
 
 int run_offscreen(const GuiOptions& o, const std::function<void(AppState&)>& on_exit) {
   const int W = o.width, H = o.height;
-  GuiAssets assets;
+  render::PlotAssets assets;
   std::string error;
-  if (!load_assets(&assets, &error)) {
+  if (!render::load_plot_assets({}, &assets, &error)) {
     std::cerr << "merge-studio: " << error << "\n";
     return 1;
   }

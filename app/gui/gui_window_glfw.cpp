@@ -1,13 +1,17 @@
 // The windowed platform: GLFW + the ImGui GLFW backend + our OpenGL3 backend build, with every GL
 // function loaded through glfwGetProcAddress (the app never links libGL).
 #include <GLFW/glfw3.h>
+#include <dlfcn.h>
 #include <imgui.h>
+#include <link.h>
 #include <imgui_impl_glfw.h>
 #include <imgui_impl_opengl3.h>
 
 #include <algorithm>
 #include <filesystem>
 #include <iostream>
+#include <string>
+#include <vector>
 
 #include "app_state.hpp"
 #include "gui.hpp"
@@ -22,6 +26,29 @@ render::GlProc glfw_proc(const char* name) {
 }
 void glfw_error(int code, const char* text) {
   std::cerr << "GLFW error " << code << ": " << text << "\n";
+}
+// Under AddressSanitizer only: the libraries loaded so far (GLFW's libGL, the Mesa driver) stay
+// loaded until exit. glfwTerminate unloads them, and what the driver still holds in its globals
+// then looks leaked to LeakSanitizer, from a library it can no longer name.
+#if defined(__SANITIZE_ADDRESS__)  // GCC
+#define MERGE_ADDRESS_SANITIZER 1
+#elif defined(__has_feature)        // clang
+#if __has_feature(address_sanitizer)
+#define MERGE_ADDRESS_SANITIZER 1
+#endif
+#endif
+void keep_libraries_loaded_for_leak_reports() {
+#if defined(MERGE_ADDRESS_SANITIZER)
+  std::vector<std::string> loaded;
+  dl_iterate_phdr(
+      [](dl_phdr_info* info, std::size_t, void* out) {
+        if (info->dlpi_name != nullptr && info->dlpi_name[0] != '\0')
+          static_cast<std::vector<std::string>*>(out)->emplace_back(info->dlpi_name);
+        return 0;
+      },
+      &loaded);
+  for (const std::string& name : loaded) dlopen(name.c_str(), RTLD_NOW | RTLD_NOLOAD | RTLD_NODELETE);
+#endif
 }
 // The window icon, assets/icon.png. A window without it still works: a bad file only warns.
 void set_window_icon(GLFWwindow* window, const std::filesystem::path& png) {
@@ -43,9 +70,9 @@ std::string title_of(const AppState& app) {
 }  // namespace
 
 int run_window(const GuiOptions& o) {
-  GuiAssets assets;
+  render::PlotAssets assets;
   std::string error;
-  if (!load_assets(&assets, &error)) {
+  if (!render::load_plot_assets({}, &assets, &error)) {
     std::cerr << "merge-studio: " << error << "\n";
     return 1;
   }
@@ -66,6 +93,7 @@ int run_window(const GuiOptions& o) {
   }
   set_window_icon(window, assets.dir / "icon.png");
   glfwMakeContextCurrent(window);
+  keep_libraries_loaded_for_leak_reports();
   glfwSwapInterval(1);
   if (!render::load_gl(&glfw_proc)) {
     std::cerr << "merge-studio: cannot load the OpenGL 3 functions\n";

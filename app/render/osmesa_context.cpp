@@ -8,10 +8,9 @@
 #include <cmath>
 #include <vector>
 
-#include "assets/asset_dir.hpp"
 #include "render/gl_loader.hpp"
+#include "render/plot_assets.hpp"
 #include "render/plot_fonts.hpp"
-#include "render/theme.hpp"
 
 namespace merge::render {
 
@@ -42,12 +41,10 @@ namespace {
 // The theme and the fonts of the assets folder into *style (fonts scaled by `scale`).
 bool load_assets(const OffscreenOptions& options, float scale, PlotStyle* style,
                  bool* has_text_font, std::string* error) {
-  std::filesystem::path dir = options.assets_dir;
-  if (dir.empty()) dir = assets::find_assets_dir(error);
-  if (dir.empty()) return false;
-  if (!load_theme(dir / "theme.json", style, error)) return false;
-  assets::FontFiles files;
-  if (!assets::find_fonts(dir / "fonts.json", &files, error)) return false;
+  PlotAssets loaded;
+  if (!load_plot_assets(options.assets_dir, &loaded, error)) return false;
+  *style = loaded.theme;
+  const assets::FontFiles& files = loaded.fonts;
   Fonts& fonts = style->fonts;
   fonts.tick_px = std::round(fonts.tick_px * scale);
   fonts.label_px = std::round(fonts.label_px * scale);

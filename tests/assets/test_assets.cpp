@@ -10,6 +10,8 @@
 #include "assets/asset_dir.hpp"
 #include "assets/fonts.hpp"
 #include "render/image.hpp"
+#include "render/osmesa_context.hpp"
+#include "render/plot_assets.hpp"
 #include "render/theme.hpp"
 
 namespace fs = std::filesystem;
@@ -263,4 +265,33 @@ TEST(Icon, IsASmallOpaqueSquareWithTransparentRoundedCorners) {
     for (int x = 0; x < 64; ++x)
       if (mr::colour_distance(icon.at(x, y), {0, 114, 178, 255}) < 8) ++blue;
   EXPECT_GT(blue, 30);
+}
+
+TEST(PlotAssets, TheShippedFolderGivesTheThemeAndTheFonts) {
+  mr::PlotAssets a;
+  std::string err;
+  ASSERT_TRUE(mr::load_plot_assets(kAssets, &a, &err)) << err;
+  EXPECT_EQ(a.dir, kAssets);
+  EXPECT_EQ(a.theme.palette.blue, mr::rgba(0, 114, 178));
+  if (fs::exists(kDejaVu / "DejaVuSans.ttf")) {
+    EXPECT_FALSE(a.fonts.regular.empty());
+  }
+}
+
+TEST(PlotAssets, ABrokenThemeStopsTheOffscreenContextWithItsFileAndField) {
+  const fs::path d = temp_dir("broken_theme");
+  for (const char* f : ma::kRequiredFiles) fs::copy_file(kAssets / f, d / f);
+  std::string text = read_text(d / "theme.json");
+  text.replace(text.find("\"#E69F00\""), 9, "\"orange\"");  // a palette entry must be hex
+  write_text(d / "theme.json", text);
+  mr::PlotAssets a;
+  std::string err;
+  EXPECT_FALSE(mr::load_plot_assets(d, &a, &err));
+  EXPECT_NE(err.find("theme.json"), std::string::npos) << err;
+  EXPECT_NE(err.find("/palette/orange"), std::string::npos) << err;
+  unsetenv("DISPLAY");
+  std::string ctx_err;
+  EXPECT_EQ(mr::OffscreenContext::create({320, 180, 0.0f, d}, &ctx_err), nullptr);
+  EXPECT_EQ(ctx_err, err);
+  fs::remove_all(d);
 }
