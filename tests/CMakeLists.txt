@@ -47,3 +47,19 @@ if(TARGET merge-studio)
                        Install.ExamplesBuildAgainstTheInstalledPackage PROPERTIES TIMEOUT 900)
 endif()
 
+
+# The README's library snippet is examples/01_one_plan.cpp verbatim; the second test runs the
+# check on a copy with one character changed, which it must refuse.
+add_test(NAME Docs.ReadmeSnippetsAreTheCompiledExamples
+         COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/docs/readme_snippets.cmake)
+file(READ ${PROJECT_SOURCE_DIR}/README.md merge_readme)
+string(REPLACE "params.threads = 2;" "params.threads = 3;" merge_readme "${merge_readme}")
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/README.drifted.md "${merge_readme}")
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/README.md)
+add_test(NAME Docs.ReadmeSnippetCheckRefusesADriftedCopy
+         COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                 -DREADME=${CMAKE_CURRENT_BINARY_DIR}/README.drifted.md
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/docs/readme_snippets.cmake)
+set_tests_properties(Docs.ReadmeSnippetCheckRefusesADriftedCopy PROPERTIES
+  PASS_REGULAR_EXPRESSION "-- differs: examples/01_one_plan.cpp")
