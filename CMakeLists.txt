@@ -35,6 +35,7 @@ endif()
 find_package(Threads REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
+include(GNUInstallDirs)
 
 # ---- SUMO (optional): co-simulation with reactive traffic (docs/sumo.md) ------------------------
 # Debian: libsumocpp in package sumo, its SUMOConfig.cmake in sumo-tools. AUTO builds with SUMO
@@ -74,4 +75,11 @@ if(MERGE_STUDIO_BUILD_BENCH AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLi
 endif()
 if(MERGE_STUDIO_FUZZ AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/CMakeLists.txt)
   add_subdirectory(fuzz)
+endif()
+# cmake --install, find_package(MergeStudio), cpack -G DEB; MergeStudio:: ALIAS targets.
+if(NOT MERGE_STUDIO_FUZZ)
+  include(cmake/MergeStudioInstall.cmake)
+endif()
+if(TARGET merge_sim AND NOT MERGE_STUDIO_FUZZ)
+  add_subdirectory(examples)
 endif()

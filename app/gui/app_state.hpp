@@ -29,6 +29,7 @@
 #include "render/figure_data.hpp"
 #include "render/figures.hpp"
 #include "render/image.hpp"
+#include "render/plot_assets.hpp"
 #include "render/plot_style.hpp"
 
 namespace merge::gui {
@@ -90,7 +91,7 @@ struct GuiFonts {
   ImFont* ui = nullptr;          // widgets
   ImFont* ui_large = nullptr;    // presentation mode
   render::Fonts plot, plot_large;
-  bool dejavu = false;
+  bool text_font = false;        // the fonts of assets/fonts.json (else ImGui's built-in font)
 };
 
 struct Playback {
@@ -139,6 +140,8 @@ struct AppState {
   float ui_scale = 1.0f;
   bool fonts_dirty = false;     // rebuild fonts (UI scale changed)
   GuiFonts fonts;
+  render::PlotAssets assets;    // the assets folder, its theme and fonts (render::load_plot_assets)
+  const render::PlotStyle& theme() const { return assets.theme; }
 
   // Messages and modals.
   std::string status;           // last action ("Saved x.json")
@@ -220,8 +223,8 @@ std::string default_state_dir();
 void draw_ui(AppState& app);
 /// After the frame was rendered into the framebuffer: export frames.
 void after_render(AppState& app);
-/// Fonts (fonts.cpp): loads DejaVu Sans (or ImGui's font) at the UI scale into the current
-/// context's atlas; the platform rebuilds the texture.
+/// Loads the fonts of assets/fonts.json (or ImGui's built-in font when none is installed) at the
+/// UI scale into the current context's atlas; the platform rebuilds the texture.
 void load_fonts(AppState& app);
 /// Rebuilds the fonts and the font texture when app.fonts_dirty (call before NewFrame).
 void rebuild_fonts_if_needed(AppState& app);

@@ -8,6 +8,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <thread>
 
@@ -39,7 +40,13 @@ TEST(AtomicWrite, KilledWriterLeavesOldOrNewContent) {
   const int versions = 4;
   std::vector<std::string> texts;
   for (int v = 0; v < versions; ++v) texts.push_back(version_text(v, size));
+  // Kills land at random moments over about three saves, whatever this machine's speed: the
+  // time of one save is measured first (sanitizers and a loaded machine make it much longer).
+  const auto t0 = std::chrono::steady_clock::now();
   merge::scenario::write_file_atomically(target, texts[0]);
+  const auto save_us = std::chrono::duration_cast<std::chrono::microseconds>(
+                           std::chrono::steady_clock::now() - t0).count();
+  const int window_us = static_cast<int>(std::max<long long>(30000, 3 * save_us));
 
   std::mt19937 rng(20231);
   int kills = 0, leftovers = 0, changed = 0;
@@ -57,7 +64,8 @@ TEST(AtomicWrite, KilledWriterLeavesOldOrNewContent) {
         }
       }
     }
-    std::this_thread::sleep_for(std::chrono::microseconds(std::uniform_int_distribution<int>(0, 30000)(rng)));
+    std::this_thread::sleep_for(
+        std::chrono::microseconds(std::uniform_int_distribution<int>(0, window_us)(rng)));
     ASSERT_EQ(kill(pid, SIGKILL), 0);
     int status = 0;
     ASSERT_EQ(waitpid(pid, &status, 0), pid);

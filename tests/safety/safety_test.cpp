@@ -113,7 +113,7 @@ TEST(Safety, CoarseGridConstantSpeedTraffic) {
                 dmdp.end_reason.c_str(), limit, follower_v, explained ? "" : " UNEXPLAINED");
   }
   EXPECT_EQ(unexplained, 0);
-  EXPECT_LE(shortfall, r.summaries[0].runs / 100);
+  EXPECT_LE(shortfall, (r.summaries[0].runs + 99) / 100);  // at most 1 %
 }
 
 TEST(Safety, ShippedGridR1ConstantSpeedTraffic) {

@@ -1,6 +1,6 @@
 #pragma once
 // What the planner is asked: the ego's measured state, its speed-limit profile and the other
-// vehicles' predicted zones (model page, section 2).
+// vehicles' predicted zones (docs/model.md §2).
 #include <limits>
 #include <vector>
 
@@ -65,7 +65,7 @@ struct PositionInterval {
 };
 
 /// A condition on the end of the horizon (k = n_t), the project's addition to the model
-/// (docs/model.md, "End-of-horizon condition"): which end states are prohibited (value 0), by
+/// (docs/model.md §2.5): which end states are prohibited (value 0), by
 /// position and *settled speed* v + a|a| / (2 j_max), the speed once the acceleration is brought
 /// to 0 at the largest jerk. Settled speeds are cut into rows of `speed_step_mps` from 0: row i
 /// covers [i step, (i+1) step); a settled speed below 0 uses row 0 and one beyond the last row

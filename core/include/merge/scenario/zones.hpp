@@ -1,5 +1,5 @@
 #pragma once
-// How the four zone bounds around a vehicle are sized (model page, section 2). The bounds are
+// How the four zone bounds around a vehicle are sized (docs/model.md §2.1). The bounds are
 // positions of the EGO's front bumper; [pr, pf] is prohibited, [cr, pr) and (pf, cf] caution.
 //
 // Two ways:
