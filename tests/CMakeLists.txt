@@ -1,4 +1,5 @@
-# One GoogleTest executable a layer; a layer's tests are every tests/<layer>/*.cpp.
+# One GoogleTest executable a layer; a layer's tests are every tests/<layer>/*_test.cpp, the tree
+# mirroring the code's (tests/dmdp for core/src/dmdp, tests/cli for app/cli, ...).
 find_package(GTest REQUIRED)
 include(GoogleTest)
 # Test programs that render find the source tree's assets/ next to them, as merge-studio does.
@@ -25,9 +26,10 @@ function(merge_add_test_suite name dir)
                        PROPERTIES TIMEOUT ${ARG_TIMEOUT} LABELS ${ARG_LABEL})
 endfunction()
 
-merge_add_test_suite(test_dmdp core LIBS merge_dmdp)
-# test_internals.cpp tests internal pieces of the planner.
+merge_add_test_suite(test_dmdp dmdp LIBS merge_dmdp)
+# internals_test.cpp tests internal pieces of the planner.
 target_include_directories(test_dmdp PRIVATE ${PROJECT_SOURCE_DIR}/core/src/dmdp)
+merge_add_test_suite(test_scenario scenario LIBS merge_scenario)
 if(TARGET merge_sim)
   merge_add_test_suite(test_sim sim LIBS merge_sim)
   merge_add_test_suite(test_hardening hardening LIBS merge_sim)
@@ -42,6 +44,11 @@ if(TARGET merge_render)
 endif()
 if(TARGET merge_gui)
   merge_add_test_suite(test_gui gui LIBS merge_gui)
+endif()
+if(TARGET merge-studio)
+  # The command line, run as a user runs it: the merge-studio program in the build tree.
+  merge_add_test_suite(test_cli cli LIBS merge_scenario)
+  add_dependencies(test_cli merge-studio)
 endif()
 # The SUMO layer: generation and the child process without SUMO; real co-simulations when it is
 # built with SUMO (the tests that need it skip, saying so, otherwise).
