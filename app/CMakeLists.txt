@@ -1,9 +1,10 @@
-# app/: the merge-studio program.
-#   assets/  finding the run-time files of the top-level assets/ folder, the text fonts
-#   cli/     command-line commands (plan, simulate, compare, batch, render, bench): one file each
-#   render/  plots on ImDrawList, the OSMesa offscreen context, PNG output (shared with the GUI)
-#   gui/     the interactive Dear ImGui front end (GLFW window, or offscreen for tests)
-#   main.cpp dispatches a command, or starts the GUI when there is none.
+# app/: the merge-studio program (docs/architecture.md). Each folder a layer, lower ones first:
+#   assets/   finding the run-time files of the top-level assets/ folder, the text fonts
+#   render/   draws plain figure data on ImDrawList; the OSMesa offscreen context, PNG output
+#   analysis/ runs the planners of a scenario and builds the figure data render draws
+#   cli/      command-line commands (plan, simulate, compare, batch, render, bench): one file each
+#   gui/      the interactive Dear ImGui front end (GLFW window, or offscreen for tests)
+#   main.cpp  dispatches to cli or gui, which are peers and never include each other.
 
 # ---- Dear ImGui (Debian's libimgui-dev 1.86) and OSMesa -----------------------------------------
 # libimgui.a holds the ImGui core and prebuilt backends. Its OpenGL3 backend finds GL by dlopening
@@ -42,8 +43,6 @@ file(CREATE_LINK ${PROJECT_SOURCE_DIR}/assets ${PROJECT_BINARY_DIR}/assets SYMBO
 
 # ---- merge_render: the plots, the offscreen context, PNG files, the report ---------------------
 file(GLOB MERGE_RENDER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/render/*.cpp)
-# The adapter from simulator runs to figure data needs merge_sim.
-list(FILTER MERGE_RENDER_SOURCES EXCLUDE REGEX "figure_data_sim\\.cpp$")
 set(MERGE_IMGUI_OPENGL3_SOURCE ${MERGE_IMGUI_BACKEND_SOURCE_DIR}/imgui_impl_opengl3.cpp)
 add_library(merge_render STATIC ${MERGE_RENDER_SOURCES} ${MERGE_IMGUI_OPENGL3_SOURCE})
 set_source_files_properties(${MERGE_IMGUI_OPENGL3_SOURCE} PROPERTIES
@@ -65,23 +64,23 @@ target_link_libraries(merge_render PUBLIC merge_assets ${MERGE_IMGUI_LIBRARY} ${
                                           ${MERGE_OSMESA_LINK_LIBRARIES}
                                           ${CMAKE_DL_LIBS} Threads::Threads
                                    PRIVATE nlohmann_json::nlohmann_json merge_warnings)
-if(TARGET merge_sim)
-  target_sources(merge_render PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/render/figure_data_sim.cpp)
-  target_link_libraries(merge_render PUBLIC merge_sim)
-  target_compile_definitions(merge_render PUBLIC MERGE_RENDER_HAS_SIM=1)
-endif()
 
-# ---- merge-studio -------------------------------------------------------------------------------
-file(GLOB MERGE_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp AND TARGET merge_sim)
-  add_executable(merge-studio ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp ${MERGE_CLI_SOURCES})
-  target_include_directories(merge-studio PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(merge-studio PRIVATE merge_sim merge_study merge_render merge_warnings)
-  target_compile_definitions(merge-studio PRIVATE MERGE_STUDIO_VERSION="${PROJECT_VERSION}")
-  set_target_properties(merge-studio PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+# ---- merge_analysis: closed-loop runs -> figure data (the only app layer that runs planners) ----
+if(NOT TARGET merge_study)
+  return()  # the program needs the simulator
 endif()
+add_library(merge_analysis STATIC ${CMAKE_CURRENT_SOURCE_DIR}/analysis/figure_data_builder.cpp)
+target_include_directories(merge_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(merge_analysis PUBLIC merge_render merge_study PRIVATE merge_warnings)
 
 # ---- merge_gui: the interactive front end (app/gui/CMakeLists.txt) -------------------------------
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/gui/CMakeLists.txt AND TARGET merge-studio)
-  add_subdirectory(gui)
-endif()
+add_subdirectory(gui)
+
+# ---- merge-studio: main.cpp, the cli commands (compiled into the program: each registers itself
+# with a static object) and the GUI library ----------------------------------------------------
+file(GLOB MERGE_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
+add_executable(merge-studio ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp ${MERGE_CLI_SOURCES})
+target_include_directories(merge-studio PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(merge-studio PRIVATE merge_analysis merge_gui merge_warnings)
+target_compile_definitions(merge-studio PRIVATE MERGE_STUDIO_VERSION="${PROJECT_VERSION}")
+set_target_properties(merge-studio PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

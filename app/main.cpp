@@ -1,4 +1,5 @@
-// merge-studio: dispatches a command (cli/cmd_*.cpp), or starts the GUI when there is none.
+// merge-studio: dispatches to a command of the cli (cli/cmd_*.cpp) or to the GUI (gui/gui.hpp),
+// two peers that never include each other.
 #include <exception>
 #include <iostream>
 #include <string>
@@ -6,9 +7,20 @@
 
 #include "cli/command.hpp"
 #include "cli/common.hpp"
+#include "gui/gui.hpp"
 #include "merge/scenario/scenario_io.hpp"
 
 namespace {
+
+int run_gui(int argc, char** argv, int first_arg) {
+  return merge::gui::run_gui(std::vector<std::string>(argv + first_arg, argv + argc));
+}
+
+// The `gui` command lists the GUI in `merge-studio --help` beside the cli's commands.
+int gui_command(const std::vector<std::string>& args) { return merge::gui::run_gui(args); }
+const merge::cli::Registration kGuiCommand{
+    {"gui", "Interactive editor and planner (window, or --offscreen --script FILE)",
+     merge::gui::kGuiHelp, gui_command}};
 
 void usage(std::ostream& os) {
   os << "usage: merge-studio [COMMAND [ARGS...]]\n"
@@ -28,7 +40,7 @@ void usage(std::ostream& os) {
 
 int main(int argc, char** argv) {
   using namespace merge::cli;
-  if (argc < 2) return run_gui(argc, argv);
+  if (argc < 2) return run_gui(argc, argv, 1);
   const std::string name = argv[1];
   if (name == "--help" || name == "-h" || name == "help") {
     usage(std::cout);
@@ -41,7 +53,7 @@ int main(int argc, char** argv) {
   // GUI options (`merge-studio --offscreen --script F`) and a scenario to open
   // (`merge-studio scenarios/x.json`) start the GUI, which parses them.
   const bool json_file = name.size() > 5 && name.compare(name.size() - 5, 5, ".json") == 0;
-  if ((name.rfind("--", 0) == 0 || json_file) && !find_command(name)) return run_gui(argc, argv);
+  if ((name.rfind("--", 0) == 0 || json_file) && !find_command(name)) return run_gui(argc, argv, 1);
   const Command* cmd = find_command(name);
   if (!cmd) {
     std::cerr << "merge-studio: unknown command '" << name << "'\n";

@@ -7,7 +7,7 @@
 
 #include "cli/command.hpp"
 #include "cli/common.hpp"
-#include "render/figure_data_sim.hpp"
+#include "analysis/figure_data_builder.hpp"
 #include "render/render.hpp"
 
 namespace merge::cli {
@@ -73,7 +73,7 @@ int run_render(const std::vector<std::string>& args) {
   if (auto s = p.get("size")) parse_size(*s, &w, &h);
   std::vector<render::FigureKind> kinds;
   if (auto f = p.get("figures")) kinds = parse_figures(*f);
-  render::SimFigureOptions fo;
+  analysis::FigureOptions fo;
   if (auto v = p.get("value-at")) {
     try {
       fo.value_map_t_s = std::stod(*v);
@@ -102,7 +102,7 @@ int run_render(const std::vector<std::string>& args) {
   for (std::size_t i = 0; i < scenarios.size(); ++i) {
     const auto t0 = std::chrono::steady_clock::now();
     std::vector<sim::Run> runs;
-    data.push_back(render::simulate_figure_data(scenarios[i], fo, &runs));
+    data.push_back(analysis::simulate_figure_data(scenarios[i], fo, &runs));
     for (const auto& r : runs)
       if (r.end == sim::EndReason::kPlannerError) {
         std::cerr << p.positional[i] << ": planner refused a request: " << r.error << "\n";

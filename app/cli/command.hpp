@@ -1,7 +1,8 @@
 #pragma once
 // The command registry of merge-studio. Each cli/cmd_*.cpp defines one command and registers it
 // with a static `Registration` object (the cli files are compiled into the executable, so static
-// registration is safe); main.cpp looks the command up by name. Adding a command = adding a file:
+// registration is safe); main.cpp looks the command up by name. The cli never knows the GUI (app/gui): main.cpp dispatches
+// to either. Adding a command = adding a file:
 //
 //   static int run_hello(const std::vector<std::string>& args) { ...; return kExitOk; }
 //   static const merge::cli::Registration reg{{"hello", "Say hello", "usage: ...", run_hello}};
@@ -31,9 +32,5 @@ const Command* find_command(const std::string& name);
 struct Registration {
   explicit Registration(const Command& c) { registry().push_back(c); }
 };
-
-/// The interactive GUI (`merge-studio` with no command). Until the GUI is built this is a
-/// placeholder (cli/gui_placeholder.cpp) that explains so and returns kExitBadInput.
-int run_gui(int argc, char** argv);
 
 }  // namespace merge::cli

@@ -6,6 +6,5 @@ file(GLOB MERGE_GUI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(merge_gui STATIC ${MERGE_GUI_SOURCES})
 target_include_directories(merge_gui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(merge_gui SYSTEM PUBLIC ${MERGE_GLFW_INCLUDE_DIRS})
-target_link_libraries(merge_gui PUBLIC merge_render merge_sim ${MERGE_GLFW_LINK_LIBRARIES}
+target_link_libraries(merge_gui PUBLIC merge_analysis ${MERGE_GLFW_LINK_LIBRARIES}
                                        Threads::Threads PRIVATE merge_warnings)
-target_link_libraries(merge-studio PRIVATE merge_gui)

@@ -20,6 +20,10 @@ struct GuiOptions {
   bool presentation = false;
 };
 
+/// The GUI as `merge-studio [gui] [OPTIONS] [FILE.json]` starts it (args after the program name
+/// and the optional `gui`). Returns 0, 1 (script failure) or 2 (bad input).
+int run_gui(const std::vector<std::string>& args);
+
 /// Parses the GUI's arguments; returns false with *error (or sets *help) on a bad command line.
 bool parse_gui_args(const std::vector<std::string>& args, GuiOptions* o, std::string* error,
                     bool* help);

@@ -1,12 +1,11 @@
-// merge::cli::run_gui (merge-studio with no command) and the `gui` command.
+// The GUI's entry point: parses its arguments and starts the window or the offscreen driver.
 #include <iostream>
 
-#include "cli/command.hpp"
 #include "gui.hpp"
 
 namespace merge::gui {
-namespace {
-int run_gui_args(const std::vector<std::string>& args) {
+
+int run_gui(const std::vector<std::string>& args) {
   GuiOptions o;
   std::string err;
   bool help = false;
@@ -21,18 +20,4 @@ int run_gui_args(const std::vector<std::string>& args) {
   return o.offscreen ? run_offscreen(o) : run_window(o);
 }
 
-int gui_command(const std::vector<std::string>& args) { return run_gui_args(args); }
-
-const merge::cli::Registration kGuiCommand{
-    {"gui", "Interactive editor and planner (window, or --offscreen --script FILE)", kGuiHelp,
-     gui_command}};
-}  // namespace
 }  // namespace merge::gui
-
-namespace merge::cli {
-int run_gui(int argc, char** argv) {
-  std::vector<std::string> args;
-  for (int i = 1; i < argc; ++i) args.emplace_back(argv[i]);
-  return merge::gui::run_gui_args(args);
-}
-}  // namespace merge::cli

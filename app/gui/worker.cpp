@@ -1,12 +1,13 @@
 // The background planner: one thread, the newest request wins, stale jobs are cancelled.
 #include <chrono>
 
+#include "analysis/figure_data_builder.hpp"
 #include "app_state.hpp"
 #include "merge/scenario/scenario_io.hpp"
 #include "merge/sim/behaviour.hpp"
 #include "merge/sim/problem_builder.hpp"
 #include "merge/sim/simulator.hpp"
-#include "render/figure_data_sim.hpp"
+#include "merge/study/planner_pair.hpp"
 
 namespace merge::gui {
 
@@ -88,22 +89,17 @@ void PlanWorker::loop() {
       if (!out.estimate.status.ok()) {
         out.error = "Refused: " + out.estimate.status.message;
       } else {
-        std::vector<sim::Run> runs;
-        sim::SimOptions o;
-        o.planner = sim::PlannerKind::kDmdp;
-        o.on_plan = [&](const sim::StepRecord&, const dmdp::Problem&, const dmdp::PlanResult&) {
+        sim::SimOptions hooks;  // a newer edit cancels this one between plans
+        hooks.on_plan = [&](const sim::StepRecord&, const dmdp::Problem&, const dmdp::PlanResult&) {
           if (latest_gen_.load() != gen) throw Cancelled{};
         };
-        runs.push_back(sim::simulate(s, o));
+        const std::vector<sim::Run> runs =
+            study::run_planners(s, study::scenario_planner_pair(s), hooks);
         if (latest_gen_.load() != gen) throw Cancelled{};
-        sim::SimOptions oi;
-        oi.planner = sim::PlannerKind::kIdm;
-        runs.push_back(sim::simulate(s, oi));
-        if (latest_gen_.load() != gen) throw Cancelled{};
-        render::SimFigureOptions fo;
+        analysis::FigureOptions fo;
         fo.value_map = true;
         fo.value_map_t_s = 0;
-        out.figures = render::build_figure_data(s, runs, fo);
+        out.figures = analysis::build_figure_data(s, runs, fo);
         out.ok = true;
         if (!runs[0].error.empty()) out.error = "DMDP: " + runs[0].error;
       }

@@ -1,6 +1,6 @@
 #pragma once
 // Everything the figures draw, as plain arrays: filled from the simulator's runs by
-// build_figure_data (figure_data_sim.hpp), or by hand in tests and the GUI. SI units throughout.
+// analysis::build_figure_data (app/analysis/figure_data_builder.hpp), or by hand in tests and the GUI. SI units throughout.
 #include <cmath>
 #include <limits>
 #include <string>

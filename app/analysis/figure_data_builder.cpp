@@ -1,12 +1,19 @@
-#include "render/figure_data_sim.hpp"
+#include "analysis/figure_data_builder.hpp"
 
 #include <cmath>
 #include <cstdio>
 
 #include "merge/dmdp/planner.hpp"
 #include "merge/sim/metrics.hpp"
+#include "merge/study/planner_pair.hpp"
 
-namespace merge::render {
+namespace merge::analysis {
+
+using render::EgoTrack;
+using render::FigureData;
+using render::MetricTable;
+using render::ValueMap;
+using render::VehicleTrack;
 
 namespace {
 
@@ -88,58 +95,59 @@ std::string safety_note(const sim::Run& run, const scenario::Scenario& s) {
          std::to_string(q.prohibited_steps_before_merge) + " steps)";
 }
 
-}  // namespace
 
-FigureData build_figure_data(const scenario::Scenario& s, const std::vector<sim::Run>& runs,
-                             const SimFigureOptions& options) {
-  FigureData d;
-  d.scenario = s.name;
-  d.description = s.description;
-  d.merge_start_m = s.road.merge_start_m;
-  d.merge_by_m = s.road.merge_by_m;
-  d.lane_end_m = s.road.lane_end_m;
-  d.speed_limit = s.speed_limit.points;
-  d.target_lane_speed_limit_mps = s.road.target_lane_speed_limit_mps;
-  d.a_max_mps2 = s.planner.lattice.a_max_mps2;
-  d.j_max_mps3 = s.planner.lattice.j_max_mps3;
+void fill_road(const scenario::Scenario& s, FigureData* d) {
+  d->scenario = s.name;
+  d->description = s.description;
+  d->merge_start_m = s.road.merge_start_m;
+  d->merge_by_m = s.road.merge_by_m;
+  d->lane_end_m = s.road.lane_end_m;
+  d->speed_limit = s.speed_limit.points;
+  d->target_lane_speed_limit_mps = s.road.target_lane_speed_limit_mps;
+  d->a_max_mps2 = s.planner.lattice.a_max_mps2;
+  d->j_max_mps3 = s.planner.lattice.j_max_mps3;
+}
 
-  for (const auto& run : runs) {
-    EgoTrack e;
-    e.planner = planner_label(run.planner);
-    for (const auto& st : run.steps) {
-      e.t_s.push_back(st.t_s);
-      e.l_m.push_back(st.l_m);
-      e.v_mps.push_back(st.v_mps);
-      e.a_mps2.push_back(st.a_mps2);
-      e.j_mps3.push_back(st.j_mps3);
-      e.v_max_mps.push_back(st.v_max_mps);
-      if (st.planned) {
-        e.plan_t_s.push_back(st.t_s);
-        e.plan_ms.push_back(st.plan_ms);
-      }
+EgoTrack ego_track(const scenario::Scenario& s, const sim::Run& run) {
+  EgoTrack e;
+  e.planner = planner_label(run.planner);
+  for (const auto& st : run.steps) {
+    e.t_s.push_back(st.t_s);
+    e.l_m.push_back(st.l_m);
+    e.v_mps.push_back(st.v_mps);
+    e.a_mps2.push_back(st.a_mps2);
+    e.j_mps3.push_back(st.j_mps3);
+    e.v_max_mps.push_back(st.v_max_mps);
+    if (st.planned) {
+      e.plan_t_s.push_back(st.t_s);
+      e.plan_ms.push_back(st.plan_ms);
     }
-    e.merged = run.merge.merged;
-    if (e.merged) {
-      e.merge_t_s = run.merge.t_s;
-      e.merge_l_m = run.merge.l_m;
-    }
-    for (const auto& st : run.steps)
-      if ((st.in_prohibited && !st.merged) || st.collision_with >= 0) {
-        e.unsafe_t_s.push_back(st.t_s);
-        e.unsafe_l_m.push_back(st.l_m);
-      }
-    if (run.merge.violation) {
-      e.unsafe_t_s.push_back(run.merge.t_s);
-      e.unsafe_l_m.push_back(run.merge.l_m);
-    }
-    e.safety_note = safety_note(run, s);
-    d.egos.push_back(std::move(e));
   }
+  e.merged = run.merge.merged;
+  if (e.merged) {
+    e.merge_t_s = run.merge.t_s;
+    e.merge_l_m = run.merge.l_m;
+  }
+  for (const auto& st : run.steps)
+    if ((st.in_prohibited && !st.merged) || st.collision_with >= 0) {
+      e.unsafe_t_s.push_back(st.t_s);
+      e.unsafe_l_m.push_back(st.l_m);
+    }
+  if (run.merge.violation) {
+    e.unsafe_t_s.push_back(run.merge.t_s);
+    e.unsafe_l_m.push_back(run.merge.l_m);
+  }
+  e.safety_note = safety_note(run, s);
+  return e;
+}
 
-  // The vehicles from the longest run (they do not depend on the ego).
+// The vehicles from the longest run (they do not depend on the ego).
+std::vector<VehicleTrack> vehicle_tracks(const scenario::Scenario& s,
+                                         const std::vector<sim::Run>& runs) {
   const sim::Run* longest = nullptr;
   for (const auto& r : runs)
     if (longest == nullptr || r.steps.size() > longest->steps.size()) longest = &r;
+  std::vector<VehicleTrack> out;
   for (std::size_t i = 0; i < s.vehicles.size(); ++i) {
     VehicleTrack v;
     v.name = s.vehicles[i].id + (s.vehicles[i].label.empty() ? "" : ": " + s.vehicles[i].label);
@@ -155,75 +163,89 @@ FigureData build_figure_data(const scenario::Scenario& s, const std::vector<sim:
         v.pf_m.push_back(z[i].pf_m);
         v.cf_m.push_back(z[i].cf_m);
       }
-    d.vehicles.push_back(std::move(v));
+    out.push_back(std::move(v));
   }
+  return out;
+}
 
+// The planned step of the DMDP run nearest the requested time (FigureOptions::value_map_t_s).
+const sim::StepRecord* value_map_step(const scenario::Scenario& s, const sim::Run& dmdp_run,
+                                      double want_t_s) {
+  if (want_t_s < 0) {
+    want_t_s = 0;
+    const double half = 0.5 * s.planner.lattice.dt_s * s.planner.lattice.horizon_steps;
+    for (const auto& st : dmdp_run.steps)
+      if (st.planned && st.l_m + st.v_mps * half >= s.road.merge_start_m) {
+        want_t_s = st.t_s;
+        break;
+      }
+  }
+  const sim::StepRecord* pick = nullptr;
+  for (const auto& st : dmdp_run.steps)
+    if (st.planned &&
+        (pick == nullptr || std::abs(st.t_s - want_t_s) < std::abs(pick->t_s - want_t_s)))
+      pick = &st;
+  return pick;
+}
+
+ValueMap::ZoneTrack zone_track(const std::string& name, const dmdp::Obstacle& obstacle,
+                               double dt_s) {
+  ValueMap::ZoneTrack z;
+  z.name = name;
+  const auto& steps = obstacle.at_step;
+  for (std::size_t k = 0; k < steps.size(); ++k) {
+    z.t_s.push_back(static_cast<double>(k) * dt_s);
+    z.cr_m.push_back(steps[k].cr_m);
+    z.pr_m.push_back(steps[k].pr_m);
+    z.pf_m.push_back(steps[k].pf_m);
+    z.cf_m.push_back(steps[k].cf_m);
+  }
+  return z;
+}
+
+// Re-plans the step keeping the values; false when that plan is refused or keeps none.
+bool fill_value_map(const scenario::Scenario& s, const sim::StepRecord& step, FigureData* d) {
+  const dmdp::Problem problem = sim::problem_at(s, step);
+  dmdp::PlanOptions po;
+  po.keep_values = true;
+  const dmdp::PlanResult r = dmdp::plan(problem, s.planner.lattice, po);
+  if (!r.status.ok() || !r.values) return false;
+  ValueMap& m = d->value_map;
+  m.plan_t_s = step.t_s;
+  m.dt_s = r.values->frame.dt_s;
+  m.cell_m = r.values->frame.ql_m * static_cast<double>(r.values->exact ? 1 : r.values->stride);
+  m.cells = r.values->best_over_time_position();
+  m.plan = r.trajectory;
+  m.value = r.value;
+  for (std::size_t i = 0; i < problem.obstacles.size() && i < d->vehicles.size(); ++i)
+    m.zones.push_back(zone_track(d->vehicles[i].name, problem.obstacles[i], m.dt_s));
+  return !m.cells.empty();
+}
+
+}  // namespace
+
+FigureData build_figure_data(const scenario::Scenario& s, const std::vector<sim::Run>& runs,
+                             const FigureOptions& options) {
+  FigureData d;
+  fill_road(s, &d);
+  for (const auto& run : runs) d.egos.push_back(ego_track(s, run));
+  d.vehicles = vehicle_tracks(s, runs);
   fill_metrics(s, runs, &d.metrics);
-
-  // The value map: re-plan the chosen DMDP step keeping the values.
   const sim::Run* dmdp_run = nullptr;
   for (const auto& r : runs)
     if (r.planner == sim::PlannerKind::kDmdp) dmdp_run = &r;
-  if (options.value_map && dmdp_run != nullptr) {
-    double want = options.value_map_t_s;
-    if (want < 0) {
-      want = 0;
-      const double half = 0.5 * s.planner.lattice.dt_s * s.planner.lattice.horizon_steps;
-      for (const auto& st : dmdp_run->steps)
-        if (st.planned && st.l_m + st.v_mps * half >= s.road.merge_start_m) {
-          want = st.t_s;
-          break;
-        }
-    }
-    const sim::StepRecord* pick = nullptr;
-    for (const auto& st : dmdp_run->steps)
-      if (st.planned &&
-          (pick == nullptr || std::abs(st.t_s - want) < std::abs(pick->t_s - want)))
-        pick = &st;
-    if (pick != nullptr) {
-      const dmdp::Problem problem = sim::problem_at(s, *pick);
-      dmdp::PlanOptions po;
-      po.keep_values = true;
-      const dmdp::PlanResult r = dmdp::plan(problem, s.planner.lattice, po);
-      if (r.status.ok() && r.values) {
-        ValueMap& m = d.value_map;
-        m.plan_t_s = pick->t_s;
-        m.dt_s = r.values->frame.dt_s;
-        m.cell_m = r.values->frame.ql_m * static_cast<double>(r.values->exact ? 1 : r.values->stride);
-        m.cells = r.values->best_over_time_position();
-        m.plan = r.trajectory;
-        m.value = r.value;
-        for (std::size_t i = 0; i < problem.obstacles.size() && i < d.vehicles.size(); ++i) {
-          ValueMap::ZoneTrack z;
-          z.name = d.vehicles[i].name;
-          const auto& steps = problem.obstacles[i].at_step;
-          for (std::size_t k = 0; k < steps.size(); ++k) {
-            z.t_s.push_back(static_cast<double>(k) * m.dt_s);
-            z.cr_m.push_back(steps[k].cr_m);
-            z.pr_m.push_back(steps[k].pr_m);
-            z.pf_m.push_back(steps[k].pf_m);
-            z.cf_m.push_back(steps[k].cf_m);
-          }
-          m.zones.push_back(std::move(z));
-        }
-        d.has_value_map = !m.cells.empty();
-      }
-    }
-  }
+  if (options.value_map && dmdp_run != nullptr)
+    if (const sim::StepRecord* pick = value_map_step(s, *dmdp_run, options.value_map_t_s))
+      d.has_value_map = fill_value_map(s, *pick, &d);
   return d;
 }
 
-FigureData simulate_figure_data(const scenario::Scenario& s, const SimFigureOptions& options,
+FigureData simulate_figure_data(const scenario::Scenario& s, const FigureOptions& options,
                                 std::vector<sim::Run>* runs_out) {
-  std::vector<sim::Run> runs;
-  for (const auto kind : {sim::PlannerKind::kDmdp, sim::PlannerKind::kIdm}) {
-    sim::SimOptions o;
-    o.planner = kind;
-    runs.push_back(sim::simulate(s, o));
-  }
+  std::vector<sim::Run> runs = study::run_planners(s, study::scenario_planner_pair(s));
   FigureData d = build_figure_data(s, runs, options);
   if (runs_out != nullptr) *runs_out = std::move(runs);
   return d;
 }
 
-}  // namespace merge::render
+}  // namespace merge::analysis

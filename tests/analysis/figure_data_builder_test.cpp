@@ -6,11 +6,9 @@
 #include <cstdlib>
 #include <filesystem>
 
-#include "render/render.hpp"
-
-#if defined(MERGE_RENDER_HAS_SIM)
+#include "analysis/figure_data_builder.hpp"
 #include "merge/scenario/scenario_io.hpp"
-#include "render/figure_data_sim.hpp"
+#include "render/render.hpp"
 
 namespace mr = merge::render;
 
@@ -27,7 +25,7 @@ TEST(RenderScenario, PaperScenario1FiguresRenderHeadless) {
   auto ctx = mr::OffscreenContext::create({1600, 900, 0.0f, {}}, &err);
   ASSERT_NE(ctx, nullptr) << err;
   const auto t1 = std::chrono::steady_clock::now();
-  const mr::FigureData d = mr::simulate_figure_data(s);
+  const mr::FigureData d = merge::analysis::simulate_figure_data(s);
   const auto t2 = std::chrono::steady_clock::now();
   std::vector<mr::RenderedFigure> figs;
   ASSERT_TRUE(mr::render_to_files(*ctx, d, {}, out.string(), &figs, &err)) << err;
@@ -70,4 +68,3 @@ TEST(RenderScenario, PaperScenario1FiguresRenderHeadless) {
   }
   EXPECT_GE(checked, 3);
 }
-#endif

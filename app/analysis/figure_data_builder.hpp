@@ -1,0 +1,32 @@
+#pragma once
+// The analysis layer: turns closed-loop runs of a scenario into the plain figure data that
+// app/render draws (render/figure_data.hpp). It runs the planners (merge_study) and re-plans one
+// step for the value map; render itself never simulates.
+#include <vector>
+
+#include "merge/scenario/scenario.hpp"
+#include "merge/sim/simulator.hpp"
+#include "render/figure_data.hpp"
+
+namespace merge::analysis {
+
+struct FigureOptions {
+  bool value_map = true;      // re-plan one DMDP step with keep_values for the value-map figure
+  /// [s] the simulation time of that plan (nearest planned step). Negative: automatic, the
+  /// step from which the DMDP ego, at its speed there, reaches the merge start in half a
+  /// horizon (so the zones fill the map), or 0 if it is already past it.
+  double value_map_t_s = -1;
+};
+
+/// The figure data of runs of one scenario (any planners, in order); the value map is computed
+/// by re-running the DMDP plan of the chosen step with PlanOptions::keep_values.
+render::FigureData build_figure_data(const scenario::Scenario& s, const std::vector<sim::Run>& runs,
+                                     const FigureOptions& options = {});
+
+/// Runs the scenario's planner pair (study::scenario_planner_pair: its DMDP planner, then IDM)
+/// and builds the figure data. `runs` (optional) receives the runs.
+render::FigureData simulate_figure_data(const scenario::Scenario& s,
+                                        const FigureOptions& options = {},
+                                        std::vector<sim::Run>* runs = nullptr);
+
+}  // namespace merge::analysis
