@@ -225,136 +225,150 @@ void ScriptRunner::drag(ImVec2 a, ImVec2 b, int n) {
   frames_.push_back(Frame{});
 }
 
-void ScriptRunner::run_command(AppState& app, const std::vector<std::string>& t) {
-  const std::string& c = t[0];
-  auto need = [&](std::size_t n) {
-    if (t.size() < n + 1) throw std::runtime_error(c + " needs " + std::to_string(n) + " argument(s)");
+// The script commands (docs/gui.md, "Scripts"): one function a command, looked up in a table
+// with the number of arguments each needs.
+struct ScriptCommands {
+  using Tokens = std::vector<std::string>;
+  using Frame = ScriptRunner::Frame;
+  using Fn = void (*)(ScriptRunner&, AppState&, const Tokens&);
+  struct Entry {
+    const char* name;
+    std::size_t min_args;
+    Fn run;
   };
-  auto f = [&](std::size_t i) { return static_cast<float>(to_num(t[i])); };
-  if (c == "move") {
-    need(2);
+  static const std::vector<Entry>& table();
+
+  static float arg_f(const Tokens& t, std::size_t i) { return static_cast<float>(to_num(t[i])); }
+  static int arg_int_or(const Tokens& t, std::size_t i, int fallback) {
+    return t.size() > i ? static_cast<int>(to_num(t[i])) : fallback;
+  }
+  static std::string joined(const Tokens& t) {
+    std::string out;
+    for (std::size_t i = 1; i < t.size(); ++i) out += (i > 1 ? " " : "") + t[i];
+    return out;
+  }
+  // Mouse button and click count of click / dblclick / rclick (+ _item, _data).
+  static int button_of(const std::string& c) { return c.rfind("rclick", 0) == 0 ? 1 : 0; }
+  static int clicks_of(const std::string& c) { return c.rfind("dblclick", 0) == 0 ? 2 : 1; }
+  static void hover(ScriptRunner& r, ImVec2 p) {
     Frame m;
     m.set_pos = true;
-    m.pos = ImVec2(f(1), f(2));
-    frames_.push_back(m);
-  } else if (c == "down" || c == "up") {
-    Frame m;
-    m.button = t.size() > 1 ? static_cast<int>(to_num(t[1])) : 0;
-    m.down = c == "down";
-    frames_.push_back(m);
-  } else if (c == "click" || c == "dblclick" || c == "rclick") {
-    need(2);
-    click_at(ImVec2(f(1), f(2)), c == "rclick" ? 1 : 0, c == "dblclick" ? 2 : 1);
-  } else if (c == "click_item" || c == "dblclick_item" || c == "rclick_item" || c == "hover_item") {
-    need(1);
-    const float fx = t.size() > 3 ? f(2) : 0.5f, fy = t.size() > 3 ? f(3) : 0.5f;
-    const ImVec2 p = item_point(app, t[1], fx, fy);
-    if (c == "hover_item") {
-      Frame m;
-      m.set_pos = true;
-      m.pos = p;
-      frames_.push_back(m);
-      frames_.push_back(Frame{});
-    } else {
-      click_at(p, c == "rclick_item" ? 1 : 0, c == "dblclick_item" ? 2 : 1);
-    }
-  } else if (c == "click_data" || c == "dblclick_data" || c == "rclick_data") {
-    need(3);
-    click_at(data_point(app, t[1], to_num(t[2]), to_num(t[3])), c == "rclick_data" ? 1 : 0,
-             c == "dblclick_data" ? 2 : 1);
-  } else if (c == "drag") {
-    need(4);
-    drag(ImVec2(f(1), f(2)), ImVec2(f(3), f(4)), t.size() > 5 ? static_cast<int>(to_num(t[5])) : 10);
-  } else if (c == "drag_item") {
-    need(3);
-    const ImVec2 a = item_point(app, t[1]);
-    drag(a, ImVec2(a.x + f(2), a.y + f(3)), t.size() > 4 ? static_cast<int>(to_num(t[4])) : 10);
-  } else if (c == "drag_data") {
-    need(5);
-    drag(data_point(app, t[1], to_num(t[2]), to_num(t[3])),
-         data_point(app, t[1], to_num(t[4]), to_num(t[5])),
-         t.size() > 6 ? static_cast<int>(to_num(t[6])) : 10);
-  } else if (c == "scroll") {
-    need(3);
-    Frame m;
-    m.set_pos = true;
-    m.pos = ImVec2(f(1), f(2));
-    frames_.push_back(m);
+    m.pos = p;
+    r.frames_.push_back(m);
+  }
+  static void wheel(ScriptRunner& r, ImVec2 p, float amount) {
+    hover(r, p);
     Frame w;
-    w.wheel = f(3);
-    frames_.push_back(w);
-    frames_.push_back(Frame{});
-  } else if (c == "scroll_item") {
-    need(2);
+    w.wheel = amount;
+    r.frames_.push_back(w);
+    r.frames_.push_back(Frame{});
+  }
+
+  // ---- input ----
+  static void move(ScriptRunner& r, AppState&, const Tokens& t) {
+    hover(r, ImVec2(arg_f(t, 1), arg_f(t, 2)));
+  }
+  static void button(ScriptRunner& r, AppState&, const Tokens& t) {
     Frame m;
-    m.set_pos = true;
-    m.pos = item_point(app, t[1]);
-    frames_.push_back(m);
-    Frame w;
-    w.wheel = f(2);
-    frames_.push_back(w);
-    frames_.push_back(Frame{});
-  } else if (c == "key") {
-    need(1);
+    m.button = arg_int_or(t, 1, 0);
+    m.down = t[0] == "down";
+    r.frames_.push_back(m);
+  }
+  static void click(ScriptRunner& r, AppState&, const Tokens& t) {
+    r.click_at(ImVec2(arg_f(t, 1), arg_f(t, 2)), button_of(t[0]), clicks_of(t[0]));
+  }
+  static void click_item(ScriptRunner& r, AppState& app, const Tokens& t) {
+    const float fx = t.size() > 3 ? arg_f(t, 2) : 0.5f, fy = t.size() > 3 ? arg_f(t, 3) : 0.5f;
+    r.click_at(r.item_point(app, t[1], fx, fy), button_of(t[0]), clicks_of(t[0]));
+  }
+  static void hover_item(ScriptRunner& r, AppState& app, const Tokens& t) {
+    hover(r, r.item_point(app, t[1], t.size() > 3 ? arg_f(t, 2) : 0.5f,
+                          t.size() > 3 ? arg_f(t, 3) : 0.5f));
+    r.frames_.push_back(Frame{});
+  }
+  static void click_data(ScriptRunner& r, AppState& app, const Tokens& t) {
+    r.click_at(r.data_point(app, t[1], to_num(t[2]), to_num(t[3])), button_of(t[0]),
+               clicks_of(t[0]));
+  }
+  static void drag(ScriptRunner& r, AppState&, const Tokens& t) {
+    r.drag(ImVec2(arg_f(t, 1), arg_f(t, 2)), ImVec2(arg_f(t, 3), arg_f(t, 4)), arg_int_or(t, 5, 10));
+  }
+  static void drag_item(ScriptRunner& r, AppState& app, const Tokens& t) {
+    const ImVec2 a = r.item_point(app, t[1]);
+    r.drag(a, ImVec2(a.x + arg_f(t, 2), a.y + arg_f(t, 3)), arg_int_or(t, 4, 10));
+  }
+  static void drag_data(ScriptRunner& r, AppState& app, const Tokens& t) {
+    r.drag(r.data_point(app, t[1], to_num(t[2]), to_num(t[3])),
+           r.data_point(app, t[1], to_num(t[4]), to_num(t[5])), arg_int_or(t, 6, 10));
+  }
+  static void scroll(ScriptRunner& r, AppState&, const Tokens& t) {
+    wheel(r, ImVec2(arg_f(t, 1), arg_f(t, 2)), arg_f(t, 3));
+  }
+  static void scroll_item(ScriptRunner& r, AppState& app, const Tokens& t) {
+    wheel(r, r.item_point(app, t[1]), arg_f(t, 2));
+  }
+  static void key(ScriptRunner& r, AppState&, const Tokens& t) {
     Frame k;
     std::stringstream ss(t[1]);
-    std::string part;
-    while (std::getline(ss, part, '+')) {
+    for (std::string part; std::getline(ss, part, '+');) {
       std::transform(part.begin(), part.end(), part.begin(), ::tolower);
       if (part == "ctrl") k.ctrl = true;
       else if (part == "shift") k.shift = true;
       else if (part == "alt") k.alt = true;
       else k.keys.push_back(key_code(part));
     }
-    frames_.push_back(k);
-    frames_.push_back(Frame{});
-  } else if (c == "type") {
-    need(1);
+    r.frames_.push_back(k);
+    r.frames_.push_back(Frame{});
+  }
+  static void type(ScriptRunner& r, AppState&, const Tokens& t) {
     Frame k;
-    for (std::size_t i = 1; i < t.size(); ++i) k.text += (i > 1 ? " " : "") + t[i];
-    frames_.push_back(k);
-    frames_.push_back(Frame{});
-  } else if (c == "wait") {
-    const int n = t.size() > 1 ? static_cast<int>(to_num(t[1])) : 1;
-    for (int i = 0; i < n; ++i) frames_.push_back(Frame{});
-  } else if (c == "sleep") {
-    need(1);
+    k.text = joined(t);
+    r.frames_.push_back(k);
+    r.frames_.push_back(Frame{});
+  }
+
+  // ---- time ----
+  static void wait(ScriptRunner& r, AppState&, const Tokens& t) {
+    for (int i = 0, n = arg_int_or(t, 1, 1); i < n; ++i) r.frames_.push_back(Frame{});
+  }
+  static void sleep(ScriptRunner& r, AppState&, const Tokens& t) {
     const double until = now_s() + to_num(t[1]);
     Frame w;
     w.until = [until](AppState&) { return now_s() >= until; };
     w.timeout_s = to_num(t[1]) + 60;
     w.what = "sleep";
-    frames_.push_back(w);
-  } else if (c == "wait_idle" || c == "wait_export") {
+    r.frames_.push_back(w);
+  }
+  static void wait_until(ScriptRunner& r, AppState&, const Tokens& t) {
     Frame w;
-    if (c == "wait_idle")
+    if (t[0] == "wait_idle")
       w.until = [](AppState& a) { return plan_idle(a); };
     else
       w.until = [](AppState& a) { return !a.exp.active && a.mp4_state.load() != 1; };
     w.timeout_s = t.size() > 1 ? to_num(t[1]) : 120;
-    w.what = c;
-    frames_.push_back(w);
-    frames_.push_back(Frame{});
-    frames_.push_back(Frame{});
-  } else if (c == "screenshot") {
-    need(1);
-    frames_.push_back(Frame{});
+    w.what = t[0];
+    r.frames_.push_back(w);
+    r.frames_.push_back(Frame{});
+    r.frames_.push_back(Frame{});
+  }
+  static void screenshot(ScriptRunner& r, AppState&, const Tokens& t) {
+    r.frames_.push_back(Frame{});
     Frame s;
     s.screenshot = t[1];
-    frames_.push_back(s);
-  } else if (c == "open") {
-    need(1);
-    open_file(app, t[1]);
-  } else if (c == "save") {
+    r.frames_.push_back(s);
+  }
+
+  // ---- the document ----
+  static void open(ScriptRunner&, AppState& app, const Tokens& t) { open_file(app, t[1]); }
+  static void save(ScriptRunner&, AppState& app, const Tokens& t) {
     save_file(app, t.size() > 1 ? t[1] : "");
-  } else if (c == "new") {
+  }
+  static void new_doc(ScriptRunner&, AppState& app, const Tokens&) {
     set_document(app, default_scenario(), "", false);
-  } else if (c == "undo") {
-    undo(app);
-  } else if (c == "redo") {
-    redo(app);
-  } else if (c == "set") {
-    need(2);
+  }
+  static void undo_cmd(ScriptRunner&, AppState& app, const Tokens&) { undo(app); }
+  static void redo_cmd(ScriptRunner&, AppState& app, const Tokens&) { redo(app); }
+  static void set(ScriptRunner&, AppState& app, const Tokens& t) {
     nlohmann::json j = scenario::scenario_to_json(app.doc.scenario);
     nlohmann::json v;
     try {
@@ -365,40 +379,42 @@ void ScriptRunner::run_command(AppState& app, const std::vector<std::string>& t)
     j[nlohmann::json::json_pointer(t[1])] = v;
     const scenario::Scenario s = scenario::scenario_from_json(j, "set");
     apply_edit(app, [&](scenario::Scenario& x) { x = s; });
-  } else if (c == "presentation") {
+  }
+
+  // ---- views, playback, export, quit ----
+  static void presentation(ScriptRunner&, AppState& app, const Tokens& t) {
     app.presentation = t.size() < 2 || t[1] == "on";
     app.want_fullscreen = app.presentation;
-  } else if (c == "play") {
-    app.play.playing = true;
-  } else if (c == "pause") {
-    app.play.playing = false;
-  } else if (c == "seek") {
-    need(1);
-    app.play.t_s = to_num(t[1]);
-  } else if (c == "ui_scale") {
-    need(1);
-    app.ui_scale = f(1);
+  }
+  static void play(ScriptRunner&, AppState& app, const Tokens& t) {
+    app.play.playing = t[0] == "play";
+  }
+  static void seek(ScriptRunner&, AppState& app, const Tokens& t) { app.play.t_s = to_num(t[1]); }
+  static void ui_scale(ScriptRunner&, AppState& app, const Tokens& t) {
+    app.ui_scale = arg_f(t, 1);
     app.fonts_dirty = true;
-  } else if (c == "export") {
-    need(1);
+  }
+  static void export_frames(ScriptRunner&, AppState& app, const Tokens& t) {
     app.exp = ExportJob{};
     app.exp.dir = t[1];
     app.exp.fps = t.size() > 2 ? to_num(t[2]) : 20;
-    app.exp.max_frames = t.size() > 3 ? static_cast<int>(to_num(t[3])) : 0;
+    app.exp.max_frames = arg_int_or(t, 3, 0);
     app.exp.mp4 = !(t.size() > 4 && t[4] == "nomp4");
     app.exp.active = true;
     app.exp.frame = -2;
-  } else if (c == "quit") {
+  }
+  static void quit(ScriptRunner& r, AppState& app, const Tokens& t) {
     if (t.size() > 1 && t[1] == "force") app.quit_now = true;
     else app.quit_requested = true;
-    frames_.push_back(Frame{});
-  } else if (c == "echo") {
-    std::string s;
-    for (std::size_t i = 1; i < t.size(); ++i) s += (i > 1 ? " " : "") + t[i];
-    std::cout << "script: " << s << "\n";
-  } else if (c == "assert_model" || c == "assert_file") {
-    const bool file = c == "assert_file";
-    need(file ? 4 : 3);
+    r.frames_.push_back(Frame{});
+  }
+  static void echo(ScriptRunner&, AppState&, const Tokens& t) {
+    std::cout << "script: " << joined(t) << "\n";
+  }
+
+  // ---- checks ----
+  static void assert_json(ScriptRunner&, AppState& app, const Tokens& t) {
+    const bool file = t[0] == "assert_file";
     const std::size_t o = file ? 1 : 0;
     nlohmann::json j;
     if (file) {
@@ -415,27 +431,59 @@ void ScriptRunner::run_command(AppState& app, const std::vector<std::string>& t)
     if (!compare(j[ptr], t[2 + o], t[3 + o], tol, &got))
       throw std::runtime_error("assert failed: " + t[1 + o] + " " + t[2 + o] + " " + t[3 + o] +
                                " (got " + got + ")");
-  } else if (c == "assert_count") {
-    need(2);
+  }
+  static void assert_count(ScriptRunner&, AppState& app, const Tokens& t) {
     const nlohmann::json j = scenario::scenario_to_json(app.doc.scenario);
     const nlohmann::json::json_pointer ptr(t[1]);
     if (!j.contains(ptr)) throw std::runtime_error("assert_count: no " + t[1]);
     if (j[ptr].size() != static_cast<std::size_t>(to_num(t[2])))
       throw std::runtime_error("assert_count failed: " + t[1] + " has " +
                                std::to_string(j[ptr].size()) + ", want " + t[2]);
-  } else if (c == "assert_state") {
-    need(3);
+  }
+  static void assert_state(ScriptRunner&, AppState& app, const Tokens& t) {
     std::string got;
     const double tol = t.size() > 4 ? to_num(t[4]) : 1e-9;
     if (!compare(state_value(app, t[1]), t[2], t[3], tol, &got))
       throw std::runtime_error("assert_state failed: " + t[1] + " " + t[2] + " " + t[3] +
                                " (got " + got + ")");
-  } else if (c == "assert_item") {
-    need(1);
-    item_point(app, t[1]);
-  } else {
-    throw std::runtime_error("unknown command: " + c);
   }
+  static void assert_item(ScriptRunner& r, AppState& app, const Tokens& t) {
+    r.item_point(app, t[1]);
+  }
+};
+
+const std::vector<ScriptCommands::Entry>& ScriptCommands::table() {
+  static const std::vector<Entry> kTable = {
+      {"move", 2, move},           {"down", 0, button},          {"up", 0, button},
+      {"click", 2, click},         {"dblclick", 2, click},       {"rclick", 2, click},
+      {"click_item", 1, click_item}, {"dblclick_item", 1, click_item},
+      {"rclick_item", 1, click_item}, {"hover_item", 1, hover_item},
+      {"click_data", 3, click_data}, {"dblclick_data", 3, click_data},
+      {"rclick_data", 3, click_data}, {"drag", 4, drag},       {"drag_item", 3, drag_item},
+      {"drag_data", 5, drag_data}, {"scroll", 3, scroll},        {"scroll_item", 2, scroll_item},
+      {"key", 1, key},             {"type", 1, type},            {"wait", 0, wait},
+      {"sleep", 1, sleep},         {"wait_idle", 0, wait_until}, {"wait_export", 0, wait_until},
+      {"screenshot", 1, screenshot}, {"open", 1, open},          {"save", 0, save},
+      {"new", 0, new_doc},         {"undo", 0, undo_cmd},        {"redo", 0, redo_cmd},
+      {"set", 2, set},             {"presentation", 0, presentation}, {"play", 0, play},
+      {"pause", 0, play},          {"seek", 1, seek},            {"ui_scale", 1, ui_scale},
+      {"export", 1, export_frames}, {"quit", 0, quit},           {"echo", 0, echo},
+      {"assert_model", 3, assert_json}, {"assert_file", 4, assert_json},
+      {"assert_count", 2, assert_count}, {"assert_state", 3, assert_state},
+      {"assert_item", 1, assert_item}};
+  return kTable;
+}
+
+void ScriptRunner::run_command(AppState& app, const std::vector<std::string>& t) {
+  const std::string& c = t[0];
+  for (const auto& e : ScriptCommands::table()) {
+    if (c != e.name) continue;
+    if (t.size() < e.min_args + 1)
+      throw std::runtime_error(c + " needs " + std::to_string(e.min_args) + " argument(s)");
+    e.run(*this, app, t);
+    return;
+  }
+  throw std::runtime_error("unknown command: " + c);
 }
 
 void ScriptRunner::before_frame(AppState& app, ImGuiIO& io) {

@@ -30,6 +30,7 @@ class ScriptRunner {
   bool waiting() const { return waiting_; }
 
  private:
+  friend struct ScriptCommands;  // the script's commands (script.cpp)
   struct Frame {
     bool set_pos = false;
     ImVec2 pos{0, 0};
