@@ -240,36 +240,27 @@ void panel_scenario(AppState& app) {
 
 // ---- Speed limit -------------------------------------------------------------------------------
 
-void panel_speed_limit(AppState& app) {
-  scenario::Scenario& s = app.draft;
-  auto& pts = s.speed_limit.points;
-  ImGui::TextWrapped(
-      "v_max(l) of the ramp. Drag a point, double-click to add one, right-click or Delete to "
-      "remove the selected one. Above the line is prohibited.");
-  const float w = ImGui::GetContentRegionAvail().x;
-  const ImVec2 size(w, std::max(220.0f, w * 0.72f));
-  const ImVec2 p0 = ImGui::GetCursorScreenPos();
-  ImGui::InvisibleButton("speed_limit_canvas", size,
-                         ImGuiButtonFlags_MouseButtonLeft | ImGuiButtonFlags_MouseButtonRight);
-  track(app, "speed_limit_canvas");
-  const bool hovered = ImGui::IsItemHovered(), active = ImGui::IsItemActive();
-  ImDrawList* dl = ImGui::GetWindowDrawList();
+namespace {
+
+// The canvas: the limit as a line with its prohibited area above, the merge start and the lane
+// end, the points (the selected one larger). Returns the data -> pixel mapping (l [m], v [km/h]).
+render::AxisMap draw_speed_limit_canvas(AppState& app, ImVec2 p0, ImVec2 size) {
+  const scenario::Scenario& s = app.draft;
+  const auto& pts = s.speed_limit.points;
   render::PlotStyle st = plot_style(app, false);
-  render::PlotCanvas c(dl, p0, ImVec2(p0.x + size.x, p0.y + size.y), st);
+  render::PlotCanvas c(ImGui::GetWindowDrawList(), p0, ImVec2(p0.x + size.x, p0.y + size.y), st);
   c.set_x_label("position l [m]");
   c.set_y_label("v_max [km/h]");
-  double xlo = std::min(s.ego.l_m, pts.empty() ? 0.0 : pts.front().l_m) - 20;
-  double xhi = std::max(s.road.lane_end_m, pts.empty() ? 0.0 : pts.back().l_m) + 50;
+  const double xlo = std::min(s.ego.l_m, pts.empty() ? 0.0 : pts.front().l_m) - 20;
+  const double xhi = std::max(s.road.lane_end_m, pts.empty() ? 0.0 : pts.back().l_m) + 50;
   double yhi = 40;
   for (const auto& p : pts) yhi = std::max(yhi, p.v_mps * 1.15);
   c.add_legend_fill("prohibited", st.prohibited_fill);
   c.set_legend_width(1);  // no legend column: the hint text above explains it
   c.begin(render::Range{xlo, xhi}, render::Range{0, yhi * kKmh});
-  const auto& map = c.map();
-  std::vector<double> xs, ys;
+  const render::AxisMap map = c.map();
   if (!pts.empty()) {
-    xs.push_back(xlo);
-    ys.push_back(pts.front().v_mps * kKmh);
+    std::vector<double> xs{xlo}, ys{pts.front().v_mps * kKmh};
     for (const auto& p : pts) {
       xs.push_back(p.l_m);
       ys.push_back(p.v_mps * kKmh);
@@ -291,58 +282,77 @@ void panel_speed_limit(AppState& app) {
              sel ? app.theme().palette.vermillion : app.theme().palette.blue, sel ? 8.0f : 6.0f);
   }
   c.end();
-  // Plot mapping in data units (l [m], v [km/h]) for scripts.
-  app.plots["speed_limit"] = map;
+  return map;
+}
 
+// The index of the point within max_px of the pixel m, nearest first; -1 none.
+int nearest_point(const std::vector<dmdp::SpeedLimitPoint>& pts, const render::AxisMap& map,
+                  ImVec2 m, float max_px) {
+  int best = -1;
+  float bd = max_px * max_px;
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const ImVec2 q = map.to_pixel(pts[i].l_m, pts[i].v_mps * kKmh);
+    const float d = (q.x - m.x) * (q.x - m.x) + (q.y - m.y) * (q.y - m.y);
+    if (d <= bd) {
+      bd = d;
+      best = static_cast<int>(i);
+    }
+  }
+  return best;
+}
+
+// Adds a point at the pixel m (double-click on empty canvas), unless one is that close in l.
+void add_point_at(AppState& app, const render::AxisMap& map, ImVec2 m) {
+  auto& pts = app.draft.speed_limit.points;
+  const double l = std::round(map.x_of(m.x));
+  const double v = std::clamp(map.y_of(m.y) / kKmh, 0.0, app.draft.planner.lattice.v_cap_mps);
+  auto it = std::lower_bound(pts.begin(), pts.end(), l,
+                             [](const dmdp::SpeedLimitPoint& p, double x) { return p.l_m < x; });
+  if (it == pts.end() || std::abs(it->l_m - l) > 0.25) {
+    it = pts.insert(it, dmdp::SpeedLimitPoint{l, std::round(v * 100) / 100});
+    app.selected_point = static_cast<int>(it - pts.begin());
+  }
+}
+
+// Moves the dragged point to the pixel m: l in 0.5 m steps between its neighbours, v in
+// 0.5 km/h steps within [0, v_cap].
+void drag_point_to(AppState& app, const render::AxisMap& map, ImVec2 m) {
+  auto& pts = app.draft.speed_limit.points;
+  const std::size_t k = static_cast<std::size_t>(app.drag_point);
+  const double l = map.x_of(m.x), v = map.y_of(m.y) / kKmh;
+  const double lo = k > 0 ? pts[k - 1].l_m + 0.5 : -1e9;
+  const double hi = k + 1 < pts.size() ? pts[k + 1].l_m - 0.5 : 1e9;
+  pts[k].l_m = std::clamp(std::round(l * 2) / 2, lo, hi);
+  pts[k].v_mps = std::clamp(std::round(v * kKmh * 2) / 2 / kKmh, 0.0,
+                            app.draft.planner.lattice.v_cap_mps);
+}
+
+// The mouse and the Delete key on the canvas (the item just drawn): add, select, drag, remove.
+void edit_speed_limit_canvas(AppState& app, const render::AxisMap& map, bool hovered,
+                             bool active) {
+  auto& pts = app.draft.speed_limit.points;
   const ImVec2 m = ImGui::GetIO().MousePos;
-  auto nearest = [&](float max_px) {
-    int best = -1;
-    float bd = max_px * max_px;
-    for (std::size_t i = 0; i < pts.size(); ++i) {
-      const ImVec2 q = map.to_pixel(pts[i].l_m, pts[i].v_mps * kKmh);
-      const float d = (q.x - m.x) * (q.x - m.x) + (q.y - m.y) * (q.y - m.y);
-      if (d <= bd) {
-        bd = d;
-        best = static_cast<int>(i);
-      }
-    }
-    return best;
-  };
-  const double v_cap = s.planner.lattice.v_cap_mps;
-  if (hovered && ImGui::IsMouseDoubleClicked(ImGuiMouseButton_Left) && nearest(10) < 0 &&
-      map.inside(m)) {
-    const double l = std::round(map.x_of(m.x));
-    const double v = std::clamp(map.y_of(m.y) / kKmh, 0.0, v_cap);
-    auto it = std::lower_bound(pts.begin(), pts.end(), l,
-                               [](const dmdp::SpeedLimitPoint& p, double x) { return p.l_m < x; });
-    if (it == pts.end() || std::abs(it->l_m - l) > 0.25) {
-      it = pts.insert(it, dmdp::SpeedLimitPoint{l, std::round(v * 100) / 100});
-      app.selected_point = static_cast<int>(it - pts.begin());
-    }
+  if (hovered && ImGui::IsMouseDoubleClicked(ImGuiMouseButton_Left) &&
+      nearest_point(pts, map, m, 10) < 0 && map.inside(m)) {
+    add_point_at(app, map, m);
     app.drag_point = -1;
   } else if (ImGui::IsItemClicked(ImGuiMouseButton_Left)) {
-    app.drag_point = nearest(12);
+    app.drag_point = nearest_point(pts, map, m, 12);
     if (app.drag_point >= 0) app.selected_point = app.drag_point;
   } else if (ImGui::IsItemClicked(ImGuiMouseButton_Right)) {
-    const int k = nearest(12);
+    const int k = nearest_point(pts, map, m, 12);
     if (k >= 0 && pts.size() > 1) {
       pts.erase(pts.begin() + k);
       app.selected_point = -1;
     }
   }
   if (active && app.drag_point >= 0 && app.drag_point < static_cast<int>(pts.size()) &&
-      ImGui::IsMouseDown(ImGuiMouseButton_Left)) {
-    const std::size_t k = static_cast<std::size_t>(app.drag_point);
-    double l = map.x_of(m.x), v = map.y_of(m.y) / kKmh;
-    const double lo = k > 0 ? pts[k - 1].l_m + 0.5 : -1e9;
-    const double hi = k + 1 < pts.size() ? pts[k + 1].l_m - 0.5 : 1e9;
-    pts[k].l_m = std::clamp(std::round(l * 2) / 2, lo, hi);
-    pts[k].v_mps = std::clamp(std::round(v * kKmh * 2) / 2 / kKmh, 0.0, v_cap);
-  }
+      ImGui::IsMouseDown(ImGuiMouseButton_Left))
+    drag_point_to(app, map, m);
   if (!active) app.drag_point = -1;
   if (hovered && map.inside(m)) {
     const double l = map.x_of(m.x);
-    const double lim = s.speed_limit.points.empty() ? 0 : s.speed_limit.at(l);
+    const double lim = pts.empty() ? 0 : app.draft.speed_limit.at(l);
     ImGui::SetTooltip("l = %.1f m\nv_max(l) = %.1f km/h (%.2f m/s)\ncursor v = %.1f km/h", l,
                       lim * kKmh, lim, map.y_of(m.y));
   }
@@ -352,44 +362,75 @@ void panel_speed_limit(AppState& app) {
     pts.erase(pts.begin() + app.selected_point);
     app.selected_point = -1;
   }
+}
 
-  // The points as a table of exact values.
-  if (ImGui::BeginTable("##points", 4, ImGuiTableFlags_Borders | ImGuiTableFlags_RowBg)) {
-    ImGui::TableSetupColumn("l [m]");
-    ImGui::TableSetupColumn("v_max [km/h]");
-    ImGui::TableSetupColumn("[m/s]");
-    ImGui::TableSetupColumn("", ImGuiTableColumnFlags_WidthFixed, 60 * app.ui_scale);
-    ImGui::TableHeadersRow();
-    int remove = -1;
-    for (std::size_t i = 0; i < pts.size(); ++i) {
-      ImGui::PushID(static_cast<int>(i));
-      ImGui::TableNextRow();
-      ImGui::TableNextColumn();
-      ImGui::SetNextItemWidth(-1);
-      double l = pts[i].l_m;
-      if (ImGui::InputDouble("##l", &l, 0, 0, "%.1f")) pts[i].l_m = l;
-      track(app, "point " + std::to_string(i) + " l");
-      if (ImGui::IsItemActivated()) app.selected_point = static_cast<int>(i);
-      ImGui::TableNextColumn();
-      ImGui::SetNextItemWidth(-1);
-      double kmh = pts[i].v_mps * kKmh;
-      if (ImGui::InputDouble("##v", &kmh, 0, 0, "%.1f")) pts[i].v_mps = std::max(0.0, kmh / kKmh);
-      track(app, "point " + std::to_string(i) + " v");
-      ImGui::TableNextColumn();
-      ImGui::Text("%.2f", pts[i].v_mps);
-      ImGui::TableNextColumn();
-      ImGui::BeginDisabled(pts.size() <= 1);
-      if (ImGui::SmallButton("delete")) remove = static_cast<int>(i);
-      track(app, "point " + std::to_string(i) + " delete");
-      ImGui::EndDisabled();
-      ImGui::PopID();
-    }
-    ImGui::EndTable();
-    if (remove >= 0) {
-      pts.erase(pts.begin() + remove);
-      app.selected_point = -1;
-    }
+// One row of the points table; returns true when its delete button was pressed.
+bool speed_limit_row(AppState& app, std::size_t i) {
+  auto& pts = app.draft.speed_limit.points;
+  const std::string name = "point " + std::to_string(i);
+  ImGui::TableNextRow();
+  ImGui::TableNextColumn();
+  ImGui::SetNextItemWidth(-1);
+  double l = pts[i].l_m;
+  if (ImGui::InputDouble("##l", &l, 0, 0, "%.1f")) pts[i].l_m = l;
+  track(app, name + " l");
+  if (ImGui::IsItemActivated()) app.selected_point = static_cast<int>(i);
+  ImGui::TableNextColumn();
+  ImGui::SetNextItemWidth(-1);
+  double kmh = pts[i].v_mps * kKmh;
+  if (ImGui::InputDouble("##v", &kmh, 0, 0, "%.1f")) pts[i].v_mps = std::max(0.0, kmh / kKmh);
+  track(app, name + " v");
+  ImGui::TableNextColumn();
+  ImGui::Text("%.2f", pts[i].v_mps);
+  ImGui::TableNextColumn();
+  ImGui::BeginDisabled(pts.size() <= 1);
+  const bool remove = ImGui::SmallButton("delete");
+  track(app, name + " delete");
+  ImGui::EndDisabled();
+  return remove;
+}
+
+// The points as a table of exact values.
+void speed_limit_table(AppState& app) {
+  auto& pts = app.draft.speed_limit.points;
+  if (!ImGui::BeginTable("##points", 4, ImGuiTableFlags_Borders | ImGuiTableFlags_RowBg)) return;
+  ImGui::TableSetupColumn("l [m]");
+  ImGui::TableSetupColumn("v_max [km/h]");
+  ImGui::TableSetupColumn("[m/s]");
+  ImGui::TableSetupColumn("", ImGuiTableColumnFlags_WidthFixed, 60 * app.ui_scale);
+  ImGui::TableHeadersRow();
+  int remove = -1;
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    ImGui::PushID(static_cast<int>(i));
+    if (speed_limit_row(app, i)) remove = static_cast<int>(i);
+    ImGui::PopID();
   }
+  ImGui::EndTable();
+  if (remove >= 0) {
+    pts.erase(pts.begin() + remove);
+    app.selected_point = -1;
+  }
+}
+
+}  // namespace
+
+void panel_speed_limit(AppState& app) {
+  scenario::Scenario& s = app.draft;
+  auto& pts = s.speed_limit.points;
+  ImGui::TextWrapped(
+      "v_max(l) of the ramp. Drag a point, double-click to add one, right-click or Delete to "
+      "remove the selected one. Above the line is prohibited.");
+  const float w = ImGui::GetContentRegionAvail().x;
+  const ImVec2 size(w, std::max(220.0f, w * 0.72f));
+  const ImVec2 p0 = ImGui::GetCursorScreenPos();
+  ImGui::InvisibleButton("speed_limit_canvas", size,
+                         ImGuiButtonFlags_MouseButtonLeft | ImGuiButtonFlags_MouseButtonRight);
+  track(app, "speed_limit_canvas");
+  const bool hovered = ImGui::IsItemHovered(), active = ImGui::IsItemActive();
+  const render::AxisMap map = draw_speed_limit_canvas(app, p0, size);
+  app.plots["speed_limit"] = map;  // data units (l [m], v [km/h]) for scripts
+  edit_speed_limit_canvas(app, map, hovered, active);
+  speed_limit_table(app);
   if (button(app, "Add point")) {
     const double l = pts.empty() ? 0.0 : pts.back().l_m + 50;
     pts.push_back({l, pts.empty() ? 22.22 : pts.back().v_mps});
