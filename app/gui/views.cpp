@@ -225,149 +225,232 @@ void view_metrics(AppState& app) {
 
 // ---- Bird's-eye view ---------------------------------------------------------------------------
 
-void draw_birdseye(AppState& app, ImDrawList* dl, ImVec2 a, ImVec2 b, bool large) {
-  const float sc = large ? 1.7f * app.ui_scale : app.ui_scale;
-  ImFont* font = large ? app.fonts.plot_large.tick : app.fonts.plot.tick;
-  const float fpx = large ? app.fonts.plot_large.tick_px : app.fonts.plot.tick_px;
-  dl->AddRectFilled(a, b, IM_COL32(196, 214, 178, 255));  // grass
-  const render::FigureData* d = figures(app);
-  if (d == nullptr) {
-    dl->AddText(font, fpx, ImVec2(a.x + 10, a.y + 10), IM_COL32(0, 0, 0, 255), "No plan yet");
-    return;
-  }
-  const scenario::Scenario& s = app.result->scenario;
-  const double t = app.play.t_s;
-  const auto& ego0 = d->egos.front();
-  const double l_ego = interp(ego0.t_s, ego0.l_m, t);
-  const double span = app.birdseye_span_m;
-  const double x0 = l_ego - span * 0.45;
-  const float W = b.x - a.x, H = b.y - a.y;
-  const double ppm = W / span;
-  auto X = [&](double l) { return a.x + static_cast<float>((l - x0) * ppm); };
-  const float lane = std::max(static_cast<float>(3.5 * ppm), std::min(22.0f * sc, H * 0.16f));
-  const float y_top = a.y + H * 0.5f - lane;  // target lane [y_top, y_top + lane]
-  const float y_ramp = y_top + lane;           // ramp lane below it
-  auto ramp_gap = [&](double l) -> float {     // the ramp approaches before the merge start
-    if (l >= s.road.merge_start_m) return 0.0f;
-    const double f = std::min(1.0, (s.road.merge_start_m - l) / 120.0);
+namespace {
+
+// Where things are in the bird's-eye view: l [m] -> x [px], the lanes' y, fonts and scale.
+struct RoadFrame {
+  ImDrawList* dl;
+  ImVec2 a, b;      // the view's corners [px]
+  float sc;         // scale of lines and offsets
+  ImFont* font;
+  float fpx;        // font size [px]
+  double x0_m;      // position at the left edge
+  double span_m;    // positions shown
+  double ppm;       // pixels per metre
+  float lane;       // lane width [px]
+  float y_top;      // target lane [y_top, y_top + lane]
+  float y_ramp;     // ramp lane below it
+  double merge_start_m, lane_end_m;
+
+  float X(double l) const { return a.x + static_cast<float>((l - x0_m) * ppm); }
+  // The ramp approaches the carriageway before the merge start.
+  float ramp_gap(double l) const {
+    if (l >= merge_start_m) return 0.0f;
+    const double f = std::min(1.0, (merge_start_m - l) / 120.0);
     return static_cast<float>(f * f * (3 - 2 * f)) * lane * 1.6f;
-  };
-  const std::uint32_t asphalt = IM_COL32(95, 95, 100, 255), mark = IM_COL32(250, 250, 250, 255);
-  dl->PushClipRect(a, b, true);
-  const ImDrawListFlags saved_flags = dl->Flags;
-  dl->Flags &= ~ImDrawListFlags_AntiAliasedFill;  // no seams between the road's quads
-  // Target lane (and the main carriageway's second lane above it).
-  dl->AddRectFilled(ImVec2(a.x, y_top - lane), ImVec2(b.x, y_top + lane), asphalt);
-  for (double l = std::floor(x0 / 12) * 12; l < x0 + span; l += 12)
-    dl->AddLine(ImVec2(X(l), y_top), ImVec2(X(l + 6), y_top), mark, 1.5f * sc);
-  dl->AddLine(ImVec2(a.x, y_top - lane + 2), ImVec2(b.x, y_top - lane + 2), mark, 1.5f * sc);
-  // The ramp, to its end, with a taper.
-  const double l_end = s.road.lane_end_m;
-  const double step = std::max(1.0, span / 200.0);
-  for (double l = x0 - step; l < std::min(x0 + span, l_end); l += step) {
+  }
+};
+
+RoadFrame road_frame(AppState& app, ImDrawList* dl, ImVec2 a, ImVec2 b, bool large,
+                     double l_ego_m) {
+  RoadFrame f;
+  f.dl = dl;
+  f.a = a;
+  f.b = b;
+  f.sc = large ? 1.7f * app.ui_scale : app.ui_scale;
+  f.font = large ? app.fonts.plot_large.tick : app.fonts.plot.tick;
+  f.fpx = large ? app.fonts.plot_large.tick_px : app.fonts.plot.tick_px;
+  f.span_m = app.birdseye_span_m;
+  f.x0_m = l_ego_m - f.span_m * 0.45;
+  const float W = b.x - a.x, H = b.y - a.y;
+  f.ppm = W / f.span_m;
+  f.lane = std::max(static_cast<float>(3.5 * f.ppm), std::min(22.0f * f.sc, H * 0.16f));
+  f.y_top = a.y + H * 0.5f - f.lane;
+  f.y_ramp = f.y_top + f.lane;
+  f.merge_start_m = app.result->scenario.road.merge_start_m;
+  f.lane_end_m = app.result->scenario.road.lane_end_m;
+  return f;
+}
+
+ImVec2 text_size(const RoadFrame& f, const char* text) {
+  return f.font != nullptr ? f.font->CalcTextSizeA(f.fpx, 1e9f, 0, text) : ImVec2(0, 0);
+}
+
+constexpr std::uint32_t kAsphalt = IM_COL32(95, 95, 100, 255);
+constexpr std::uint32_t kMarking = IM_COL32(250, 250, 250, 255);
+
+// The carriageway (target lane and the lane above it) and the ramp with its taper.
+void draw_road(const RoadFrame& f, const scenario::Road& road) {
+  ImDrawList* dl = f.dl;
+  const float lane = f.lane;
+  dl->AddRectFilled(ImVec2(f.a.x, f.y_top - lane), ImVec2(f.b.x, f.y_top + lane), kAsphalt);
+  for (double l = std::floor(f.x0_m / 12) * 12; l < f.x0_m + f.span_m; l += 12)
+    dl->AddLine(ImVec2(f.X(l), f.y_top), ImVec2(f.X(l + 6), f.y_top), kMarking, 1.5f * f.sc);
+  dl->AddLine(ImVec2(f.a.x, f.y_top - lane + 2), ImVec2(f.b.x, f.y_top - lane + 2), kMarking,
+              1.5f * f.sc);
+  const double l_end = road.lane_end_m;
+  const double step = std::max(1.0, f.span_m / 200.0);
+  for (double l = f.x0_m - step; l < std::min(f.x0_m + f.span_m, l_end); l += step) {
     const double l2 = std::min(l + step, l_end);
-    const float g1 = ramp_gap(l), g2 = ramp_gap(l2);
-    dl->AddQuadFilled(ImVec2(X(l), y_ramp + g1), ImVec2(X(l2), y_ramp + g2),
-                      ImVec2(X(l2), y_ramp + g2 + lane), ImVec2(X(l), y_ramp + g1 + lane), asphalt);
-    if (l < s.road.merge_start_m)  // barrier between ramp and carriageway
-      dl->AddLine(ImVec2(X(l), y_ramp + g1), ImVec2(X(l2), y_ramp + g2), mark, 2.0f * sc);
+    const float g1 = f.ramp_gap(l), g2 = f.ramp_gap(l2);
+    dl->AddQuadFilled(ImVec2(f.X(l), f.y_ramp + g1), ImVec2(f.X(l2), f.y_ramp + g2),
+                      ImVec2(f.X(l2), f.y_ramp + g2 + lane), ImVec2(f.X(l), f.y_ramp + g1 + lane),
+                      kAsphalt);
+    if (l < road.merge_start_m)  // barrier between ramp and carriageway
+      dl->AddLine(ImVec2(f.X(l), f.y_ramp + g1), ImVec2(f.X(l2), f.y_ramp + g2), kMarking,
+                  2.0f * f.sc);
   }
-  const float taper = lane * 2.5f;
-  dl->AddTriangleFilled(ImVec2(X(l_end), y_ramp), ImVec2(X(l_end), y_ramp + lane),
-                        ImVec2(X(l_end) + taper, y_ramp), asphalt);
+  dl->AddTriangleFilled(ImVec2(f.X(l_end), f.y_ramp), ImVec2(f.X(l_end), f.y_ramp + lane),
+                        ImVec2(f.X(l_end) + lane * 2.5f, f.y_ramp), kAsphalt);
   // Dashed line along the merge section.
-  for (double l = s.road.merge_start_m; l < l_end; l += 6)
-    if (l + 3 > x0 && l < x0 + span)
-      dl->AddLine(ImVec2(X(l), y_ramp), ImVec2(X(std::min(l + 3, l_end)), y_ramp), mark, 1.5f * sc);
-  // Road markers.
+  for (double l = road.merge_start_m; l < l_end; l += 6)
+    if (l + 3 > f.x0_m && l < f.x0_m + f.span_m)
+      dl->AddLine(ImVec2(f.X(l), f.y_ramp), ImVec2(f.X(std::min(l + 3, l_end)), f.y_ramp),
+                  kMarking, 1.5f * f.sc);
+}
+
+// Merge start, merge-by and lane end below the ramp; a distance ruler at the bottom.
+void draw_markers_and_ruler(const RoadFrame& f, const scenario::Road& road) {
   auto marker = [&](double l, const char* name, std::uint32_t c) {
-    const float x = X(l);
-    dl->AddLine(ImVec2(x, y_ramp + lane + 2), ImVec2(x, y_ramp + lane + 14 * sc), c, 2.0f * sc);
-    dl->AddText(font, fpx, ImVec2(x + 3, y_ramp + lane + 4 * sc), c, name);
+    const float x = f.X(l), y = f.y_ramp + f.lane;
+    f.dl->AddLine(ImVec2(x, y + 2), ImVec2(x, y + 14 * f.sc), c, 2.0f * f.sc);
+    f.dl->AddText(f.font, f.fpx, ImVec2(x + 3, y + 4 * f.sc), c, name);
   };
-  marker(s.road.merge_start_m, "merge start", IM_COL32(0, 90, 60, 255));
-  marker(s.road.merge_by_m, "merge-by", IM_COL32(0, 90, 60, 255));
-  marker(l_end, "lane end", IM_COL32(150, 20, 20, 255));
-  // A distance ruler.
-  {
-    const float ry = b.y - fpx - 10 * sc;
-    double tick = 50;
-    if (span > 800) tick = 100;
-    if (span < 150) tick = 20;
-    for (double l = std::ceil(x0 / tick) * tick; l < x0 + span; l += tick) {
-      dl->AddLine(ImVec2(X(l), ry), ImVec2(X(l), ry + 6 * sc), IM_COL32(40, 40, 40, 255), 1.5f);
-      char buf[32];
-      std::snprintf(buf, sizeof buf, "%.0f m", l);
-      dl->AddText(font, fpx, ImVec2(X(l) + 2, ry + 4 * sc), IM_COL32(40, 40, 40, 255), buf);
-    }
+  marker(road.merge_start_m, "merge start", IM_COL32(0, 90, 60, 255));
+  marker(road.merge_by_m, "merge-by", IM_COL32(0, 90, 60, 255));
+  marker(road.lane_end_m, "lane end", IM_COL32(150, 20, 20, 255));
+  const float ry = f.b.y - f.fpx - 10 * f.sc;
+  const double tick = f.span_m > 800 ? 100 : (f.span_m < 150 ? 20 : 50);
+  for (double l = std::ceil(f.x0_m / tick) * tick; l < f.x0_m + f.span_m; l += tick) {
+    f.dl->AddLine(ImVec2(f.X(l), ry), ImVec2(f.X(l), ry + 6 * f.sc), IM_COL32(40, 40, 40, 255),
+                  1.5f);
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.0f m", l);
+    f.dl->AddText(f.font, f.fpx, ImVec2(f.X(l) + 2, ry + 4 * f.sc), IM_COL32(40, 40, 40, 255), buf);
   }
-  // Vehicles with their zones (bounds of the ego's front position, drawn in the ramp lane).
-  for (std::size_t i = 0; i < d->vehicles.size() && i < s.vehicles.size(); ++i) {
-    const auto& v = d->vehicles[i];
+}
+
+// The other vehicles at time t with their zones (bounds of the ego's front position, drawn at
+// the bottom of the target lane).
+void draw_vehicles(AppState& app, const RoadFrame& f, const render::FigureData& d, double t) {
+  const scenario::Scenario& s = app.result->scenario;
+  for (std::size_t i = 0; i < d.vehicles.size() && i < s.vehicles.size(); ++i) {
+    const auto& v = d.vehicles[i];
     if (v.t_s.empty()) continue;
     const double l = interp(v.t_s, v.l_m, t);
     const double cr = interp(v.t_s, v.cr_m, t), pr = interp(v.t_s, v.pr_m, t);
     const double pf = interp(v.t_s, v.pf_m, t), cf = interp(v.t_s, v.cf_m, t);
-    const float zy0 = y_top + lane * 0.84f, zy1 = y_top + lane * 1.0f;
-    if (cr < l_end) {
-      dl->AddRectFilled(ImVec2(X(cr), zy0), ImVec2(X(std::min(cf, l_end)), zy1),
-                        render::with_alpha(app.theme().palette.yellow, 170));
-      dl->AddRectFilled(ImVec2(X(pr), zy0), ImVec2(X(std::min(pf, l_end)), zy1),
-                        render::with_alpha(app.theme().palette.reddish_purple, 210));
+    const float zy0 = f.y_top + f.lane * 0.84f, zy1 = f.y_top + f.lane * 1.0f;
+    if (cr < f.lane_end_m) {
+      f.dl->AddRectFilled(ImVec2(f.X(cr), zy0), ImVec2(f.X(std::min(cf, f.lane_end_m)), zy1),
+                          render::with_alpha(app.theme().palette.yellow, 170));
+      f.dl->AddRectFilled(ImVec2(f.X(pr), zy0), ImVec2(f.X(std::min(pf, f.lane_end_m)), zy1),
+                          render::with_alpha(app.theme().palette.reddish_purple, 210));
     }
-    const double len = s.vehicles[i].length_m;
-    const ImVec2 p(X(l - len), y_top + lane * 0.15f), q(X(l), y_top + lane * 0.75f);
-    dl->AddRectFilled(p, q, IM_COL32(235, 235, 235, 255), 2);
-    dl->AddRect(p, q, IM_COL32(20, 20, 20, 255), 2, 0, 1.5f);
-    dl->AddText(font, fpx, ImVec2(p.x, y_top - lane * 0.5f - fpx * 0.5f), IM_COL32(255, 255, 255, 255),
-                s.vehicles[i].id.c_str());
+    const ImVec2 p(f.X(l - s.vehicles[i].length_m), f.y_top + f.lane * 0.15f);
+    const ImVec2 q(f.X(l), f.y_top + f.lane * 0.75f);
+    f.dl->AddRectFilled(p, q, IM_COL32(235, 235, 235, 255), 2);
+    f.dl->AddRect(p, q, IM_COL32(20, 20, 20, 255), 2, 0, 1.5f);
+    f.dl->AddText(f.font, f.fpx, ImVec2(p.x, f.y_top - f.lane * 0.5f - f.fpx * 0.5f),
+                  IM_COL32(255, 255, 255, 255), s.vehicles[i].id.c_str());
   }
-  // The egos: DMDP filled, IDM outlined.
-  for (std::size_t e = 0; e < d->egos.size(); ++e) {
-    const auto& eg = d->egos[e];
+}
+
+// The egos at time t: DMDP filled, IDM outlined; a red frame at an unsafe step.
+void draw_egos(AppState& app, const RoadFrame& f, const render::FigureData& d, double t) {
+  const scenario::Scenario& s = app.result->scenario;
+  for (std::size_t e = 0; e < d.egos.size(); ++e) {
+    const auto& eg = d.egos[e];
     if (eg.t_s.empty()) continue;
     const double l = interp(eg.t_s, eg.l_m, t);
     const bool merged = eg.merged && t >= eg.merge_t_s;
-    const float y = merged ? y_top : y_ramp + ramp_gap(l);
+    const float y = merged ? f.y_top : f.y_ramp + f.ramp_gap(l);
     const std::uint32_t c = e == 0 ? app.theme().palette.blue : app.theme().palette.vermillion;
     const float inset = e == 0 ? 0.15f : 0.22f;
-    const ImVec2 p(X(l - s.ego.length_m), y + lane * inset), q(X(l), y + lane * (1 - inset));
-    if (e == 0) dl->AddRectFilled(p, q, c, 2);
-    dl->AddRect(p, q, c, 2, 0, e == 0 ? 1.0f : 3.0f * sc);
+    const ImVec2 p(f.X(l - s.ego.length_m), y + f.lane * inset), q(f.X(l), y + f.lane * (1 - inset));
+    if (e == 0) f.dl->AddRectFilled(p, q, c, 2);
+    f.dl->AddRect(p, q, c, 2, 0, e == 0 ? 1.0f : 3.0f * f.sc);
     // An unsafe step at this time (within half a control period): a red frame and a label.
     const double half_T = 0.5 * s.planner.control_period_s;
     for (const double tu : eg.unsafe_t_s)
       if (std::abs(tu - t) <= half_T + 1e-9) {
-        const ImVec2 grow(4 * sc, 4 * sc);
-        dl->AddRect(ImVec2(p.x - grow.x, p.y - grow.y), ImVec2(q.x + grow.x, q.y + grow.y),
-                    IM_COL32(215, 0, 0, 255), 3, 0, 3.0f * sc);
-        dl->AddText(font, fpx, ImVec2(p.x, q.y + grow.y), IM_COL32(215, 0, 0, 255), "UNSAFE");
+        const ImVec2 grow(4 * f.sc, 4 * f.sc);
+        f.dl->AddRect(ImVec2(p.x - grow.x, p.y - grow.y), ImVec2(q.x + grow.x, q.y + grow.y),
+                      IM_COL32(215, 0, 0, 255), 3, 0, 3.0f * f.sc);
+        f.dl->AddText(f.font, f.fpx, ImVec2(p.x, q.y + grow.y), IM_COL32(215, 0, 0, 255), "UNSAFE");
         break;
       }
-    const std::uint32_t tc = e == 0 ? IM_COL32(170, 215, 255, 255) : IM_COL32(255, 190, 140, 255);
-    dl->AddText(font, fpx, ImVec2(q.x + 4, e == 0 ? p.y - fpx * 0.9f : q.y - fpx * 0.1f), tc,
-                eg.planner.c_str());
+    // The planner's name in its colour on a white label, readable on asphalt and grass.
+    const ImVec2 at(q.x + 4, e == 0 ? p.y - f.fpx * 0.9f : q.y - f.fpx * 0.1f);
+    const ImVec2 ts = text_size(f, eg.planner.c_str());
+    f.dl->AddRectFilled(ImVec2(at.x - 2, at.y), ImVec2(at.x + ts.x + 2, at.y + ts.y),
+                        IM_COL32(255, 255, 255, 230), 2);
+    f.dl->AddText(f.font, f.fpx, at, c, eg.planner.c_str());
   }
-  dl->Flags = saved_flags;
-  dl->PopClipRect();
-  // Readout.
+}
+
+// The readout (time, each ego's position and speed) at the top left; the legend of the zone
+// colours at the bottom right.
+void draw_readout_and_legend(AppState& app, const RoadFrame& f, const render::FigureData& d,
+                             double t) {
   std::string text = fmt("t = %.1f s", t);
-  for (const auto& eg : d->egos)
+  for (const auto& eg : d.egos)
     text += "\n" + eg.planner + fmt(": l = %.1f m", interp(eg.t_s, eg.l_m, t)) +
             fmt(", v = %.1f km/h", interp(eg.t_s, eg.v_mps, t) * kKmh) +
             (eg.merged && t >= eg.merge_t_s ? ", merged" : "") +
             (eg.safety_note.empty() ? "" : "\n  UNSAFE: " + eg.safety_note);
-  const ImVec2 ts = font != nullptr ? font->CalcTextSizeA(fpx, 1e9f, 0, text.c_str()) : ImVec2(0, 0);
-  dl->AddRectFilled(ImVec2(a.x + 6, a.y + 6), ImVec2(a.x + 14 + ts.x, a.y + 12 + ts.y),
-                    IM_COL32(255, 255, 255, 220), 3);
-  dl->AddText(font, fpx, ImVec2(a.x + 10, a.y + 9), IM_COL32(20, 20, 20, 255), text.c_str());
-  // Legend.
-  const char* legend = "zones (ego front bounds):  caution  prohibited";
-  const ImVec2 ls = font != nullptr ? font->CalcTextSizeA(fpx, 1e9f, 0, legend) : ImVec2(0, 0);
-  const ImVec2 la(b.x - ls.x - 16, b.y - 2 * fpx - 26 * sc);
-  dl->AddRectFilled(ImVec2(la.x - 4, la.y - 3), ImVec2(b.x - 6, la.y + ls.y + 3),
-                    IM_COL32(255, 255, 255, 220), 3);
-  dl->AddText(font, fpx, la, IM_COL32(20, 20, 20, 255), legend);
+  const ImVec2 ts = text_size(f, text.c_str());
+  f.dl->AddRectFilled(ImVec2(f.a.x + 6, f.a.y + 6), ImVec2(f.a.x + 14 + ts.x, f.a.y + 12 + ts.y),
+                      IM_COL32(255, 255, 255, 220), 3);
+  f.dl->AddText(f.font, f.fpx, ImVec2(f.a.x + 10, f.a.y + 9), IM_COL32(20, 20, 20, 255),
+                text.c_str());
+  // "zones (ego front bounds): [swatch] caution [swatch] prohibited"
+  const char* title = "zones (ego front bounds):";
+  const std::pair<const char*, std::uint32_t> items[] = {
+      {"caution", render::with_alpha(app.theme().palette.yellow, 170)},
+      {"prohibited", render::with_alpha(app.theme().palette.reddish_purple, 210)}};
+  const float sw = f.fpx * 1.2f, gap = 6 * f.sc;
+  float width = text_size(f, title).x;
+  for (const auto& [name, colour] : items) width += 2 * gap + sw + text_size(f, name).x;
+  ImVec2 p(f.b.x - width - 16, f.b.y - 2 * f.fpx - 26 * f.sc);
+  f.dl->AddRectFilled(ImVec2(p.x - 4, p.y - 3), ImVec2(f.b.x - 6, p.y + f.fpx + 3),
+                      IM_COL32(255, 255, 255, 220), 3);
+  f.dl->AddText(f.font, f.fpx, p, IM_COL32(20, 20, 20, 255), title);
+  p.x += text_size(f, title).x;
+  for (const auto& [name, colour] : items) {
+    p.x += 2 * gap;
+    f.dl->AddRectFilled(ImVec2(p.x, p.y + f.fpx * 0.2f), ImVec2(p.x + sw, p.y + f.fpx * 0.9f), colour);
+    p.x += sw + gap * 0.5f;
+    f.dl->AddText(f.font, f.fpx, p, IM_COL32(20, 20, 20, 255), name);
+    p.x += text_size(f, name).x - gap * 0.5f;
+  }
+}
+
+}  // namespace
+
+void draw_birdseye(AppState& app, ImDrawList* dl, ImVec2 a, ImVec2 b, bool large) {
+  dl->AddRectFilled(a, b, IM_COL32(196, 214, 178, 255));  // grass
+  const render::FigureData* d = figures(app);
+  if (d == nullptr) {
+    ImFont* font = large ? app.fonts.plot_large.tick : app.fonts.plot.tick;
+    const float fpx = large ? app.fonts.plot_large.tick_px : app.fonts.plot.tick_px;
+    dl->AddText(font, fpx, ImVec2(a.x + 10, a.y + 10), IM_COL32(0, 0, 0, 255), "No plan yet");
+    return;
+  }
+  const double t = app.play.t_s;
+  const auto& ego0 = d->egos.front();
+  const RoadFrame f = road_frame(app, dl, a, b, large, interp(ego0.t_s, ego0.l_m, t));
+  const scenario::Road& road = app.result->scenario.road;
+  dl->PushClipRect(a, b, true);
+  const ImDrawListFlags saved_flags = dl->Flags;
+  dl->Flags &= ~ImDrawListFlags_AntiAliasedFill;  // no seams between the road's quads
+  draw_road(f, road);
+  draw_markers_and_ruler(f, road);
+  draw_vehicles(app, f, *d, t);
+  draw_egos(app, f, *d, t);
+  dl->Flags = saved_flags;
+  dl->PopClipRect();
+  draw_readout_and_legend(app, f, *d, t);
 }
 
 void view_birdseye(AppState& app, ImVec2 size, bool large) {
