@@ -101,6 +101,137 @@ bool button(AppState& app, const char* label, ImVec2 size) {
 
 // ---- Scenario ----------------------------------------------------------------------------------
 
+namespace {
+
+// The list of target-lane vehicles; a click selects one.
+void vehicle_list(AppState& app) {
+  const scenario::Scenario& s = app.draft;
+  ImGui::BeginChild("##vehicle_list", ImVec2(0, ImGui::GetTextLineHeightWithSpacing() * 4.3f),
+                    true);
+  for (int i = 0; i < static_cast<int>(s.vehicles.size()); ++i) {
+    const auto& v = s.vehicles[static_cast<std::size_t>(i)];
+    const std::string text = v.id + (v.label.empty() ? "" : "  (" + v.label + ")") + "   " +
+                             fmt("%.1f m", v.l_m) + ", " + fmt("%.1f km/h", v.v_mps * kKmh) +
+                             "##veh" + std::to_string(i);
+    if (ImGui::Selectable(text.c_str(), app.selected_vehicle == i)) app.selected_vehicle = i;
+    track(app, "vehicle:" + v.id);
+  }
+  ImGui::EndChild();
+}
+
+// A new vehicle behind the rearmost one (a copy of the selected vehicle's settings, if any).
+scenario::Vehicle new_vehicle(const scenario::Scenario& s, int sel) {
+  const int n = static_cast<int>(s.vehicles.size());
+  scenario::Vehicle v;
+  if (sel >= 0 && sel < n) v = s.vehicles[static_cast<std::size_t>(sel)];
+  else v.zones.offsets = {-35, -15, 15, 35};
+  v.behaviour = {};
+  v.label.clear();
+  v.id = fresh_vehicle_id(s);
+  double lo = 0;
+  for (const auto& o : s.vehicles) lo = std::min(lo, o.l_m);
+  v.l_m = n == 0 ? s.ego.l_m + 50 : lo - 80;
+  v.v_mps = n > 0 ? v.v_mps : 22.22;
+  return v;
+}
+
+// Add vehicle / Duplicate / Remove.
+void vehicle_buttons(AppState& app) {
+  scenario::Scenario& s = app.draft;
+  int& sel = app.selected_vehicle;
+  const int n = static_cast<int>(s.vehicles.size());
+  if (button(app, "Add vehicle")) {
+    s.vehicles.push_back(new_vehicle(s, sel));
+    sel = n;
+  }
+  ImGui::SameLine();
+  ImGui::BeginDisabled(sel < 0 || sel >= n);
+  if (button(app, "Duplicate") && sel >= 0 && sel < n) {
+    scenario::Vehicle v = s.vehicles[static_cast<std::size_t>(sel)];
+    v.id = fresh_vehicle_id(s);
+    v.l_m -= 40;
+    s.vehicles.insert(s.vehicles.begin() + sel + 1, v);
+    sel = sel + 1;
+  }
+  ImGui::SameLine();
+  if (button(app, "Remove") && sel >= 0 && sel < n) {
+    s.vehicles.erase(s.vehicles.begin() + sel);
+    sel = std::min(sel, static_cast<int>(s.vehicles.size()) - 1);
+  }
+  ImGui::EndDisabled();
+}
+
+void zones_editor(AppState& app, scenario::Vehicle& v) {
+  int zk = v.zones.kind == scenario::ZoneKind::kOffsets ? 0 : 1;
+  ImGui::SetNextItemWidth(ImGui::GetContentRegionAvail().x * 0.6f);
+  if (ImGui::Combo("Zones", &zk, "offsets (m)\0headway (gap + time gap)\0"))
+    v.zones.kind = zk == 0 ? scenario::ZoneKind::kOffsets : scenario::ZoneKind::kHeadway;
+  track(app, "Zones");
+  if (v.zones.kind == scenario::ZoneKind::kOffsets) {
+    auto& o = v.zones.offsets;
+    num(app, "Caution rear [m]", &o.cr_m, -200, 0, "%.1f");
+    num(app, "Prohibited rear [m]", &o.pr_m, -200, 0, "%.1f");
+    num(app, "Prohibited front [m]", &o.pf_m, 0, 200, "%.1f");
+    num(app, "Caution front [m]", &o.cf_m, 0, 200, "%.1f");
+  } else {
+    num(app, "Prohib. gap [m]", &v.zones.prohibited.standstill_m, 0, 100, "%.1f");
+    num(app, "Prohib. time gap [s]", &v.zones.prohibited.time_gap_s, 0, 5, "%.2f");
+    num(app, "Caution gap [m]", &v.zones.caution.standstill_m, 0, 100, "%.1f");
+    num(app, "Caution time gap [s]", &v.zones.caution.time_gap_s, 0, 5, "%.2f");
+  }
+}
+
+void behaviour_editor(AppState& app, scenario::Vehicle& v) {
+  int bk = v.behaviour.kind == scenario::BehaviourKind::kConstantSpeed ? 0 : 1;
+  ImGui::SetNextItemWidth(ImGui::GetContentRegionAvail().x * 0.6f);
+  if (ImGui::Combo("Behaviour", &bk, "constant speed\0scripted speed changes\0")) {
+    v.behaviour.kind =
+        bk == 0 ? scenario::BehaviourKind::kConstantSpeed : scenario::BehaviourKind::kScripted;
+    if (bk == 0) v.behaviour.changes.clear();
+    if (bk == 1 && v.behaviour.changes.empty())
+      v.behaviour.changes.push_back({1.0, v.v_mps + 4.0, 1.5});
+  }
+  track(app, "Behaviour");
+  if (v.behaviour.kind != scenario::BehaviourKind::kScripted) return;
+  auto& ch = v.behaviour.changes;
+  int remove = -1;
+  for (std::size_t i = 0; i < ch.size(); ++i) {
+    ImGui::PushID(static_cast<int>(i));
+    ImGui::Text("Change %zu", i + 1);
+    ImGui::SameLine();
+    if (ImGui::SmallButton("remove")) remove = static_cast<int>(i);
+    num(app, "from t [s]", &ch[i].t_s, 0, 60, "%.1f");
+    speed(app, "to speed", &ch[i].v_mps, 50);
+    num(app, "with |a| [m/s\xc2\xb2]", &ch[i].a_mps2, 0.05, 5, "%.2f");
+    ImGui::PopID();
+  }
+  if (remove >= 0) ch.erase(ch.begin() + remove);
+  if (button(app, "Add speed change")) {
+    const double t = ch.empty() ? 1.0 : ch.back().t_s + 2.0;
+    ch.push_back({t, v.v_mps, 1.0});
+  }
+}
+
+// The selected vehicle's fields.
+void vehicle_editor(AppState& app, scenario::Vehicle& v) {
+  ImGui::Separator();
+  const float half = ImGui::GetContentRegionAvail().x * 0.5f - 4;
+  ImGui::SetNextItemWidth(half * 0.6f);
+  ImGui::InputText("ID", &v.id);
+  track(app, "Vehicle ID");
+  ImGui::SameLine();
+  ImGui::SetNextItemWidth(half * 0.9f);
+  ImGui::InputText("Label", &v.label);
+  track(app, "Vehicle label");
+  num(app, "Position [m]", &v.l_m, -500, 1000, "%.1f");
+  speed(app, "Speed", &v.v_mps, 50);
+  num(app, "Length [m]", &v.length_m, 1, 30, "%.1f");
+  zones_editor(app, v);
+  behaviour_editor(app, v);
+}
+
+}  // namespace
+
 void panel_scenario(AppState& app) {
   scenario::Scenario& s = app.draft;
   ImGui::SetNextItemWidth(-1);
@@ -123,111 +254,12 @@ void panel_scenario(AppState& app) {
     num(app, "Ego length [m]", &s.ego.length_m, 1, 30, "%.1f");
   }
   if (ImGui::CollapsingHeader("Target-lane vehicles", ImGuiTreeNodeFlags_DefaultOpen)) {
-    int& sel = app.selected_vehicle;
-    const int n = static_cast<int>(s.vehicles.size());
-    ImGui::BeginChild("##vehicle_list", ImVec2(0, ImGui::GetTextLineHeightWithSpacing() * 4.3f),
-                      true);
-    for (int i = 0; i < n; ++i) {
-      const auto& v = s.vehicles[static_cast<std::size_t>(i)];
-      const std::string text = v.id + (v.label.empty() ? "" : "  (" + v.label + ")") + "   " +
-                               fmt("%.1f m", v.l_m) + ", " + fmt("%.1f km/h", v.v_mps * kKmh) +
-                               "##veh" + std::to_string(i);
-      if (ImGui::Selectable(text.c_str(), sel == i)) sel = i;
-      track(app, "vehicle:" + v.id);
-    }
-    ImGui::EndChild();
-    if (button(app, "Add vehicle")) {
-      scenario::Vehicle v;
-      if (sel >= 0 && sel < n) v = s.vehicles[static_cast<std::size_t>(sel)];
-      else v.zones.offsets = {-35, -15, 15, 35};
-      v.behaviour = {};
-      v.label.clear();
-      v.id = fresh_vehicle_id(s);
-      double lo = 0;
-      for (const auto& o : s.vehicles) lo = std::min(lo, o.l_m);
-      v.l_m = lo - 80;
-      if (n == 0) v.l_m = s.ego.l_m + 50;
-      v.v_mps = n > 0 ? v.v_mps : 22.22;
-      s.vehicles.push_back(v);
-      sel = n;
-    }
-    ImGui::SameLine();
-    ImGui::BeginDisabled(sel < 0 || sel >= n);
-    if (button(app, "Duplicate") && sel >= 0 && sel < n) {
-      scenario::Vehicle v = s.vehicles[static_cast<std::size_t>(sel)];
-      v.id = fresh_vehicle_id(s);
-      v.l_m -= 40;
-      s.vehicles.insert(s.vehicles.begin() + sel + 1, v);
-      sel = sel + 1;
-    }
-    ImGui::SameLine();
-    if (button(app, "Remove") && sel >= 0 && sel < n) {
-      s.vehicles.erase(s.vehicles.begin() + sel);
-      sel = std::min(sel, static_cast<int>(s.vehicles.size()) - 1);
-    }
-    ImGui::EndDisabled();
-
+    vehicle_list(app);
+    vehicle_buttons(app);
+    const int sel = app.selected_vehicle;
     if (sel >= 0 && sel < static_cast<int>(s.vehicles.size())) {
-      scenario::Vehicle& v = s.vehicles[static_cast<std::size_t>(sel)];
       ImGui::PushID(sel);
-      ImGui::Separator();
-      const float half = ImGui::GetContentRegionAvail().x * 0.5f - 4;
-      ImGui::SetNextItemWidth(half * 0.6f);
-      ImGui::InputText("ID", &v.id);
-      track(app, "Vehicle ID");
-      ImGui::SameLine();
-      ImGui::SetNextItemWidth(half * 0.9f);
-      ImGui::InputText("Label", &v.label);
-      track(app, "Vehicle label");
-      num(app, "Position [m]", &v.l_m, -500, 1000, "%.1f");
-      speed(app, "Speed", &v.v_mps, 50);
-      num(app, "Length [m]", &v.length_m, 1, 30, "%.1f");
-      int zk = v.zones.kind == scenario::ZoneKind::kOffsets ? 0 : 1;
-      ImGui::SetNextItemWidth(ImGui::GetContentRegionAvail().x * 0.6f);
-      if (ImGui::Combo("Zones", &zk, "offsets (m)\0headway (gap + time gap)\0"))
-        v.zones.kind = zk == 0 ? scenario::ZoneKind::kOffsets : scenario::ZoneKind::kHeadway;
-      track(app, "Zones");
-      if (v.zones.kind == scenario::ZoneKind::kOffsets) {
-        auto& o = v.zones.offsets;
-        num(app, "Caution rear [m]", &o.cr_m, -200, 0, "%.1f");
-        num(app, "Prohibited rear [m]", &o.pr_m, -200, 0, "%.1f");
-        num(app, "Prohibited front [m]", &o.pf_m, 0, 200, "%.1f");
-        num(app, "Caution front [m]", &o.cf_m, 0, 200, "%.1f");
-      } else {
-        num(app, "Prohib. gap [m]", &v.zones.prohibited.standstill_m, 0, 100, "%.1f");
-        num(app, "Prohib. time gap [s]", &v.zones.prohibited.time_gap_s, 0, 5, "%.2f");
-        num(app, "Caution gap [m]", &v.zones.caution.standstill_m, 0, 100, "%.1f");
-        num(app, "Caution time gap [s]", &v.zones.caution.time_gap_s, 0, 5, "%.2f");
-      }
-      int bk = v.behaviour.kind == scenario::BehaviourKind::kConstantSpeed ? 0 : 1;
-      ImGui::SetNextItemWidth(ImGui::GetContentRegionAvail().x * 0.6f);
-      if (ImGui::Combo("Behaviour", &bk, "constant speed\0scripted speed changes\0")) {
-        v.behaviour.kind =
-            bk == 0 ? scenario::BehaviourKind::kConstantSpeed : scenario::BehaviourKind::kScripted;
-        if (bk == 0) v.behaviour.changes.clear();
-        if (bk == 1 && v.behaviour.changes.empty())
-          v.behaviour.changes.push_back({1.0, v.v_mps + 4.0, 1.5});
-      }
-      track(app, "Behaviour");
-      if (v.behaviour.kind == scenario::BehaviourKind::kScripted) {
-        auto& ch = v.behaviour.changes;
-        int remove = -1;
-        for (std::size_t i = 0; i < ch.size(); ++i) {
-          ImGui::PushID(static_cast<int>(i));
-          ImGui::Text("Change %zu", i + 1);
-          ImGui::SameLine();
-          if (ImGui::SmallButton("remove")) remove = static_cast<int>(i);
-          num(app, "from t [s]", &ch[i].t_s, 0, 60, "%.1f");
-          speed(app, "to speed", &ch[i].v_mps, 50);
-          num(app, "with |a| [m/s\xc2\xb2]", &ch[i].a_mps2, 0.05, 5, "%.2f");
-          ImGui::PopID();
-        }
-        if (remove >= 0) ch.erase(ch.begin() + remove);
-        if (button(app, "Add speed change")) {
-          const double t = ch.empty() ? 1.0 : ch.back().t_s + 2.0;
-          ch.push_back({t, v.v_mps, 1.0});
-        }
-      }
+      vehicle_editor(app, s.vehicles[static_cast<std::size_t>(sel)]);
       ImGui::PopID();
     }
   }
