@@ -67,19 +67,14 @@ std::string title_of(const AppState& app) {
                                : std::filesystem::path(app.doc.path).filename().string();
   return name + (app.doc.dirty ? " *" : "") + " - Merge Studio";
 }
-}  // namespace
 
-int run_window(const GuiOptions& o) {
-  render::PlotAssets assets;
-  std::string error;
-  if (!render::load_plot_assets({}, &assets, &error)) {
-    std::cerr << "merge-studio: " << error << "\n";
-    return 1;
-  }
+// A GL 3.3 core window with its context current and the GL functions loaded; nullptr (after
+// saying why, GLFW terminated) when that fails.
+GLFWwindow* open_window(const GuiOptions& o, const std::filesystem::path& icon) {
   glfwSetErrorCallback(glfw_error);
   if (glfwInit() == GLFW_FALSE) {
     std::cerr << "merge-studio: cannot open a window (no display?). Use --offscreen.\n";
-    return 2;
+    return nullptr;
   }
   glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
   glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
@@ -89,9 +84,9 @@ int run_window(const GuiOptions& o) {
   if (window == nullptr) {
     std::cerr << "merge-studio: cannot create a GL 3.3 window\n";
     glfwTerminate();
-    return 2;
+    return nullptr;
   }
-  set_window_icon(window, assets.dir / "icon.png");
+  set_window_icon(window, icon);
   glfwMakeContextCurrent(window);
   keep_libraries_loaded_for_leak_reports();
   glfwSwapInterval(1);
@@ -99,89 +94,125 @@ int run_window(const GuiOptions& o) {
     std::cerr << "merge-studio: cannot load the OpenGL 3 functions\n";
     glfwDestroyWindow(window);
     glfwTerminate();
-    return 2;
+    return nullptr;
   }
-  ImGui::CreateContext();
+  return window;
+}
+
+// Full screen on and off (presentation mode), restoring the window's place and size.
+struct FullscreenToggle {
+  bool on = false;
+  int saved_x = 0, saved_y = 0, saved_w = 0, saved_h = 0;
+
+  void follow(GLFWwindow* window, bool want) {
+    if (want == on) return;
+    on = want;
+    GLFWmonitor* mon = glfwGetPrimaryMonitor();
+    const GLFWvidmode* mode = mon != nullptr ? glfwGetVideoMode(mon) : nullptr;
+    if (on && mode != nullptr) {
+      glfwGetWindowPos(window, &saved_x, &saved_y);
+      glfwGetWindowSize(window, &saved_w, &saved_h);
+      glfwSetWindowMonitor(window, mon, 0, 0, mode->width, mode->height, mode->refreshRate);
+    } else if (!on) {
+      glfwSetWindowMonitor(window, nullptr, saved_x, saved_y, saved_w, saved_h, 0);
+    }
+  }
+};
+
+// Waits for events when nothing moves (no plan running, no playback, export, script or
+// dialog), polls otherwise; the close button asks first when there are unsaved changes.
+void handle_events(GLFWwindow* window, AppState& app, const ScriptRunner& script) {
+  const bool idle = plan_idle(app) && !app.play.playing && !app.exp.active && !script.active() &&
+                    app.modal == Modal::kNone;
+  if (idle) glfwWaitEventsTimeout(0.25);
+  else glfwPollEvents();
+  if (glfwWindowShouldClose(window) != 0) {
+    glfwSetWindowShouldClose(window, GLFW_FALSE);
+    app.quit_requested = true;
+  }
+}
+
+// One frame: the script's input, the UI, GL drawing, the script's checks. Returns false when
+// the script has finished (the frame is still shown).
+bool run_frame(GLFWwindow* window, AppState& app, ScriptRunner& script, int* fw, int* fh) {
   ImGuiIO& io = ImGui::GetIO();
-  io.IniFilename = nullptr;
-  int rc = 0;
-  {
-    AppState app;
-    app.assets = std::move(assets);
-    GuiOptions opt = o;
-    if (opt.ui_scale <= 0) {
-      float sx = 1, sy = 1;
-      glfwGetWindowContentScale(window, &sx, &sy);
-      opt.ui_scale = std::clamp(sx, 1.0f, 3.0f);
-    }
-    init_app(app, opt);
-    load_fonts(app);
-    ImGui_ImplGlfw_InitForOpenGL(window, true);
-    ImGui_ImplOpenGL3_Init("#version 330 core");
-    int fw = 0, fh = 0;
-    app.capture = [&fw, &fh] { return render::gl_read_image(fw, fh); };
-    ScriptRunner script;
-    rc = load_script_option(script, o.script, app);
-    std::string title;
-    bool fullscreen = false;
-    int saved_x = 0, saved_y = 0, saved_w = o.width, saved_h = o.height;
-    while (!app.quit_now) {
-      const bool idle = plan_idle(app) && !app.play.playing && !app.exp.active &&
-                        !script.active() && app.modal == Modal::kNone;
-      if (idle) glfwWaitEventsTimeout(0.25);
-      else glfwPollEvents();
-      if (glfwWindowShouldClose(window) != 0) {
-        glfwSetWindowShouldClose(window, GLFW_FALSE);
-        app.quit_requested = true;  // asks first when there are unsaved changes
-      }
-      if (app.want_fullscreen != fullscreen) {
-        fullscreen = app.want_fullscreen;
-        GLFWmonitor* mon = glfwGetPrimaryMonitor();
-        const GLFWvidmode* mode = mon != nullptr ? glfwGetVideoMode(mon) : nullptr;
-        if (fullscreen && mode != nullptr) {
-          glfwGetWindowPos(window, &saved_x, &saved_y);
-          glfwGetWindowSize(window, &saved_w, &saved_h);
-          glfwSetWindowMonitor(window, mon, 0, 0, mode->width, mode->height, mode->refreshRate);
-        } else if (!fullscreen) {
-          glfwSetWindowMonitor(window, nullptr, saved_x, saved_y, saved_w, saved_h, 0);
-        }
-      }
-      rebuild_fonts_if_needed(app);
-      ImGui_ImplOpenGL3_NewFrame();
-      ImGui_ImplGlfw_NewFrame();
-      app.frame_dt = io.DeltaTime;
-      if (script.active()) {
-        script.before_frame(app, io);
-        if (script.finished()) break;
-      }
-      ImGui::NewFrame();
-      draw_ui(app);
-      ImGui::Render();
-      glfwGetFramebufferSize(window, &fw, &fh);
-      render::gl_viewport(0, 0, fw, fh);
-      render::gl_clear_color(0.94f, 0.94f, 0.94f, 1.0f);
-      ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
-      after_render(app);
-      if (script.active()) {
-        script.after_frame(app);
-        if (script.finished()) {
-          glfwSwapBuffers(window);
-          break;
-        }
-      }
-      glfwSwapBuffers(window);
-      const std::string t = title_of(app);
-      if (t != title) {
-        title = t;
-        glfwSetWindowTitle(window, title.c_str());
-      }
-    }
-    if (script.failed()) rc = 1;
-    if (app.ffmpeg.joinable()) app.ffmpeg.join();
-    clean_exit(app);
-    ImGui_ImplOpenGL3_Shutdown();
-    ImGui_ImplGlfw_Shutdown();
+  rebuild_fonts_if_needed(app);
+  ImGui_ImplOpenGL3_NewFrame();
+  ImGui_ImplGlfw_NewFrame();
+  app.frame_dt = io.DeltaTime;
+  if (script.active()) {
+    script.before_frame(app, io);
+    if (script.finished()) return false;
   }
+  ImGui::NewFrame();
+  draw_ui(app);
+  ImGui::Render();
+  glfwGetFramebufferSize(window, fw, fh);
+  render::gl_viewport(0, 0, *fw, *fh);
+  render::gl_clear_color(0.94f, 0.94f, 0.94f, 1.0f);
+  ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+  after_render(app);
+  bool go_on = true;
+  if (script.active()) {
+    script.after_frame(app);
+    go_on = !script.finished();
+  }
+  glfwSwapBuffers(window);
+  return go_on;
+}
+
+// The application in an open window, until it quits; returns the exit code.
+int run_app(GLFWwindow* window, const GuiOptions& o, render::PlotAssets assets) {
+  AppState app;
+  app.assets = std::move(assets);
+  GuiOptions opt = o;
+  if (opt.ui_scale <= 0) {
+    float sx = 1, sy = 1;
+    glfwGetWindowContentScale(window, &sx, &sy);
+    opt.ui_scale = std::clamp(sx, 1.0f, 3.0f);
+  }
+  init_app(app, opt);
+  load_fonts(app);
+  ImGui_ImplGlfw_InitForOpenGL(window, true);
+  ImGui_ImplOpenGL3_Init("#version 330 core");
+  int fw = 0, fh = 0;
+  app.capture = [&fw, &fh] { return render::gl_read_image(fw, fh); };
+  ScriptRunner script;
+  int rc = load_script_option(script, o.script, app);
+  std::string title;
+  FullscreenToggle fullscreen{false, 0, 0, o.width, o.height};
+  while (!app.quit_now) {
+    handle_events(window, app, script);
+    fullscreen.follow(window, app.want_fullscreen);
+    if (!run_frame(window, app, script, &fw, &fh)) break;
+    const std::string t = title_of(app);
+    if (t != title) {
+      title = t;
+      glfwSetWindowTitle(window, title.c_str());
+    }
+  }
+  if (script.failed()) rc = 1;
+  if (app.ffmpeg.joinable()) app.ffmpeg.join();
+  clean_exit(app);
+  ImGui_ImplOpenGL3_Shutdown();
+  ImGui_ImplGlfw_Shutdown();
+  return rc;
+}
+
+}  // namespace
+
+int run_window(const GuiOptions& o) {
+  render::PlotAssets assets;
+  std::string error;
+  if (!render::load_plot_assets({}, &assets, &error)) {
+    std::cerr << "merge-studio: " << error << "\n";
+    return 1;
+  }
+  GLFWwindow* window = open_window(o, assets.dir / "icon.png");
+  if (window == nullptr) return 2;
+  ImGui::CreateContext();
+  ImGui::GetIO().IniFilename = nullptr;
+  const int rc = run_app(window, o, std::move(assets));
   ImGui::DestroyContext();
   glfwDestroyWindow(window);
   glfwTerminate();
