@@ -48,6 +48,66 @@ void set_key_map(ImGuiIO& io) {
   io.KeyMap[ImGuiKey_Z] = 'Z';
 }
 
+namespace {
+
+// The script to run: the --script file, or (without one) wait for the plans, optionally take
+// the --screenshot, and leave. Returns the exit code so far (2: the script cannot be read).
+int prepare_script(ScriptRunner& script, const GuiOptions& o, AppState& app) {
+  if (!o.script.empty()) return load_script_option(script, o.script, app);
+  std::string text = "wait_idle 300\nwait 2\n";
+  if (!o.screenshot.empty()) text += "screenshot \"" + o.screenshot + "\"\n";
+  script.load_text(text, "<offscreen>");
+  return 0;
+}
+
+// One frame at 30 frames/s of simulated time; returns false when the script has finished.
+bool run_frame(AppState& app, ScriptRunner& script, int W, int H) {
+  ImGuiIO& io = ImGui::GetIO();
+  rebuild_fonts_if_needed(app);
+  io.DisplaySize = ImVec2(static_cast<float>(W), static_cast<float>(H));
+  io.DisplayFramebufferScale = ImVec2(1, 1);
+  io.DeltaTime = 1.0f / 30.0f;
+  app.frame_dt = io.DeltaTime;
+  script.before_frame(app, io);
+  if (script.finished()) return false;
+  if (script.waiting()) std::this_thread::sleep_for(std::chrono::milliseconds(15));
+  ImGui_ImplOpenGL3_NewFrame();
+  ImGui::NewFrame();
+  draw_ui(app);
+  ImGui::Render();
+  render::gl_viewport(0, 0, W, H);
+  render::gl_clear_color(0.94f, 0.94f, 0.94f, 1.0f);
+  ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+  after_render(app);
+  script.after_frame(app);
+  return !script.finished();
+}
+
+// The application in the current context until the script ends; returns the exit code.
+int run_app(const GuiOptions& o, render::PlotAssets assets,
+            const std::function<void(AppState&)>& on_exit) {
+  const int W = o.width, H = o.height;
+  AppState app;
+  app.offscreen = true;
+  app.assets = std::move(assets);
+  init_app(app, o);
+  load_fonts(app);
+  ImGui_ImplOpenGL3_Init("#version 330 core");
+  app.capture = [W, H] { return render::gl_read_image(W, H); };
+  ScriptRunner script;
+  int rc = prepare_script(script, o, app);
+  while (!app.quit_now && run_frame(app, script, W, H)) {
+  }
+  if (script.failed()) rc = 1;
+  if (app.ffmpeg.joinable()) app.ffmpeg.join();
+  if (rc != 2) clean_exit(app);
+  if (on_exit) on_exit(app);
+  ImGui_ImplOpenGL3_Shutdown();
+  return rc;
+}
+
+}  // namespace
+
 int run_offscreen(const GuiOptions& o, const std::function<void(AppState&)>& on_exit) {
   const int W = o.width, H = o.height;
   render::PlotAssets assets;
@@ -79,51 +139,7 @@ int run_offscreen(const GuiOptions& o, const std::function<void(AppState&)>& on_
   io.LogFilename = nullptr;
   io.DisplaySize = ImVec2(static_cast<float>(W), static_cast<float>(H));
   set_key_map(io);
-  int rc = 0;
-  {
-    AppState app;
-    app.offscreen = true;
-    app.assets = std::move(assets);
-    init_app(app, o);
-    load_fonts(app);
-    ImGui_ImplOpenGL3_Init("#version 330 core");
-    app.capture = [W, H] { return render::gl_read_image(W, H); };
-    ScriptRunner script;
-    if (!o.script.empty()) {
-      rc = load_script_option(script, o.script, app);
-    } else if (o.screenshot.empty()) {
-      // Without a script: run until the plans are ready, then leave.
-      script.load_text("wait_idle 300\nwait 2\n", "<offscreen>");
-    } else {
-      script.load_text("wait_idle 300\nwait 2\nscreenshot \"" + o.screenshot + "\"\n",
-                       "<offscreen>");
-    }
-    while (!app.quit_now) {
-      rebuild_fonts_if_needed(app);
-      io.DisplaySize = ImVec2(static_cast<float>(W), static_cast<float>(H));
-      io.DisplayFramebufferScale = ImVec2(1, 1);
-      io.DeltaTime = 1.0f / 30.0f;
-      app.frame_dt = io.DeltaTime;
-      script.before_frame(app, io);
-      if (script.finished()) break;
-      if (script.waiting()) std::this_thread::sleep_for(std::chrono::milliseconds(15));
-      ImGui_ImplOpenGL3_NewFrame();
-      ImGui::NewFrame();
-      draw_ui(app);
-      ImGui::Render();
-      render::gl_viewport(0, 0, W, H);
-      render::gl_clear_color(0.94f, 0.94f, 0.94f, 1.0f);
-      ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
-      after_render(app);
-      script.after_frame(app);
-      if (script.finished()) break;
-    }
-    if (script.failed()) rc = 1;
-    if (app.ffmpeg.joinable()) app.ffmpeg.join();
-    if (rc != 2) clean_exit(app);
-    if (on_exit) on_exit(app);
-    ImGui_ImplOpenGL3_Shutdown();
-  }
+  const int rc = run_app(o, std::move(assets), on_exit);
   ImGui::DestroyContext(imgui);
   if (previous != nullptr) ImGui::SetCurrentContext(previous);
   OSMesaDestroyContext(ctx);

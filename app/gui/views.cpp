@@ -83,6 +83,82 @@ void spinner(float r, std::uint32_t colour) {
 
 // ---- Figures -----------------------------------------------------------------------------------
 
+namespace {
+
+// A message centred in a white box (no figure to draw).
+void placeholder(ImDrawList* dl, ImVec2 p0, ImVec2 p1, const char* msg) {
+  dl->AddRectFilled(p0, p1, IM_COL32(255, 255, 255, 255));
+  const ImVec2 ts = ImGui::CalcTextSize(msg);
+  dl->AddText(ImVec2((p0.x + p1.x - ts.x) / 2, (p0.y + p1.y - ts.y) / 2), IM_COL32(90, 90, 90, 255),
+              msg);
+}
+
+// The playback time as a vertical line in every panel; a badge when the result is stale.
+void draw_time_and_badge(AppState& app, FigureKind k, ImDrawList* dl, ImVec2 p0, ImVec2 p1,
+                         const render::FigureLayout& layout, const render::PlotStyle& st) {
+  if (time_axis(k))
+    for (const auto& m : layout.panels) {
+      const float x = m.to_pixel(app.play.t_s, 0).x;
+      if (x >= m.min.x && x <= m.max.x)
+        dl->AddLine(ImVec2(x, m.min.y), ImVec2(x, m.max.y),
+                    render::with_alpha(st.palette.bluish_green, 200), 2.0f * st.scale);
+    }
+  if (app.result->ok && app.result->generation == app.generation) return;
+  const char* msg = app.result->ok ? "re-planning..." : "stale: see the status bar";
+  const ImVec2 ts = ImGui::CalcTextSize(msg);
+  const ImVec2 a(p1.x - ts.x - 14, p0.y + 4);
+  dl->AddRectFilled(a, ImVec2(p1.x - 4, a.y + ts.y + 6), IM_COL32(255, 240, 200, 230), 3);
+  dl->AddText(ImVec2(a.x + 5, a.y + 3), IM_COL32(120, 60, 0, 255), msg);
+}
+
+// The values under the cursor (x, y of the panel; each ego at that time, or the limit there).
+std::string hover_text(FigureKind k, std::size_t panel, const render::FigureData& d, double x,
+                       double y) {
+  const Units u = units(k, panel);
+  std::string tip = fmt("x = %.2f ", x) + u.x + fmt(",  y = %.2f ", y) + u.y;
+  if (std::string(u.y) == "m/s") tip += fmt(" (%.1f km/h)", y * kKmh);
+  if (time_axis(k) && k != FigureKind::kCalcTime) {
+    for (const auto& e : d.egos) {
+      tip += "\n" + e.planner + fmt(" at t = %.2f s: ", x);
+      tip += fmt("l = %.1f m, ", interp(e.t_s, e.l_m, x));
+      const double v = interp(e.t_s, e.v_mps, x);
+      tip += fmt("v = %.1f km/h, ", v * kKmh) + fmt("a = %.2f m/s\xc2\xb2", interp(e.t_s, e.a_mps2, x));
+    }
+  } else if (k == FigureKind::kVelocityPosition) {
+    tip += fmt("\nv_max(l) = %.1f km/h", render::speed_limit_at(d.speed_limit, x) * kKmh);
+  }
+  return tip + "\nwheel: zoom, drag: pan, double-click: reset";
+}
+
+// Hover readout, wheel zoom around the cursor (shift: x only, ctrl: y only), double-click reset.
+void hover_and_zoom(FigureKind k, const render::FigureData& d, const render::AxisMap& m,
+                    std::size_t panel, render::FigureView& view) {
+  const ImGuiIO& io = ImGui::GetIO();
+  const double x = m.x_of(io.MousePos.x), y = m.y_of(io.MousePos.y);
+  ImGui::SetTooltip("%s", hover_text(k, panel, d, x, y).c_str());
+  if (io.MouseWheel != 0) {
+    const double f = std::pow(0.85, static_cast<double>(io.MouseWheel));
+    render::ViewLimits& v = view.panels[panel];
+    if (!io.KeyCtrl) v.x = render::Range{x - (x - m.x.lo) * f, x + (m.x.hi - x) * f};
+    if (!io.KeyShift) v.y = render::Range{y - (y - m.y.lo) * f, y + (m.y.hi - y) * f};
+  }
+  if (ImGui::IsMouseDoubleClicked(ImGuiMouseButton_Left)) view.panels.assign(view.panels.size(), {});
+}
+
+// Drag to pan; stacked panels share the time axis.
+void pan(const render::AxisMap& m, std::size_t panel, render::FigureView& view) {
+  const ImGuiIO& io = ImGui::GetIO();
+  if ((io.MouseDelta.x == 0 && io.MouseDelta.y == 0) || !ImGui::IsMouseDragging(0, 2.0f)) return;
+  const double dx = io.MouseDelta.x * m.x.span() / std::max(1.0f, m.max.x - m.min.x);
+  const double dy = io.MouseDelta.y * m.y.span() / std::max(1.0f, m.max.y - m.min.y);
+  render::ViewLimits& v = view.panels[panel];
+  v.x = render::Range{m.x.lo - dx, m.x.hi - dx};
+  v.y = render::Range{m.y.lo + dy, m.y.hi + dy};
+  for (auto& o : view.panels) o.x = v.x;
+}
+
+}  // namespace
+
 void interactive_figure(AppState& app, FigureKind k, const std::string& id, ImVec2 size,
                         bool large) {
   const render::FigureData* d = figures(app);
@@ -93,11 +169,7 @@ void interactive_figure(AppState& app, FigureKind k, const std::string& id, ImVe
   ImDrawList* dl = ImGui::GetWindowDrawList();
   const ImVec2 p1(p0.x + size.x, p0.y + size.y);
   if (d == nullptr || !render::figure_available(k, *d)) {
-    dl->AddRectFilled(p0, p1, IM_COL32(255, 255, 255, 255));
-    const char* msg = d == nullptr ? "No plan yet" : "Not available for this run";
-    const ImVec2 ts = ImGui::CalcTextSize(msg);
-    dl->AddText(ImVec2(p0.x + (size.x - ts.x) / 2, p0.y + (size.y - ts.y) / 2),
-                IM_COL32(90, 90, 90, 255), msg);
+    placeholder(dl, p0, p1, d == nullptr ? "No plan yet" : "Not available for this run");
     return;
   }
   const render::PlotStyle st = plot_style(app, large);
@@ -108,66 +180,15 @@ void interactive_figure(AppState& app, FigureKind k, const std::string& id, ImVe
   app.plots[id] = layout.panels[0];
   for (std::size_t i = 1; i < layout.panels.size(); ++i)
     app.plots[id + "/" + std::to_string(i)] = layout.panels[i];
-  // The playback time as a vertical line.
-  if (time_axis(k)) {
-    for (const auto& m : layout.panels) {
-      const float x = m.to_pixel(app.play.t_s, 0).x;
-      if (x >= m.min.x && x <= m.max.x)
-        dl->AddLine(ImVec2(x, m.min.y), ImVec2(x, m.max.y), render::with_alpha(st.palette.bluish_green, 200),
-                    2.0f * st.scale);
-    }
-  }
-  if (!app.result->ok || app.result->generation != app.generation) {
-    const char* msg = app.result->ok ? "re-planning..." : "stale: see the status bar";
-    const ImVec2 ts = ImGui::CalcTextSize(msg);
-    const ImVec2 a(p1.x - ts.x - 14, p0.y + 4);
-    dl->AddRectFilled(a, ImVec2(p1.x - 4, a.y + ts.y + 6), IM_COL32(255, 240, 200, 230), 3);
-    dl->AddText(ImVec2(a.x + 5, a.y + 3), IM_COL32(120, 60, 0, 255), msg);
-  }
+  draw_time_and_badge(app, k, dl, p0, p1, layout, st);
   // Which panel the mouse is over.
-  const ImGuiIO& io = ImGui::GetIO();
   std::size_t pi = layout.panels.size();
   for (std::size_t i = 0; i < layout.panels.size(); ++i)
-    if (layout.panels[i].inside(io.MousePos)) pi = i;
+    if (layout.panels[i].inside(ImGui::GetIO().MousePos)) pi = i;
   if (view.panels.size() < layout.panels.size()) view.panels.resize(layout.panels.size());
-  if (hovered && pi < layout.panels.size()) {
-    const render::AxisMap& m = layout.panels[pi];
-    const double x = m.x_of(io.MousePos.x), y = m.y_of(io.MousePos.y);
-    const Units u = units(k, pi);
-    std::string tip = fmt("x = %.2f ", x) + u.x + fmt(",  y = %.2f ", y) + u.y;
-    if (std::string(u.y) == "m/s") tip += fmt(" (%.1f km/h)", y * kKmh);
-    if (time_axis(k) && k != FigureKind::kCalcTime) {
-      for (const auto& e : d->egos) {
-        tip += "\n" + e.planner + fmt(" at t = %.2f s: ", x);
-        tip += fmt("l = %.1f m, ", interp(e.t_s, e.l_m, x));
-        const double v = interp(e.t_s, e.v_mps, x);
-        tip += fmt("v = %.1f km/h, ", v * kKmh) + fmt("a = %.2f m/s\xc2\xb2", interp(e.t_s, e.a_mps2, x));
-      }
-    } else if (k == FigureKind::kVelocityPosition) {
-      tip += fmt("\nv_max(l) = %.1f km/h", render::speed_limit_at(d->speed_limit, x) * kKmh);
-    }
-    tip += "\nwheel: zoom, drag: pan, double-click: reset";
-    ImGui::SetTooltip("%s", tip.c_str());
-    // Zoom around the cursor (shift: x only, ctrl: y only).
-    if (io.MouseWheel != 0) {
-      const double f = std::pow(0.85, static_cast<double>(io.MouseWheel));
-      render::ViewLimits& v = view.panels[pi];
-      if (!io.KeyCtrl) v.x = render::Range{x - (x - m.x.lo) * f, x + (m.x.hi - x) * f};
-      if (!io.KeyShift) v.y = render::Range{y - (y - m.y.lo) * f, y + (m.y.hi - y) * f};
-    }
-    if (ImGui::IsMouseDoubleClicked(ImGuiMouseButton_Left)) view.panels.assign(view.panels.size(), {});
-  }
-  if (active && pi < layout.panels.size() &&
-      (io.MouseDelta.x != 0 || io.MouseDelta.y != 0) && ImGui::IsMouseDragging(0, 2.0f)) {
-    const render::AxisMap& m = layout.panels[pi];
-    const double dx = io.MouseDelta.x * m.x.span() / std::max(1.0f, m.max.x - m.min.x);
-    const double dy = io.MouseDelta.y * m.y.span() / std::max(1.0f, m.max.y - m.min.y);
-    render::ViewLimits& v = view.panels[pi];
-    v.x = render::Range{m.x.lo - dx, m.x.hi - dx};
-    v.y = render::Range{m.y.lo + dy, m.y.hi + dy};
-    // Stacked panels share the time axis.
-    for (auto& o : view.panels) o.x = v.x;
-  }
+  if (pi >= layout.panels.size()) return;
+  if (hovered) hover_and_zoom(k, *d, layout.panels[pi], pi, view);
+  if (active) pan(layout.panels[pi], pi, view);
 }
 
 void view_figures(AppState& app) {
