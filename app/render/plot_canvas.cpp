@@ -225,6 +225,16 @@ float PlotCanvas::needed_left_margin(const Range& y) const {
 }
 
 void PlotCanvas::begin(const DataBounds::Fitted& limits) {
+  place_plot_area(limits);
+  dl_->AddRectFilled(rect_min_, rect_max_, style_.background);
+  dl_->AddRectFilled(map_.min, map_.max, style_.plot_background);
+  draw_grid();
+  draw_axis_labels(draw_ticks());
+  dl_->PushClipRect(map_.min, map_.max, true);
+  clipping_ = true;
+}
+
+void PlotCanvas::place_plot_area(const DataBounds::Fitted& limits) {
   const PlotStyle& st = style_;
   const Fonts& f = st.fonts;
   const float pad = s(st.pad_px);
@@ -235,7 +245,6 @@ void PlotCanvas::begin(const DataBounds::Fitted& limits) {
   const float left = left_margin_ > 0 ? left_margin_ : needed_left_margin(limits.y);
   const float legend_w = legend_width_ > 0 ? legend_width_ : needed_legend_width();
   const float right = pad + reserve_right_ + (legend_w > 0 ? legend_w + pad : s(24.0f));
-
   map_.x = limits.x;
   map_.y = limits.y;
   map_.min = ImVec2(std::round(rect_min_.x + left), std::round(rect_min_.y + top));
@@ -243,24 +252,24 @@ void PlotCanvas::begin(const DataBounds::Fitted& limits) {
   if (map_.max.x < map_.min.x + 10) map_.max.x = map_.min.x + 10;
   if (map_.max.y < map_.min.y + 10) map_.max.y = map_.min.y + 10;
   const float pw = map_.max.x - map_.min.x, ph = map_.max.y - map_.min.y;
-
   xticks_ = nice_ticks(map_.x, std::max(2, static_cast<int>(pw / s(130.0f))), &xstep_);
   yticks_ = nice_ticks(map_.y, std::max(2, static_cast<int>(ph / s(75.0f))), &ystep_);
+}
 
-  dl_->AddRectFilled(rect_min_, rect_max_, st.background);
-  dl_->AddRectFilled(map_.min, map_.max, st.plot_background);
-
-  // grid
+void PlotCanvas::draw_grid() {
   for (double t : xticks_) {
     const float x = std::round(map_.to_pixel(t, 0).x) + 0.5f;
-    dl_->AddLine(ImVec2(x, map_.min.y), ImVec2(x, map_.max.y), st.grid, s(st.grid_px));
+    dl_->AddLine(ImVec2(x, map_.min.y), ImVec2(x, map_.max.y), style_.grid, s(style_.grid_px));
   }
   for (double t : yticks_) {
     const float y = std::round(map_.to_pixel(0, t).y) + 0.5f;
-    dl_->AddLine(ImVec2(map_.min.x, y), ImVec2(map_.max.x, y), st.grid, s(st.grid_px));
+    dl_->AddLine(ImVec2(map_.min.x, y), ImVec2(map_.max.x, y), style_.grid, s(style_.grid_px));
   }
+}
 
-  // ticks and tick labels
+float PlotCanvas::draw_ticks() {
+  const PlotStyle& st = style_;
+  const Fonts& f = st.fonts;
   const float tl = s(st.tick_len_px);
   for (double t : xticks_) {
     const float x = std::round(map_.to_pixel(t, 0).x) + 0.5f;
@@ -268,7 +277,7 @@ void PlotCanvas::begin(const DataBounds::Fitted& limits) {
     if (x_tick_labels_) {
       const std::string txt = format_tick(t, xstep_);
       const ImVec2 sz = text_size(f.tick, f.tick_px, txt);
-      draw_text(dl_, f.tick, f.tick_px, ImVec2(x - sz.x * 0.5f, map_.max.y + tl + 0.3f * pad),
+      draw_text(dl_, f.tick, f.tick_px, ImVec2(x - sz.x * 0.5f, map_.max.y + tl + 0.3f * s(st.pad_px)),
                 st.text, txt);
     }
   }
@@ -282,8 +291,13 @@ void PlotCanvas::begin(const DataBounds::Fitted& limits) {
     draw_text(dl_, f.tick, f.tick_px, ImVec2(map_.min.x - tl - s(5.0f) - sz.x, y - sz.y * 0.5f),
               st.text, txt);
   }
+  return max_tick_w;
+}
 
-  // axis labels and title
+void PlotCanvas::draw_axis_labels(float max_tick_w) {
+  const PlotStyle& st = style_;
+  const Fonts& f = st.fonts;
+  const float pad = s(st.pad_px), tl = s(st.tick_len_px);
   if (x_tick_labels_ && !x_label_.empty()) {
     const ImVec2 sz = text_size(f.label, f.label_px, x_label_);
     draw_text(dl_, f.label, f.label_px,
@@ -305,9 +319,6 @@ void PlotCanvas::begin(const DataBounds::Fitted& limits) {
                      rect_min_.y + pad),
               st.text, title_);
   }
-
-  dl_->PushClipRect(map_.min, map_.max, true);
-  clipping_ = true;
 }
 
 void PlotCanvas::end() {

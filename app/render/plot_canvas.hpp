@@ -157,6 +157,12 @@ class PlotCanvas {
   float s(float v) const { return v * style_.scale; }
   void draw_polyline_dashed(const std::vector<ImVec2>& pts, const SeriesStyle& st);
   void draw_markers(const std::vector<ImVec2>& pts, const SeriesStyle& st, float phase);
+  // begin(): the plot area inside the margins and the ticks; grid; ticks and their labels
+  // (returns the widest y tick label [px]); axis labels and title.
+  void place_plot_area(const DataBounds::Fitted& limits);
+  void draw_grid();
+  float draw_ticks();
+  void draw_axis_labels(float max_tick_w);
   void draw_legend();
   void draw_legend_swatch(const LegendEntry& e, ImVec2 a, ImVec2 b);
 

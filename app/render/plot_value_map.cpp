@@ -36,6 +36,65 @@ HeatGrid value_grid(const ValueMap& m, int max_rows) {
   return g;
 }
 
+namespace {
+
+void add_legend(PlotCanvas& c, const ValueMap& m, const FigureData& d, const PlotStyle& st) {
+  c.add_legend_line("optimal trajectory", st.value_trajectory);
+  if (!m.zones.empty()) {
+    c.add_legend_line("prohibited-zone bounds", st.value_prohibited);
+    c.add_legend_line("caution-zone bounds", st.value_caution);
+  }
+  if (std::isfinite(d.merge_start_m)) c.add_legend_line("zones act from here", st.merge_point);
+  c.add_legend_fill("V = 0: every sequence", st.value_zero_fill);
+  c.add_legend_fill("  ends prohibited", 0);
+  c.add_legend_fill("white: not reachable", st.value_unreachable_fill);
+}
+
+// The colour scale spans the positive values (zeros have their own grey), so that the
+// differences between the gaps stay visible; its low end is rounded down to a tick.
+Range colour_scale(const HeatGrid& g) {
+  double vmax = 0, vmin = 1e300;
+  for (double v : g.value)
+    if (std::isfinite(v) && v > 0) {
+      vmax = std::max(vmax, v);
+      vmin = std::min(vmin, v);
+    }
+  if (vmax <= 0) vmax = 1;
+  if (vmin >= vmax) vmin = 0;
+  double step = 1;
+  nice_ticks({vmin, vmax}, 6, &step);
+  return {std::floor(vmin / step) * step, vmax};
+}
+
+// The zones' bounds where they act (l >= merge start), each named on the side away from the
+// trajectory (out of the gap).
+void draw_zones(PlotCanvas& c, const ValueMap& m, const FigureData& d, const PlotStyle& st) {
+  const double from = std::isfinite(d.merge_start_m) ? d.merge_start_m : -1e300;
+  auto acting = [&](const std::vector<double>& ls) {
+    std::vector<double> out(ls);
+    for (double& l : out)
+      if (l < from) l = kNaN;
+    return out;
+  };
+  if (std::isfinite(d.merge_start_m)) c.hline(d.merge_start_m, st.merge_point);
+  for (const auto& z : m.zones) {
+    c.line(z.t_s, acting(z.cr_m), st.value_caution);
+    c.line(z.t_s, acting(z.cf_m), st.value_caution);
+    c.line(z.t_s, acting(z.pr_m), st.value_prohibited);
+    c.line(z.t_s, acting(z.pf_m), st.value_prohibited);
+    if (z.t_s.empty()) continue;
+    const double mid = 0.5 * (z.pr_m.back() + z.pf_m.back());
+    const bool plan_above = !m.plan.empty() && m.plan.back().l_m > mid;
+    if (mid < from) continue;
+    if (plan_above)
+      c.annotate(z.t_s.back(), z.cr_m.back(), z.name, ImVec2(-12, 8));
+    else
+      c.annotate(z.t_s.back(), z.cf_m.back(), z.name, ImVec2(-12, -8));
+  }
+}
+
+}  // namespace
+
 FigureLayout plot_value_map(ImDrawList* dl, ImVec2 min, ImVec2 max, const FigureData& d,
                             const PlotStyle& st, const FigureView& view) {
   const ValueMap& m = d.value_map;
@@ -45,40 +104,11 @@ FigureLayout plot_value_map(ImDrawList* dl, ImVec2 min, ImVec2 max, const Figure
               ")");
   c.set_x_label("time since the plan's start [s]");
   c.set_y_label("position l [m]");
-  const std::uint32_t zero = st.value_zero_fill;
-  const SeriesStyle& traj = st.value_trajectory;
-  const SeriesStyle& halo = st.value_halo;
-  const SeriesStyle& prohibited = st.value_prohibited;
-  const SeriesStyle& caution = st.value_caution;
-  c.add_legend_line("optimal trajectory", traj);
-  if (!m.zones.empty()) {
-    c.add_legend_line("prohibited-zone bounds", prohibited);
-    c.add_legend_line("caution-zone bounds", caution);
-  }
-  if (std::isfinite(d.merge_start_m)) c.add_legend_line("zones act from here", st.merge_point);
-  c.add_legend_fill("V = 0: every sequence", zero);
-  c.add_legend_fill("  ends prohibited", 0);
-  c.add_legend_fill("white: not reachable", st.value_unreachable_fill);
-
+  add_legend(c, m, d, st);
   const HeatGrid g = value_grid(m);
-  // The colour scale spans the positive values (zeros have their own grey), so that the
-  // differences between the gaps stay visible.
-  double vmax = 0, vmin = 1e300;
-  for (double v : g.value)
-    if (std::isfinite(v) && v > 0) {
-      vmax = std::max(vmax, v);
-      vmin = std::min(vmin, v);
-    }
-  if (vmax <= 0) vmax = 1;
-  if (vmin >= vmax) vmin = 0;
-  {
-    double step = 1;
-    nice_ticks({vmin, vmax}, 6, &step);
-    vmin = std::floor(vmin / step) * step;
-  }
+  const Range scale = colour_scale(g);
   const std::string bar_label = "best value max over (a, v) of V";
-  c.reserve_right(c.colour_bar_width(vmin, vmax, bar_label));
-
+  c.reserve_right(c.colour_bar_width(scale.lo, scale.hi, bar_label));
   DataBounds b;
   if (g.nx > 0) {
     b.add(g.x0, g.y0);
@@ -87,42 +117,16 @@ FigureLayout plot_value_map(ImDrawList* dl, ImVec2 min, ImVec2 max, const Figure
   for (const auto& p : m.plan) b.add(p.t_s, p.l_m);
   const ViewLimits& vl = detail::view_of(view, 0);
   c.begin(b.fit(vl.x, vl.y, 0.0, 0.02));
-  c.heat_map(g, vmin, vmax, zero);
-  // The zones act only where the ramp runs beside the target lane (l >= merge start).
-  const double from = std::isfinite(d.merge_start_m) ? d.merge_start_m : -1e300;
-  auto acting = [&](const std::vector<double>& ls) {
-    std::vector<double> out(ls);
-    for (double& l : out)
-      if (l < from) l = kNaN;
-    return out;
-  };
-  SeriesStyle from_style = st.merge_point;
-  if (std::isfinite(d.merge_start_m)) c.hline(d.merge_start_m, from_style);
-  for (const auto& z : m.zones) {
-    c.line(z.t_s, acting(z.cr_m), caution);
-    c.line(z.t_s, acting(z.cf_m), caution);
-    c.line(z.t_s, acting(z.pr_m), prohibited);
-    c.line(z.t_s, acting(z.pf_m), prohibited);
-    if (!z.t_s.empty()) {
-      // The name goes on the side of the zone away from the trajectory (out of the gap).
-      const double mid = 0.5 * (z.pr_m.back() + z.pf_m.back());
-      const bool plan_above = !m.plan.empty() && m.plan.back().l_m > mid;
-      if (mid >= from) {
-        if (plan_above)
-          c.annotate(z.t_s.back(), z.cr_m.back(), z.name, ImVec2(-12, 8));
-        else
-          c.annotate(z.t_s.back(), z.cf_m.back(), z.name, ImVec2(-12, -8));
-      }
-    }
-  }
+  c.heat_map(g, scale.lo, scale.hi, st.value_zero_fill);
+  draw_zones(c, m, d, st);
   std::vector<double> ts, ls;
   for (const auto& p : m.plan) {
     ts.push_back(p.t_s);
     ls.push_back(p.l_m);
   }
-  c.line(ts, ls, halo);
-  c.line(ts, ls, traj);
-  c.colour_bar(vmin, vmax, bar_label);
+  c.line(ts, ls, st.value_halo);
+  c.line(ts, ls, st.value_trajectory);
+  c.colour_bar(scale.lo, scale.hi, bar_label);
   c.end();
   return {{c.map()}};
 }
