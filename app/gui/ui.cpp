@@ -320,27 +320,19 @@ void main_layout(AppState& app) {
   const float left_w = std::min(470.0f * app.ui_scale, io.DisplaySize.x * 0.4f);
   ImGui::BeginChild("##editor", ImVec2(left_w, 0), true);
   if (ImGui::BeginTabBar("##editor_tabs")) {
-    const bool a = ImGui::BeginTabItem("Scenario");
-    track(app, "tab:Scenario");
-    if (a) {
-      ImGui::BeginChild("##scn");
-      ui::panel_scenario(app);
-      ImGui::EndChild();
-      ImGui::EndTabItem();
-    }
-    const bool b = ImGui::BeginTabItem("Speed limit");
-    track(app, "tab:Speed limit");
-    if (b) {
-      ImGui::BeginChild("##sl");
-      ui::panel_speed_limit(app);
-      ImGui::EndChild();
-      ImGui::EndTabItem();
-    }
-    const bool c = ImGui::BeginTabItem("Planner");
-    track(app, "tab:Planner");
-    if (c) {
-      ImGui::BeginChild("##pl");
-      ui::panel_planner(app);
+    static constexpr struct {
+      const char* tab;
+      const char* child;
+      void (*panel)(AppState&);
+    } kPanels[] = {{"Scenario", "##scn", ui::panel_scenario},
+                   {"Speed limit", "##sl", ui::panel_speed_limit},
+                   {"Planner", "##pl", ui::panel_planner}};
+    for (const auto& p : kPanels) {
+      const bool open = ImGui::BeginTabItem(p.tab);
+      track(app, std::string("tab:") + p.tab);
+      if (!open) continue;
+      ImGui::BeginChild(p.child);
+      p.panel(app);
       ImGui::EndChild();
       ImGui::EndTabItem();
     }

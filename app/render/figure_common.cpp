@@ -123,12 +123,20 @@ void add_time_range(DataBounds& b, const FigureData& d) {
   for (const auto& v : d.vehicles) add_all_x(b, v.t_s);
 }
 
-void set_up_figure(PlotCanvas& c, FigureKind kind, const FigureData& d, const PlotStyle& st,
-                   const std::string& x_label, const std::string& y_label) {
-  c.set_title(std::string(figure_title(kind)) +
-              (d.scenario.empty() ? "" : " \xE2\x80\x94 " + d.scenario));
+std::string title_of(FigureKind kind, const FigureData& d) {
+  return std::string(figure_title(kind)) + (d.scenario.empty() ? "" : " \xE2\x80\x94 " + d.scenario);
+}
+
+void set_title_and_labels(PlotCanvas& c, FigureKind kind, const FigureData& d,
+                          const std::string& x_label, const std::string& y_label) {
+  c.set_title(title_of(kind, d));
   c.set_x_label(x_label);
   c.set_y_label(y_label);
+}
+
+void set_up_figure(PlotCanvas& c, FigureKind kind, const FigureData& d, const PlotStyle& st,
+                   const std::string& x_label, const std::string& y_label) {
+  set_title_and_labels(c, kind, d, x_label, y_label);
   for (std::size_t i = 0; i < d.egos.size(); ++i)
     c.add_legend_line("ego (" + d.egos[i].planner + ")", ego_style(st, d, i));
 }
@@ -155,5 +163,17 @@ void merge_marker(PlotCanvas& c, const PlotStyle& st, const FigureData& d, std::
 }
 
 }  // namespace detail
+
+void detail::ego_speeds(PlotCanvas& c, const PlotStyle& st, const FigureData& d, SpeedOver x) {
+  const bool over_t = x == SpeedOver::kTime;
+  for (std::size_t i = d.egos.size(); i-- > 0;)
+    c.line(over_t ? d.egos[i].t_s : d.egos[i].l_m, d.egos[i].v_mps, ego_style(st, d, i),
+           marker_phase(i));
+  for (std::size_t i = 0; i < d.egos.size(); ++i) {
+    const EgoTrack& e = d.egos[i];
+    if (!e.merged || e.t_s.empty()) continue;
+    merge_marker(c, st, d, i, over_t ? e.merge_t_s : e.merge_l_m, speed_at_merge(e));
+  }
+}
 
 }  // namespace merge::render

@@ -5,6 +5,16 @@
 
 #include "render/figures.hpp"
 
+namespace merge::render {
+
+/// Every figure is drawn by one function of this type (plot_*.cpp); plot_figure dispatches.
+using PlotFunction = FigureLayout(ImDrawList* dl, ImVec2 min, ImVec2 max, const FigureData& d,
+                                  const PlotStyle& style, const FigureView& view);
+PlotFunction plot_position_time, plot_velocity_time, plot_velocity_position, plot_accel_jerk,
+    plot_value_map, plot_calc_time;
+
+}  // namespace merge::render
+
 namespace merge::render::detail {
 
 /// The ego series' styles, in track order.
@@ -20,6 +30,11 @@ void add_all_y(DataBounds& b, const std::vector<double>& ys);
 void add_all_x(DataBounds& b, const std::vector<double>& xs);
 /// The time range of all egos and vehicles.
 void add_time_range(DataBounds& b, const FigureData& d);
+/// The figure's title with the scenario's name: "Position over time — paper_scenario2".
+std::string title_of(FigureKind kind, const FigureData& d);
+/// That title and the axis labels.
+void set_title_and_labels(PlotCanvas& c, FigureKind kind, const FigureData& d,
+                          const std::string& x_label, const std::string& y_label);
 /// The usual head of a single-panel figure: the title (with the scenario's name), the axis
 /// labels and one legend line per ego, in track order.
 void set_up_figure(PlotCanvas& c, FigureKind kind, const FigureData& d, const PlotStyle& st,
@@ -31,5 +46,9 @@ double speed_at_merge(const EgoTrack& e);
 /// The merge point of ego i at (x, y): a diamond in the ego's colour with a dark outline.
 void merge_marker(PlotCanvas& c, const PlotStyle& st, const FigureData& d, std::size_t i, double x,
                   double y);
+
+enum class SpeedOver { kTime, kPosition };
+/// Each ego's speed over time or position (the first ego on top) with its merge marker.
+void ego_speeds(PlotCanvas& c, const PlotStyle& st, const FigureData& d, SpeedOver x);
 
 }  // namespace merge::render::detail

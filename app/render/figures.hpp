@@ -41,19 +41,6 @@ struct FigureView {
   const ViewLimits& panel(std::size_t i) const;
 };
 
-FigureLayout plot_position_time(ImDrawList* dl, ImVec2 min, ImVec2 max, const FigureData& d,
-                                const PlotStyle& style, const FigureView& view = {});
-FigureLayout plot_velocity_time(ImDrawList* dl, ImVec2 min, ImVec2 max, const FigureData& d,
-                                const PlotStyle& style, const FigureView& view = {});
-FigureLayout plot_velocity_position(ImDrawList* dl, ImVec2 min, ImVec2 max, const FigureData& d,
-                                    const PlotStyle& style, const FigureView& view = {});
-FigureLayout plot_accel_jerk(ImDrawList* dl, ImVec2 min, ImVec2 max, const FigureData& d,
-                             const PlotStyle& style, const FigureView& view = {});
-FigureLayout plot_value_map(ImDrawList* dl, ImVec2 min, ImVec2 max, const FigureData& d,
-                            const PlotStyle& style, const FigureView& view = {});
-FigureLayout plot_calc_time(ImDrawList* dl, ImVec2 min, ImVec2 max, const FigureData& d,
-                            const PlotStyle& style, const FigureView& view = {});
-
 /// Dispatches on the kind.
 FigureLayout plot_figure(FigureKind k, ImDrawList* dl, ImVec2 min, ImVec2 max,
                          const FigureData& d, const PlotStyle& style, const FigureView& view = {});

@@ -42,8 +42,7 @@ void jerk_steps(const EgoTrack& e, std::vector<double>* ts, std::vector<double>*
 
 // Both panels' axes, ranges and legends; the two share one time axis, left margin and legend.
 void set_up_panels(PlotCanvas& top, PlotCanvas& bottom, const FigureData& d, const PlotStyle& st) {
-  top.set_title(std::string(figure_title(FigureKind::kAccelJerk)) +
-                (d.scenario.empty() ? "" : " \xE2\x80\x94 " + d.scenario));
+  top.set_title(detail::title_of(FigureKind::kAccelJerk, d));
   top.set_y_label("accel. a [m/s\xC2\xB2]");
   bottom.set_y_label("jerk j [m/s\xC2\xB3]");
   bottom.set_x_label("time t [s]");

@@ -11,10 +11,7 @@ using detail::ego_style;
 FigureLayout plot_calc_time(ImDrawList* dl, ImVec2 min, ImVec2 max, const FigureData& d,
                             const PlotStyle& st, const FigureView& view) {
   PlotCanvas c(dl, min, max, st);
-  c.set_title(std::string(figure_title(FigureKind::kCalcTime)) +
-              (d.scenario.empty() ? "" : " \xE2\x80\x94 " + d.scenario));
-  c.set_x_label("time t [s]");
-  c.set_y_label("calculation time [ms]");
+  detail::set_title_and_labels(c, FigureKind::kCalcTime, d, "time t [s]", "calculation time [ms]");
   std::vector<std::string> stats;
   DataBounds b;
   std::size_t first = d.egos.size();

@@ -8,12 +8,7 @@ using detail::ego_style;
 FigureLayout plot_position_time(ImDrawList* dl, ImVec2 min, ImVec2 max, const FigureData& d,
                                 const PlotStyle& st, const FigureView& view) {
   PlotCanvas c(dl, min, max, st);
-  c.set_title(std::string(figure_title(FigureKind::kPositionTime)) +
-              (d.scenario.empty() ? "" : " \xE2\x80\x94 " + d.scenario));
-  c.set_x_label("time t [s]");
-  c.set_y_label("position l [m]");
-  for (std::size_t i = 0; i < d.egos.size(); ++i)
-    c.add_legend_line("ego (" + d.egos[i].planner + ")", ego_style(st, d, i));
+  detail::set_up_figure(c, FigureKind::kPositionTime, d, st, "time t [s]", "position l [m]");
   for (std::size_t i = 0; i < d.vehicles.size(); ++i)
     c.add_legend_line(d.vehicles[i].name, st.vehicle_line(static_cast<int>(i)));
   if (!d.vehicles.empty()) {

@@ -53,13 +53,7 @@ FigureLayout plot_velocity_position(ImDrawList* dl, ImVec2 min, ImVec2 max, cons
   if (std::isfinite(d.target_lane_speed_limit_mps)) c.hline(d.target_lane_speed_limit_mps, target);
   if (std::isfinite(d.merge_start_m)) c.vline(d.merge_start_m, st.merge_point);
   if (std::isfinite(d.lane_end_m)) c.vline(d.lane_end_m, lane_end);
-  for (std::size_t i = d.egos.size(); i-- > 0;)
-    c.line(d.egos[i].l_m, d.egos[i].v_mps, ego_style(st, d, i), detail::marker_phase(i));
-  for (std::size_t i = 0; i < d.egos.size(); ++i) {
-    const EgoTrack& e = d.egos[i];
-    if (!e.merged || e.t_s.empty()) continue;
-    detail::merge_marker(c, st, d, i, e.merge_l_m, detail::speed_at_merge(e));
-  }
+  detail::ego_speeds(c, st, d, detail::SpeedOver::kPosition);
   c.end();
   return {{c.map()}};
 }

@@ -28,13 +28,7 @@ FigureLayout plot_velocity_time(ImDrawList* dl, ImVec2 min, ImVec2 max, const Fi
   if (has_vmax) c.line(d.egos.front().t_s, d.egos.front().v_max_mps, vmax);
   for (std::size_t i = 0; i < d.vehicles.size(); ++i)
     c.line(d.vehicles[i].t_s, d.vehicles[i].v_mps, st.vehicle_line(static_cast<int>(i)));
-  for (std::size_t i = d.egos.size(); i-- > 0;)
-    c.line(d.egos[i].t_s, d.egos[i].v_mps, ego_style(st, d, i), detail::marker_phase(i));
-  for (std::size_t i = 0; i < d.egos.size(); ++i) {
-    const EgoTrack& e = d.egos[i];
-    if (!e.merged || e.t_s.empty()) continue;
-    detail::merge_marker(c, st, d, i, e.merge_t_s, detail::speed_at_merge(e));
-  }
+  detail::ego_speeds(c, st, d, detail::SpeedOver::kTime);
   c.end();
   return {{c.map()}};
 }

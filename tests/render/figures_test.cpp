@@ -160,7 +160,7 @@ TEST_F(RenderTest, OneFrameAfterWarmUpEqualsSeveralFrames) {
   const mr::FigureData d = mr::testing::synthetic_figure_data();
   const mr::PlotStyle style = mr::make_style(*ctx_);
   auto draw = [&](ImDrawList* dl, float w, float h) {
-    mr::plot_position_time(dl, ImVec2(0, 0), ImVec2(w, h), d, style);
+    mr::plot_figure(mr::FigureKind::kPositionTime, dl, ImVec2(0, 0), ImVec2(w, h), d, style);
   };
   const mr::Image one = ctx_->render(draw, 1);
   const mr::Image three = ctx_->render(draw, 3);
