@@ -141,6 +141,11 @@ void set_up_figure(PlotCanvas& c, FigureKind kind, const FigureData& d, const Pl
     c.add_legend_line("ego (" + d.egos[i].planner + ")", ego_style(st, d, i));
 }
 
+void add_vehicle_legend(PlotCanvas& c, const PlotStyle& st, const FigureData& d) {
+  for (std::size_t i = 0; i < d.vehicles.size(); ++i)
+    c.add_legend_line(d.vehicles[i].name, st.vehicle_line(static_cast<int>(i)));
+}
+
 void add_merge_legend(PlotCanvas& c, const PlotStyle& st, const FigureData& d) {
   bool any_merge = false;
   for (const auto& e : d.egos) any_merge = any_merge || e.merged;

@@ -39,6 +39,8 @@ void set_title_and_labels(PlotCanvas& c, FigureKind kind, const FigureData& d,
 /// labels and one legend line per ego, in track order.
 void set_up_figure(PlotCanvas& c, FigureKind kind, const FigureData& d, const PlotStyle& st,
                    const std::string& x_label, const std::string& y_label);
+/// One legend line per other vehicle, in their line styles.
+void add_vehicle_legend(PlotCanvas& c, const PlotStyle& st, const FigureData& d);
 /// The legend entry of the merge markers (merge_marker), when any ego merged.
 void add_merge_legend(PlotCanvas& c, const PlotStyle& st, const FigureData& d);
 /// The ego's speed at its merge step (the last sample at or before merge_t_s).

@@ -9,8 +9,7 @@ FigureLayout plot_position_time(ImDrawList* dl, ImVec2 min, ImVec2 max, const Fi
                                 const PlotStyle& st, const FigureView& view) {
   PlotCanvas c(dl, min, max, st);
   detail::set_up_figure(c, FigureKind::kPositionTime, d, st, "time t [s]", "position l [m]");
-  for (std::size_t i = 0; i < d.vehicles.size(); ++i)
-    c.add_legend_line(d.vehicles[i].name, st.vehicle_line(static_cast<int>(i)));
+  detail::add_vehicle_legend(c, st, d);
   if (!d.vehicles.empty()) {
     c.add_legend_fill("prohibited zone", st.prohibited_fill);
     c.add_legend_fill("caution zone", st.caution_fill);

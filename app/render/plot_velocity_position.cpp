@@ -6,8 +6,6 @@
 
 namespace merge::render {
 
-using detail::ego_style;
-
 FigureLayout plot_velocity_position(ImDrawList* dl, ImVec2 min, ImVec2 max, const FigureData& d,
                                     const PlotStyle& st, const FigureView& view) {
   PlotCanvas c(dl, min, max, st);

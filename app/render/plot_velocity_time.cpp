@@ -3,14 +3,11 @@
 
 namespace merge::render {
 
-using detail::ego_style;
-
 FigureLayout plot_velocity_time(ImDrawList* dl, ImVec2 min, ImVec2 max, const FigureData& d,
                                 const PlotStyle& st, const FigureView& view) {
   PlotCanvas c(dl, min, max, st);
   detail::set_up_figure(c, FigureKind::kVelocityTime, d, st, "time t [s]", "velocity v [m/s]");
-  for (std::size_t i = 0; i < d.vehicles.size(); ++i)
-    c.add_legend_line(d.vehicles[i].name, st.vehicle_line(static_cast<int>(i)));
+  detail::add_vehicle_legend(c, st, d);
   const bool has_vmax = !d.egos.empty() && !d.egos.front().v_max_mps.empty();
   SeriesStyle vmax = st.limit;
   vmax.width_px = 2.0f;
