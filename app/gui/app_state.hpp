@@ -50,10 +50,8 @@ struct PlanOutcome {
 
 class PlanWorker {
  public:
-  PlanWorker();
-  ~PlanWorker();
-  PlanWorker(const PlanWorker&) = delete;
-  PlanWorker& operator=(const PlanWorker&) = delete;
+  PlanWorker();   // starts the thread (not copyable: it owns it)
+  ~PlanWorker();  // cancels the running job and joins
 
   /// Replaces any pending request; a running job of an older generation is cancelled at its next
   /// plan. Never blocks on a computation.

@@ -43,28 +43,41 @@ SeriesStyle PlotStyle::vehicle_line(int index) const {
   return v;
 }
 
+namespace {
+
+// Each figure: its kind, file name, title and drawing function.
+struct FigureEntry {
+  FigureKind kind;
+  const char* name;
+  const char* title;
+  PlotFunction* plot;
+};
+constexpr FigureEntry kFigures[] = {
+    {FigureKind::kPositionTime, "position", "Position over time", plot_position_time},
+    {FigureKind::kVelocityTime, "velocity", "Velocity over time", plot_velocity_time},
+    {FigureKind::kVelocityPosition, "speed-limit", "Velocity over position and the speed limit",
+     plot_velocity_position},
+    {FigureKind::kAccelJerk, "accel-jerk", "Acceleration and jerk over time", plot_accel_jerk},
+    {FigureKind::kValueMap, "value-map", "Value function of one plan", plot_value_map},
+    {FigureKind::kCalcTime, "calc-time", "Calculation time per re-plan", plot_calc_time},
+};
+
+const FigureEntry* entry_of(FigureKind k) {
+  for (const auto& f : kFigures)
+    if (f.kind == k) return &f;
+  return nullptr;
+}
+
+}  // namespace
+
 const char* figure_name(FigureKind k) {
-  switch (k) {
-    case FigureKind::kPositionTime: return "position";
-    case FigureKind::kVelocityTime: return "velocity";
-    case FigureKind::kVelocityPosition: return "speed-limit";
-    case FigureKind::kAccelJerk: return "accel-jerk";
-    case FigureKind::kValueMap: return "value-map";
-    case FigureKind::kCalcTime: return "calc-time";
-  }
-  return "?";
+  const FigureEntry* f = entry_of(k);
+  return f != nullptr ? f->name : "?";
 }
 
 const char* figure_title(FigureKind k) {
-  switch (k) {
-    case FigureKind::kPositionTime: return "Position over time";
-    case FigureKind::kVelocityTime: return "Velocity over time";
-    case FigureKind::kVelocityPosition: return "Velocity over position and the speed limit";
-    case FigureKind::kAccelJerk: return "Acceleration and jerk over time";
-    case FigureKind::kValueMap: return "Value function of one plan";
-    case FigureKind::kCalcTime: return "Calculation time per re-plan";
-  }
-  return "?";
+  const FigureEntry* f = entry_of(k);
+  return f != nullptr ? f->title : "?";
 }
 
 std::optional<FigureKind> figure_from_name(const std::string& name) {
@@ -80,15 +93,8 @@ const ViewLimits& FigureView::panel(std::size_t i) const {
 
 FigureLayout plot_figure(FigureKind k, ImDrawList* dl, ImVec2 min, ImVec2 max,
                          const FigureData& d, const PlotStyle& style, const FigureView& view) {
-  switch (k) {
-    case FigureKind::kPositionTime: return plot_position_time(dl, min, max, d, style, view);
-    case FigureKind::kVelocityTime: return plot_velocity_time(dl, min, max, d, style, view);
-    case FigureKind::kVelocityPosition: return plot_velocity_position(dl, min, max, d, style, view);
-    case FigureKind::kAccelJerk: return plot_accel_jerk(dl, min, max, d, style, view);
-    case FigureKind::kValueMap: return plot_value_map(dl, min, max, d, style, view);
-    case FigureKind::kCalcTime: return plot_calc_time(dl, min, max, d, style, view);
-  }
-  return {};
+  const FigureEntry* f = entry_of(k);
+  return f != nullptr ? f->plot(dl, min, max, d, style, view) : FigureLayout{};
 }
 
 bool figure_available(FigureKind k, const FigureData& d) {
