@@ -1,12 +1,16 @@
-// merge-studio batch DIR|FILES... [--set key=v1,v2 ...]: many scenarios and parameter sweeps.
+// merge-studio batch DIR|FILES... [--set key=v1,v2 ...]: many scenarios and parameter sweeps,
+// whole, one shard of them (--shard K/N), or all shards on a Slurm cluster (--slurm).
 #include <algorithm>
 #include <filesystem>
 #include <iostream>
 
+#include "cli/batch_shards.hpp"
 #include "cli/command.hpp"
 #include "cli/common.hpp"
+#include "cli/slurm_jobs.hpp"
 #include "cli/summary.hpp"
 #include "merge/scenario/scenario_io.hpp"
+#include "merge/sim/run_io.hpp"
 #include "merge/sim/simulator.hpp"
 #include "merge/study/planner_config.hpp"
 
@@ -16,6 +20,9 @@ namespace {
 const char* kHelp =
     "usage: merge-studio batch DIR|FILE... [--set key=v1[,v2...] ...] [--planner LIST]\n"
     "                                      [--out summary.csv|summary.json]\n"
+    "       merge-studio batch ... --shard K/N --out part.json\n"
+    "       merge-studio batch ... --slurm --dir SHARED_DIR [--tasks N] [--partition P]\n"
+    "                              [--time-limit T] [--wait] [--only-shards LIST]\n"
     "\n"
     "Closed-loop runs of many scenarios (a DIR means every *.json in it, sorted) over the\n"
     "cartesian product of the --set sweeps, with a progress bar on stderr and a summary of\n"
@@ -28,9 +35,32 @@ const char* kHelp =
     "                    sets it), bounded, paper, idm; both = dmdp,idm\n"
     "  --out FILE        summary file (.csv or .json)\n"
     "\n"
+    "Sweeps beyond one machine (docs/cluster.md):\n"
+    "  --shard K/N       only the K-th of N disjoint, balanced slices of the runs (run i, in the\n"
+    "                    order above, is in shard i mod N + 1); --out is then a part (JSON) for\n"
+    "                    merge-studio batch-merge, which gives the unsharded summary\n"
+    "  --slurm           submit the sweep to Slurm and exit: an array job of --tasks shards and\n"
+    "                    a merge job that runs after all of them succeeded; prints the job ids\n"
+    "  --dir DIR         (with --slurm, required) a directory every node sees: job scripts,\n"
+    "                    parts, logs and the summary (--out names it, default summary.csv)\n"
+    "  --tasks N         shards, one array task each (default: the runs, at most 32)\n"
+    "  --partition P     the Slurm partition (default: the cluster's)\n"
+    "  --time-limit T    each task's Slurm time limit (minutes, or [D-]HH:MM:SS)\n"
+    "  --wait            wait for the jobs, then print the summary (or the failed shards)\n"
+    "  --only-shards L   re-submit only these shards of the sweep in DIR (e.g. 2,5-7)\n"
+    "                    `merge-studio batch-status DIR` shows the shards' progress.\n"
+    "\n"
     "Every combination is validated before anything runs. Exit status: 0 every run completed,\n"
     "1 some run failed (lane-end violation or planner refusal; the summary is still written),\n"
     "2 bad input.\n";
+
+const std::vector<std::string> kValued = {"set",  "planner",   "out",        "shard", "dir",
+                                          "tasks", "partition", "time-limit", "only-shards"};
+const std::vector<std::string> kFlags = {"slurm", "wait"};
+// Options that shape the submission, not the sweep: the job scripts leave them out.
+const std::vector<std::string> kSubmissionOptions = {"out",        "shard", "dir",  "tasks",
+                                                     "partition", "slurm", "wait", "time-limit",
+                                                     "only-shards"};
 
 void progress(std::size_t done, std::size_t total, const std::string& what) {
   const int width = 30;
@@ -40,40 +70,39 @@ void progress(std::size_t done, std::size_t total, const std::string& what) {
             << total << " " << what << "\033[K" << std::flush;
 }
 
-int run_batch(const std::vector<std::string>& args) {
-  const ParsedArgs p = parse_args(args, {"set", "planner", "out"});
-  if (p.positional.empty()) throw UsageError("batch wants a DIR or scenario FILEs");
+struct BatchRun {
+  std::string file, overrides;
+  scenario::Scenario s;
+  study::PlannerConfig planner;
+};
+
+// The scenario files of the positional arguments: files as given, a DIR's *.json sorted.
+std::vector<std::filesystem::path> input_files(const std::vector<std::string>& positional) {
+  std::vector<std::filesystem::path> files;
+  for (const auto& a : positional) {
+    const std::filesystem::path path(a);
+    if (!std::filesystem::is_directory(path)) {
+      files.push_back(path);
+      continue;
+    }
+    std::vector<std::filesystem::path> in_dir;
+    for (const auto& e : std::filesystem::directory_iterator(path))
+      if (e.is_regular_file() && e.path().extension() == ".json") in_dir.push_back(e.path());
+    std::sort(in_dir.begin(), in_dir.end());
+    if (in_dir.empty()) throw UsageError("no *.json scenario in " + a);
+    files.insert(files.end(), in_dir.begin(), in_dir.end());
+  }
+  return files;
+}
+
+// Every run of the sweep, in its stable order: file, then combination, then planner.
+std::vector<BatchRun> expand_runs(const ParsedArgs& p) {
   std::string list = p.get("planner").value_or("dmdp");
   if (list == "both") list = "dmdp,idm";
   const std::vector<study::PlannerConfig> planners = planner_list(list);
-  const std::string out = p.get("out").value_or("");
-  const bool json_out = out.size() >= 5 && out.compare(out.size() - 5, 5, ".json") == 0;
-  if (!out.empty() && !json_out && !(out.size() >= 4 && out.compare(out.size() - 4, 4, ".csv") == 0))
-    throw UsageError("--out must end in .csv or .json: " + out);
-
-  std::vector<std::filesystem::path> files;
-  for (const auto& a : p.positional) {
-    const std::filesystem::path path(a);
-    if (std::filesystem::is_directory(path)) {
-      std::vector<std::filesystem::path> in_dir;
-      for (const auto& e : std::filesystem::directory_iterator(path))
-        if (e.is_regular_file() && e.path().extension() == ".json") in_dir.push_back(e.path());
-      std::sort(in_dir.begin(), in_dir.end());
-      if (in_dir.empty()) throw UsageError("no *.json scenario in " + a);
-      files.insert(files.end(), in_dir.begin(), in_dir.end());
-    } else {
-      files.push_back(path);
-    }
-  }
   const auto combos = sweep(p.all("set"));
-
-  struct Job {
-    std::string file, overrides;
-    scenario::Scenario s;
-    study::PlannerConfig planner;
-  };
-  std::vector<Job> jobs;
-  for (const auto& f : files)
+  std::vector<BatchRun> runs;
+  for (const auto& f : input_files(p.positional))
     for (const auto& c : combos) {
       scenario::Scenario s = load_with_overrides(f, c);
       std::string text;
@@ -84,40 +113,103 @@ int run_batch(const std::vector<std::string>& args) {
           k.model = s.planner.model;
           k.prediction = s.planner.prediction;
         }
-        jobs.push_back({f.string(), text, s, k});
+        runs.push_back({f.string(), text, s, k});
       }
     }
+  return runs;
+}
 
-  std::vector<SummaryRow> rows;
-  bool failed = false;
-  for (std::size_t i = 0; i < jobs.size(); ++i) {
-    progress(i, jobs.size(), jobs[i].s.name + " " + jobs[i].planner.label());
-    const sim::Run run = study::run_planner(jobs[i].s, jobs[i].planner);
-    if (run.failed()) failed = true;
-    if (run.end == sim::EndReason::kPlannerError) {
-      std::cerr << "\n" << jobs[i].file << ": planner refused a request: " << run.error << "\n";
-    }
-    rows.push_back({jobs[i].file, jobs[i].s.name, jobs[i].planner.label(), jobs[i].overrides,
-                    sim::compute_metrics(run, study::configured(jobs[i].s, jobs[i].planner))});
+std::string sweep_hash_of(const std::vector<BatchRun>& runs) {
+  std::vector<RunIdentity> ids;
+  ids.reserve(runs.size());
+  for (const auto& r : runs)
+    ids.push_back({run_key(r.file, r.overrides, r.planner.label()),
+                   scenario::scenario_to_json(study::configured(r.s, r.planner)).dump()});
+  return sweep_hash(ids);
+}
+
+PartRun execute(const BatchRun& job, std::size_t index) {
+  const sim::Run run = study::run_planner(job.s, job.planner);
+  if (run.end == sim::EndReason::kPlannerError)
+    std::cerr << "\n" << job.file << ": planner refused a request: " << run.error << "\n";
+  const SummaryRow row{job.file, job.s.name, job.planner.label(), job.overrides,
+                       sim::compute_metrics(run, study::configured(job.s, job.planner))};
+  return {index, run_key(job.file, job.overrides, row.planner), to_json_row(row), run.failed(),
+          run.end == sim::EndReason::kPlannerError ? run.error : ""};
+}
+
+std::vector<PartRun> execute_all(const std::vector<BatchRun>& runs,
+                                 const std::vector<std::size_t>& indices) {
+  std::vector<PartRun> done;
+  for (std::size_t i = 0; i < indices.size(); ++i) {
+    const BatchRun& job = runs[indices[i]];
+    progress(i, indices.size(), job.s.name + " " + job.planner.label());
+    done.push_back(execute(job, indices[i]));
   }
-  progress(jobs.size(), jobs.size(), "done");
+  progress(indices.size(), indices.size(), "done");
   std::cerr << "\n";
-  // The safety tally (docs/safety.md): unsafe runs and why, runs that needed a fallback.
-  int unsafe = 0, prohibited = 0, lane_end = 0, collisions = 0, fell_back = 0;
-  for (const auto& r : rows) {
-    const sim::SafetyMeasures& q = r.metrics.safety;
-    unsafe += q.unsafe;
-    prohibited += q.prohibited_steps_before_merge > 0;
-    lane_end += r.metrics.lane_end_violation;
-    collisions += q.collision;
-    fell_back += r.metrics.fallbacks > 0;
+  return done;
+}
+
+// The command line of one shard: the sweep's arguments without the submission's options.
+std::vector<std::string> sweep_arguments(const ParsedArgs& p) {
+  std::vector<std::string> args = p.positional;
+  for (const auto& [name, value] : p.options)
+    if (std::find(kSubmissionOptions.begin(), kSubmissionOptions.end(), name) ==
+        kSubmissionOptions.end())
+      args.push_back("--" + name + "=" + value);
+  return args;
+}
+
+SlurmRequest slurm_request(const ParsedArgs& p, std::size_t runs) {
+  SlurmRequest q;
+  if (!p.get("dir")) throw UsageError("--slurm wants --dir SHARED_DIR (a directory every node sees)");
+  q.dir = std::filesystem::absolute(*p.get("dir")).lexically_normal();
+  q.partition = p.get("partition").value_or("");
+  q.time_limit = p.get("time-limit").value_or("");
+  q.shards = std::min<std::size_t>(std::max<std::size_t>(runs, 1), 32);
+  if (const auto t = p.get("tasks")) q.shards = parse_shard_count(*t);
+  if (q.shards > runs)
+    throw UsageError("--tasks " + std::to_string(q.shards) + " is more than the sweep's " +
+                     std::to_string(runs) + " runs");
+  if (const auto only = p.get("only-shards")) q.only = parse_shard_list(*only, q.shards);
+  q.wait = p.get("wait").has_value();
+  const std::string out = p.get("out").value_or("summary.csv");
+  if (std::filesystem::path(out).has_parent_path())
+    throw UsageError("with --slurm, --out is a file name in --dir, got " + out);
+  summary_out_is_json(out);
+  q.summary = out;
+  return q;
+}
+
+int run_batch(const std::vector<std::string>& args) {
+  const ParsedArgs p = parse_args(args, kValued, kFlags);
+  if (p.positional.empty()) throw UsageError("batch wants a DIR or scenario FILEs");
+  const std::string out = p.get("out").value_or("");
+  const bool json_out = summary_out_is_json(out);
+  if (p.get("slurm") && p.get("shard")) throw UsageError("--slurm and --shard exclude each other");
+  const std::vector<BatchRun> runs = expand_runs(p);
+  if (p.get("slurm")) {
+    const SlurmRequest q = slurm_request(p, runs.size());
+    return submit_sweep(q, {sweep_hash_of(runs), runs.size(), q.shards, sweep_arguments(p)});
   }
-  std::cerr << "batch: " << rows.size() << " runs, " << unsafe << " unsafe (" << prohibited
-            << " entered a prohibited zone before the merge, " << lane_end
-            << " reached the lane end unmerged, " << collisions << " collided), " << fell_back
-            << " used a fallback\n";
-  write_output(out, json_out ? json_table(rows) : csv_table(rows));
-  return failed ? kExitFailed : kExitOk;
+  std::vector<std::size_t> indices(runs.size());
+  for (std::size_t i = 0; i < indices.size(); ++i) indices[i] = i;
+  std::optional<ShardSpec> shard;
+  if (const auto s = p.get("shard")) {
+    if (!out.empty() && !json_out) throw UsageError("with --shard, --out is a part (.json): " + out);
+    shard = parse_shard(*s);
+    indices = shard_runs(runs.size(), *shard);
+  }
+  const std::vector<PartRun> done = execute_all(runs, indices);
+  std::cerr << tally_line(done);
+  if (shard) {
+    const BatchPart part{sweep_hash_of(runs), runs.size(), *shard, done};
+    write_output(out, part_to_json(part).dump() + "\n");
+  } else {
+    write_output(out, json_out ? json_table(summary_rows(done)) : csv_table(summary_rows(done)));
+  }
+  return any_failed(done) ? kExitFailed : kExitOk;
 }
 
 const Registration reg{{"batch", "Many scenarios and parameter sweeps, a CSV/JSON summary",

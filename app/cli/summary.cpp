@@ -19,8 +19,8 @@ std::string csv_escape(const std::string& s) {
   return o + "\"";
 }
 // The metrics with the nested safety measures as "safety.KEY" columns.
-nlohmann::json flat_metrics(const sim::Metrics& m) {
-  nlohmann::json j = sim::metrics_to_json(m), out = nlohmann::json::object();
+nlohmann::json flat_metrics(const nlohmann::json& j) {
+  nlohmann::json out = nlohmann::json::object();
   for (auto it = j.begin(); it != j.end(); ++it) {
     if (!it.value().is_object()) {
       out[it.key()] = it.value();
@@ -29,6 +29,12 @@ nlohmann::json flat_metrics(const sim::Metrics& m) {
     for (auto sub = it.value().begin(); sub != it.value().end(); ++sub)
       out[it.key() + "." + sub.key()] = sub.value();
   }
+  return out;
+}
+std::vector<JsonSummaryRow> to_json_rows(const std::vector<SummaryRow>& rows) {
+  std::vector<JsonSummaryRow> out;
+  out.reserve(rows.size());
+  for (const auto& r : rows) out.push_back(to_json_row(r));
   return out;
 }
 }  // namespace
@@ -69,9 +75,28 @@ std::string markdown_table(const std::vector<SummaryRow>& rows) {
   return os.str();
 }
 
-std::string csv_table(const std::vector<SummaryRow>& rows) {
+bool summary_out_is_json(const std::string& out) {
+  auto ends_with = [&](const std::string& tail) {
+    return out.size() >= tail.size() && out.compare(out.size() - tail.size(), tail.size(), tail) == 0;
+  };
+  if (out.empty() || ends_with(".csv")) return false;
+  if (ends_with(".json")) return true;
+  throw UsageError("--out must end in .csv or .json: " + out);
+}
+
+JsonSummaryRow to_json_row(const SummaryRow& r) {
+  return {r.file, r.scenario, r.planner, r.overrides, sim::metrics_to_json(r.metrics)};
+}
+
+std::string csv_table(const std::vector<SummaryRow>& rows) { return csv_table(to_json_rows(rows)); }
+
+std::string json_table(const std::vector<SummaryRow>& rows) {
+  return json_table(to_json_rows(rows));
+}
+
+std::string csv_table(const std::vector<JsonSummaryRow>& rows) {
   std::ostringstream os;
-  const nlohmann::json keys = flat_metrics(sim::Metrics{});
+  const nlohmann::json keys = flat_metrics(sim::metrics_to_json(sim::Metrics{}));
   os << "file,scenario,planner,overrides";
   for (auto it = keys.begin(); it != keys.end(); ++it) os << ',' << it.key();
   os << '\n';
@@ -92,11 +117,11 @@ std::string csv_table(const std::vector<SummaryRow>& rows) {
   return os.str();
 }
 
-std::string json_table(const std::vector<SummaryRow>& rows) {
+std::string json_table(const std::vector<JsonSummaryRow>& rows) {
   nlohmann::json a = nlohmann::json::array();
   for (const auto& r : rows)
     a.push_back({{"file", r.file}, {"scenario", r.scenario}, {"planner", r.planner},
-                 {"overrides", r.overrides}, {"metrics", sim::metrics_to_json(r.metrics)}});
+                 {"overrides", r.overrides}, {"metrics", r.metrics}});
   return a.dump(2) + "\n";
 }
 
