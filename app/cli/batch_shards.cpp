@@ -56,7 +56,7 @@ PartRun run_from_json(const json& r, const std::string& at, const BatchPart& par
     throw ScenarioError(file, at + "/index", "run " + std::to_string(run.index) +
                                                  " is outside the sweep of " +
                                                  std::to_string(part.sweep_runs) + " runs");
-  if (run.index % part.shard.count + 1 != part.shard.index)
+  if (shard_of(run.index, part.shard.count) != part.shard.index)
     throw ScenarioError(file, at + "/index", "run " + std::to_string(run.index) +
                                                  " does not belong to shard " +
                                                  shard_text(part.shard));
@@ -141,9 +141,14 @@ std::string shard_text(ShardSpec s) {
   return std::to_string(s.index) + "/" + std::to_string(s.count);
 }
 
+std::size_t shard_of(std::size_t index, std::size_t count) {
+  return (index % count + index / count % count) % count + 1;
+}
+
 std::vector<std::size_t> shard_runs(std::size_t runs, ShardSpec s) {
   std::vector<std::size_t> out;
-  for (std::size_t i = s.index - 1; i < runs; i += s.count) out.push_back(i);
+  for (std::size_t i = 0; i < runs; ++i)
+    if (shard_of(i, s.count) == s.index) out.push_back(i);
   return out;
 }
 

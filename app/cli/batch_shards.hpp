@@ -34,10 +34,14 @@ struct ShardSpec {
 /// Parses "K/N"; a UsageError says what is wrong.
 ShardSpec parse_shard(const std::string& text);
 std::string shard_text(ShardSpec s);
-/// The 0-based indices of the runs of shard `s` among `runs` runs in their stable order: run i
-/// belongs to shard (i mod N) + 1. The shards are disjoint, cover every run, and their sizes
-/// differ by at most one; neighbouring runs (the planners of one scenario, the values of an
-/// axis) go to different shards, which spreads costly and cheap runs evenly.
+/// The shard (1-based) of run `index` (0-based, in the sweep's stable order) among `count`
+/// shards: the runs are dealt in rounds of `count`, round r starting at shard r mod count + 1,
+/// that is shard ((index + index / count) mod count) + 1. The shards are disjoint, cover every
+/// run and their sizes differ by at most one; a run pattern that repeats with a period that
+/// divides the shard count (dmdp, idm, dmdp, idm... over 4 shards) is spread over all shards
+/// rather than sending each kind of run to the same ones.
+std::size_t shard_of(std::size_t index, std::size_t count);
+/// The 0-based indices of the runs of shard `s` among `runs` runs, in increasing order.
 std::vector<std::size_t> shard_runs(std::size_t runs, ShardSpec s);
 /// A number of shards (--tasks), >= 1. UsageError.
 std::size_t parse_shard_count(const std::string& text);

@@ -456,7 +456,9 @@ int submit_sweep(const SlurmRequest& q, const SweepInfo& sweep) {
   m.submissions.push_back(submit_jobs(m, q.dir, shards));
   scenario::write_file_atomically(manifest_path(q.dir), manifest_to_json(m).dump(2) + "\n");
   const auto& sub = m.submissions.back();
-  std::cout << "array job " << sub.array_job << " (shards " << join(shards, ",") << " of "
+  // With --wait the summary goes to stdout, so the job ids go to stderr.
+  std::ostream& os = q.wait ? std::cerr : std::cout;
+  os << "array job " << sub.array_job << " (shards " << join(shards, ",") << " of "
             << sweep.shards << ", " << sweep.runs << " runs), merge job " << sub.merge_job << "\n"
             << "summary: " << (q.dir / q.summary).string() << "\n"
             << "progress: merge-studio batch-status " << shell_quote(q.dir.string()) << "\n"
