@@ -8,12 +8,14 @@ PACKAGES=(
   libgtest-dev libbenchmark-dev libstb-dev libfontconfig1-dev fonts-dejavu-core xvfb
   clang libclang-rt-14-dev dpkg-dev
   sumo sumo-tools
+  slurm-wlm munge
 )
 # clang and libclang-rt-14-dev build the libFuzzer target (scripts/fuzz.sh, docs/hardening.md);
 # libfontconfig1-dev finds the fonts of assets/fonts.json; dpkg-dev gives CPack's Debian package
 # its library dependencies (dpkg-shlibdeps, scripts/package.sh); sumo (libsumocpp, netconvert)
 # and sumo-tools (SUMOConfig.cmake) build the SUMO co-simulation (docs/sumo.md), without them
-# the build goes on without it.
+# the build goes on without it; slurm-wlm (slurmctld, slurmd, the client) and munge run the
+# sharded-sweep test on a single-host Slurm cluster that the test starts (docs/cluster.md).
 # Optional extras, asked for with MERGE_STUDIO_EXTRAS="ffmpeg".
 read -r -a EXTRAS <<< "${MERGE_STUDIO_EXTRAS:-}"
 missing=()

@@ -47,8 +47,15 @@ if(TARGET merge_gui)
 endif()
 if(TARGET merge-studio)
   # The command line, run as a user runs it: the merge-studio program in the build tree.
-  merge_add_test_suite(test_cli cli LIBS merge_scenario)
+  merge_add_test_suite(test_cli cli LIBS merge_sim)
   add_dependencies(test_cli merge-studio)
+  # batch_shard_test.cpp tests the batch's sharding unit (slices, sweep identity, merge) itself.
+  target_sources(test_cli PRIVATE ${PROJECT_SOURCE_DIR}/app/cli/batch_shards.cpp)
+  target_include_directories(test_cli PRIVATE ${PROJECT_SOURCE_DIR}/app)
+  # Sharded sweeps on a real single-host Slurm cluster that the test starts (`ctest -L
+  # cluster`); skipped, saying why, where Slurm cannot start.
+  merge_add_test_suite(test_cluster cluster TIMEOUT 300 LIBS merge_scenario)
+  add_dependencies(test_cluster merge-studio)
 endif()
 # The SUMO layer: generation and the child process without SUMO; real co-simulations when it is
 # built with SUMO (the tests that need it skip, saying so, otherwise).
