@@ -2,7 +2,12 @@
 // their merge, against expectations worked out by hand.
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
+
 #include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <set>
 
 #include "cli/batch_shards.hpp"
@@ -105,7 +110,9 @@ BatchPart make_part(std::size_t runs, std::size_t k, std::size_t n, const std::s
   for (const auto i : runs_of(runs, k, n)) {
     merge::cli::PartRun r;
     r.index = i;
-    r.row = {"s" + std::to_string(i) + ".json", "s", i % 2 ? "idm" : "dmdp", "",
+    std::string file = "s";
+    file += std::to_string(i);
+    r.row = {file + ".json", "s", i % 2 ? "idm" : "dmdp", "",
              merge::sim::metrics_to_json(merge::sim::Metrics{})};
     r.key = merge::cli::run_key(r.row.file, r.row.overrides, r.row.planner);
     r.failed = i == 3;
@@ -198,4 +205,49 @@ TEST(BatchShards, ABadPartIsRefusedNamingTheField) {
   EXPECT_EQ(refused_at(j), "/sweep/hash");
 }
 
+}  // namespace
+
+namespace {
+// The program refuses bad shard options and bad parts with exit status 2, naming the file, the
+// field and the reason, and writes nothing.
+TEST(BatchShardsCli, BadOptionsAndPartsExitTwoAndWriteNothing) {
+  const std::string bin = std::string(MERGE_BINARY_DIR) + "/merge-studio";
+  if (!std::filesystem::exists(bin)) GTEST_SKIP() << "merge-studio not built";
+  const auto dir = std::filesystem::temp_directory_path() / "merge_cli_shards";
+  std::filesystem::create_directories(dir);
+  const std::string err = (dir / "err.txt").string(), out = (dir / "summary.csv").string();
+  auto status = [&](const std::string& args) {
+    const int r = std::system((bin + " " + args + " >/dev/null 2>" + err).c_str());
+    return WIFEXITED(r) ? WEXITSTATUS(r) : -1;
+  };
+  auto said = [&] {
+    std::ifstream in(err);
+    return std::string{std::istreambuf_iterator<char>(in), {}};
+  };
+  const std::string sweep = std::string(MERGE_SOURCE_DIR) + "/scenarios/empty_road.json " +
+                            "--set planner.lattice.dj_mps3=1 --set sim.duration_s=3,4";
+  EXPECT_EQ(status("batch " + sweep + " --shard 5/4"), 2);
+  EXPECT_NE(said().find("--shard wants K/N"), std::string::npos) << said();
+  EXPECT_EQ(status("batch " + sweep + " --shard 1/2 --out " + out), 2);
+  EXPECT_EQ(status("batch " + sweep + " --slurm"), 2);
+  EXPECT_NE(said().find("--slurm wants --dir"), std::string::npos) << said();
+  EXPECT_EQ(status("batch " + sweep + " --slurm --dir " + dir.string() + " --tasks 3"), 2);
+  EXPECT_NE(said().find("more than the sweep's 2 runs"), std::string::npos) << said();
+  const std::string part = (dir / "bad.json").string();
+  { std::ofstream(part) << R"({"format": "merge-studio batch part", "version": 1, "sweep": {"runs": 2}})"; }
+  EXPECT_EQ(status("batch-merge " + part + " --out " + out), 2);
+  EXPECT_NE(said().find(part + ": /sweep/hash: missing"), std::string::npos) << said();
+  EXPECT_FALSE(std::filesystem::exists(out));
+  EXPECT_EQ(status("batch-status " + dir.string()), 2);
+  EXPECT_NE(said().find("sweep.json: /: cannot open the file"), std::string::npos) << said();
+  // A shard's part, merged alone, is refused as incomplete; with its sibling it gives a summary.
+  const std::string p1 = (dir / "p1.json").string(), p2 = (dir / "p2.json").string();
+  EXPECT_EQ(status("batch " + sweep + " --shard 1/2 --out " + p1), 0);
+  EXPECT_EQ(status("batch-merge " + p1 + " --out " + out), 2);
+  EXPECT_NE(said().find("miss 1 of the 2 runs (1): no part for shard 2/2"), std::string::npos) << said();
+  EXPECT_EQ(status("batch " + sweep + " --shard 2/2 --out " + p2), 0);
+  EXPECT_EQ(status("batch-merge " + p2 + " " + p1 + " --out " + out), 0) << said();
+  EXPECT_TRUE(std::filesystem::exists(out));
+  std::filesystem::remove_all(dir);
+}
 }  // namespace
