@@ -1,6 +1,7 @@
 #include "cli/batch_shards.hpp"
 
 #include <algorithm>
+#include <cstdint>
 #include <fstream>
 #include <iterator>
 #include <map>
@@ -111,8 +112,10 @@ std::string json_string_field(const json& j, const std::string& at, const char* 
 
 std::size_t json_count_field(const json& j, const std::string& at, const char* key,
                              const std::string& file) {
-  return json_field(j, at, key, &json::is_number_unsigned, "a non-negative integer", file)
-      .get<std::size_t>();
+  const json& v = json_field(j, at, key, &json::is_number_integer, "a non-negative integer", file);
+  if (!v.is_number_unsigned() && v.get<std::int64_t>() < 0)
+    throw ScenarioError(file, at + "/" + key, "must be a non-negative integer");
+  return v.get<std::size_t>();
 }
 
 json read_json_file(const std::filesystem::path& path) {

@@ -168,6 +168,8 @@ SlurmRequest slurm_request(const ParsedArgs& p, std::size_t runs) {
   q.dir = std::filesystem::absolute(*p.get("dir")).lexically_normal();
   q.partition = p.get("partition").value_or("");
   q.time_limit = p.get("time-limit").value_or("");
+  if (!q.time_limit.empty() && !valid_time_limit(q.time_limit))
+    throw UsageError("--time-limit wants minutes or [D-]HH:MM:SS, got '" + q.time_limit + "'");
   q.shards = std::min<std::size_t>(std::max<std::size_t>(runs, 1), 32);
   if (const auto t = p.get("tasks")) q.shards = parse_shard_count(*t);
   if (q.shards > runs)

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <regex>
 #include <sstream>
 #include <thread>
 
@@ -152,7 +153,12 @@ SweepManifest::Submission submit_jobs(const SweepManifest& m, const fs::path& di
                                     "--output=" + (dir / "logs" / "merge-%j.log").string()};
   merge.insert(merge.end(), common.begin(), common.end());
   merge.push_back((dir / "jobs" / "merge.sh").string());
-  sub.merge_job = sbatch(merge);
+  try {
+    sub.merge_job = sbatch(merge);
+  } catch (const std::exception&) {
+    run_program({"scancel", sub.array_job});  // no shards without their merge
+    throw;
+  }
   return sub;
 }
 
@@ -176,6 +182,18 @@ std::string resubmit_command(const SweepManifest& m, const fs::path& dir,
   if (!m.partition.empty()) c += " --partition " + shell_quote(m.partition);
   if (!m.time_limit.empty()) c += " --time-limit " + shell_quote(m.time_limit);
   return c + " --only-shards " + join(shards, ",");
+}
+
+// "2 done, 1 running, 1 pending"
+std::string phase_counts(const std::vector<ShardStatus>& statuses) {
+  std::map<std::string, int> counts;
+  for (const auto& s : statuses) ++counts[phase_name(s.phase)];
+  std::string line;
+  for (const auto& [phase, n] : counts) {
+    if (!line.empty()) line += ", ";
+    line += std::to_string(n) + " " + phase;
+  }
+  return line;
 }
 
 std::vector<std::size_t> failed_shards(const std::vector<ShardStatus>& statuses) {
@@ -216,14 +234,18 @@ int print_summary(const SweepManifest& m, const fs::path& dir) {
 int wait_for_sweep(const SweepManifest& m, const fs::path& dir) {
   const SweepManifest::Submission& last = m.submissions.back();
   std::string seen;
-  for (;;) {
+  for (int unanswered = 0;; std::this_thread::sleep_for(std::chrono::milliseconds(500))) {
     const auto states = job_states(manifest_jobs(m));
+    // A busy controller may not answer for a while; 30 s without an answer ends the wait.
+    if (!states) {
+      if (++unanswered < 60) continue;
+      throw std::runtime_error("squeue does not answer; the jobs go on: merge-studio batch-status " +
+                               shell_quote(dir.string()));
+    }
+    unanswered = 0;
     const auto statuses = shard_statuses(m, dir, states);
-    std::map<std::string, int> counts;
-    for (const auto& s : statuses) ++counts[phase_name(s.phase)];
-    std::string line;
-    for (const auto& [phase, n] : counts) line += (line.empty() ? "" : ", ") + std::to_string(n) + " " + phase;
-    if (line != seen) std::cerr << "shards: " << (seen = line) << "\n";
+    if (const std::string line = phase_counts(statuses); line != seen)
+      std::cerr << "shards: " << (seen = line) << "\n";
     const bool any_active = std::any_of(statuses.begin(), statuses.end(),
                                         [](const ShardStatus& s) { return active(s.phase); });
     if (!any_active && !failed_shards(statuses).empty()) {
@@ -231,11 +253,16 @@ int wait_for_sweep(const SweepManifest& m, const fs::path& dir) {
       return kExitFailed;
     }
     if (!any_active && !job_active(states, last.merge_job)) break;
-    std::this_thread::sleep_for(std::chrono::milliseconds(500));
   }
   return print_summary(m, dir);
 }
 }  // namespace
+
+bool valid_time_limit(const std::string& t) {
+  static const std::regex kTime(
+      "[0-9]+(:[0-9]{1,2}){0,2}|[0-9]+-[0-9]+(:[0-9]{1,2}){0,2}|UNLIMITED|INFINITE");
+  return std::regex_match(t, kTime);
+}
 
 fs::path manifest_path(const fs::path& dir) { return dir / "sweep.json"; }
 
@@ -471,18 +498,14 @@ int print_sweep_status(const fs::path& dir) {
   const SweepManifest m = manifest_from_json(read_json_file(file), file.string());
   const auto states = job_states(manifest_jobs(m));
   const auto statuses = shard_statuses(m, dir, states);
-  std::map<std::string, int> counts;
   std::cout << "sweep " << m.sweep.hash << ": " << m.sweep.runs << " runs in " << m.sweep.shards
             << " shards\n";
   for (const auto& s : statuses) {
-    ++counts[phase_name(s.phase)];
     std::cout << "  shard " << s.shard << "/" << m.sweep.shards << "  " << phase_name(s.phase)
               << (s.job.empty() ? "" : "  job " + s.job) << (s.detail.empty() ? "" : "  " + s.detail)
               << "\n";
   }
-  std::string line;
-  for (const auto& [phase, n] : counts) line += (line.empty() ? "" : ", ") + std::to_string(n) + " " + phase;
-  std::cout << "shards: " << line << "\n";
+  std::cout << "shards: " << phase_counts(statuses) << "\n";
   if (!m.submissions.empty() && states) {
     const auto it = states->find(m.submissions.back().merge_job);
     std::cout << "merge job " << m.submissions.back().merge_job << ": "

@@ -40,6 +40,9 @@ struct SweepManifest {
   };
   std::vector<Submission> submissions;
 };
+/// A Slurm time limit: minutes, MM:SS, HH:MM:SS, D-HH, D-HH:MM, D-HH:MM:SS or UNLIMITED.
+bool valid_time_limit(const std::string& t);
+
 nlohmann::json manifest_to_json(const SweepManifest& m);
 SweepManifest manifest_from_json(const nlohmann::json& j, const std::string& file);
 std::filesystem::path manifest_path(const std::filesystem::path& dir);

@@ -233,6 +233,9 @@ TEST(BatchShardsCli, BadOptionsAndPartsExitTwoAndWriteNothing) {
   EXPECT_NE(said().find("--slurm wants --dir"), std::string::npos) << said();
   EXPECT_EQ(status("batch " + sweep + " --slurm --dir " + dir.string() + " --tasks 3"), 2);
   EXPECT_NE(said().find("more than the sweep's 2 runs"), std::string::npos) << said();
+  EXPECT_EQ(status("batch " + sweep + " --slurm --dir " + dir.string() + " --time-limit 1h"), 2);
+  EXPECT_NE(said().find("--time-limit wants minutes"), std::string::npos) << said();
+  EXPECT_FALSE(std::filesystem::exists(dir / "jobs"));
   const std::string part = (dir / "bad.json").string();
   { std::ofstream(part) << R"({"format": "merge-studio batch part", "version": 1, "sweep": {"runs": 2}})"; }
   EXPECT_EQ(status("batch-merge " + part + " --out " + out), 2);

@@ -111,6 +111,7 @@ class SlurmCluster : public ::testing::Test {
   static inline fs::path dir_;
   static inline std::string skip_;
   static inline std::string local_csv_;
+  static inline bool controller_started_ = false;
 
   static void SetUpTestSuite() {
     for (const char* p : {"munged", "mungekey", "slurmctld", "slurmd", "sbatch", "squeue", "scontrol"})
@@ -208,6 +209,7 @@ std::string SlurmCluster::start_cluster() {
   ::setenv("SLURM_CONF", (d + "/slurm.conf").c_str(), 1);
   if (sh("slurmctld -f " + d + "/slurm.conf", log).status != 0)
     return "slurmctld did not start: " + slurp(log) + log_tail("slurmctld.log");
+  controller_started_ = true;
   if (sh("slurmd -f " + d + "/slurm.conf -N localhost", log).status != 0)
     return "slurmd did not start: " + slurp(log) + log_tail("slurmd.log");
   if (!wait_until([] { return sh("sinfo -h -o %t").out.rfind("idle", 0) == 0; }, 30, 0.2))
@@ -218,10 +220,11 @@ std::string SlurmCluster::start_cluster() {
 
 void SlurmCluster::stop_cluster() {
   const std::string d = dir_.string();
-  if (::getenv("SLURM_CONF")) {
+  if (controller_started_) {
     sh("scancel --full --signal=KILL --user=$(id -un)");
     wait_until([] { return sh("squeue -h -o %i").out.empty(); }, 20, 0.2);
     sh("scontrol shutdown");
+    controller_started_ = false;
   }
   for (const char* pidfile : {"slurmd.pid", "slurmctld.pid"}) {
     const pid_t pid = pid_in(dir_ / "run" / pidfile);
