@@ -191,6 +191,8 @@ int run_batch(const std::vector<std::string>& args) {
   const std::string out = p.get("out").value_or("");
   const bool json_out = summary_out_is_json(out);
   if (p.get("slurm") && p.get("shard")) throw UsageError("--slurm and --shard exclude each other");
+  for (const char* o : {"dir", "tasks", "partition", "time-limit", "wait", "only-shards"})
+    if (!p.get("slurm") && p.get(o)) throw UsageError(std::string("--") + o + " goes with --slurm");
   const std::vector<BatchRun> runs = expand_runs(p);
   if (p.get("slurm")) {
     const SlurmRequest q = slurm_request(p, runs.size());

@@ -229,6 +229,8 @@ TEST(BatchShardsCli, BadOptionsAndPartsExitTwoAndWriteNothing) {
   EXPECT_EQ(status("batch " + sweep + " --shard 5/4"), 2);
   EXPECT_NE(said().find("--shard wants K/N"), std::string::npos) << said();
   EXPECT_EQ(status("batch " + sweep + " --shard 1/2 --out " + out), 2);
+  EXPECT_EQ(status("batch " + sweep + " --wait"), 2);
+  EXPECT_NE(said().find("--wait goes with --slurm"), std::string::npos) << said();
   EXPECT_EQ(status("batch " + sweep + " --slurm"), 2);
   EXPECT_NE(said().find("--slurm wants --dir"), std::string::npos) << said();
   EXPECT_EQ(status("batch " + sweep + " --slurm --dir " + dir.string() + " --tasks 3"), 2);

@@ -130,8 +130,14 @@ class SlurmCluster : public ::testing::Test {
       return;
     }
     dir_ = tmpl;
+    const auto start = Clock::now();
     skip_ = start_cluster();
-    if (skip_.empty()) local_csv_ = sh(kBin + " batch " + kSweep).out;
+    const auto up = Clock::now();
+    if (!skip_.empty()) return;
+    local_csv_ = sh(kBin + " batch " + kSweep).out;
+    std::cout << "cluster up in " << std::chrono::duration<double>(up - start).count()
+              << " s; the local batch took "
+              << std::chrono::duration<double>(Clock::now() - up).count() << " s\n";
   }
 
   static void TearDownTestSuite() {
@@ -246,6 +252,13 @@ TEST_F(SlurmCluster, FourShardsGiveTheLocalSummary) {
   const Result status = sh(kBin + " batch-status " + sweep.string());
   EXPECT_EQ(status.status, 0) << status.out;
   EXPECT_NE(status.out.find("shards: 4 done"), std::string::npos) << status.out;
+  // The directory holds this sweep: another one is refused before anything is submitted.
+  const fs::path refused = dir_ / "other.err";
+  EXPECT_EQ(sh(kBin + " batch " + kScn + "empty_road.json --slurm --dir " + sweep.string() +
+                   " --tasks 1", refused).status,
+            2);
+  EXPECT_NE(slurp(refused).find("sweep.json: /sweep: holds another sweep"), std::string::npos)
+      << slurp(refused);
   std::cout << "sweep on the cluster: "
             << std::chrono::duration<double>(Clock::now() - start).count() << " s\n";
 }
