@@ -5,9 +5,10 @@ include(GoogleTest)
 # Test programs that render find the source tree's assets/ next to them, as merge-studio does.
 file(CREATE_LINK ${PROJECT_SOURCE_DIR}/assets ${CMAKE_CURRENT_BINARY_DIR}/assets SYMBOLIC)
 
-# merge_add_test_suite(NAME DIR [LABEL label] [TIMEOUT s] LIBS libs...)
+# merge_add_test_suite(NAME DIR [LABEL label] [TIMEOUT s] [ONE_PROCESS] LIBS libs...)
+# ONE_PROCESS: one ctest test runs the whole program, so its tests share a costly fixture.
 function(merge_add_test_suite name dir)
-  cmake_parse_arguments(PARSE_ARGV 2 ARG "" "LABEL;TIMEOUT" "LIBS")
+  cmake_parse_arguments(PARSE_ARGV 2 ARG "ONE_PROCESS" "LABEL;TIMEOUT" "LIBS")
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)
   if(NOT sources)
     return()
@@ -22,8 +23,14 @@ function(merge_add_test_suite name dir)
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main merge_warnings)
   target_compile_definitions(${name} PRIVATE
     MERGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" MERGE_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
-                       PROPERTIES TIMEOUT ${ARG_TIMEOUT} LABELS ${ARG_LABEL})
+  if(ARG_ONE_PROCESS)
+    add_test(NAME ${name} COMMAND ${name})
+    set_tests_properties(${name} PROPERTIES TIMEOUT ${ARG_TIMEOUT} LABELS ${ARG_LABEL}
+                         SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+                         PROPERTIES TIMEOUT ${ARG_TIMEOUT} LABELS ${ARG_LABEL})
+  endif()
 endfunction()
 
 merge_add_test_suite(test_dmdp dmdp LIBS merge_dmdp)
@@ -53,8 +60,9 @@ if(TARGET merge-studio)
   target_sources(test_cli PRIVATE ${PROJECT_SOURCE_DIR}/app/cli/batch_shards.cpp)
   target_include_directories(test_cli PRIVATE ${PROJECT_SOURCE_DIR}/app)
   # Sharded sweeps on a real single-host Slurm cluster that the test starts (`ctest -L
-  # cluster`); skipped, saying why, where Slurm cannot start.
-  merge_add_test_suite(test_cluster cluster TIMEOUT 300 LIBS merge_scenario)
+  # cluster`); skipped, saying why, where Slurm cannot start. One process: one cluster and one
+  # local batch for all its tests.
+  merge_add_test_suite(test_cluster cluster TIMEOUT 300 ONE_PROCESS LIBS merge_scenario)
   add_dependencies(test_cluster merge-studio)
 endif()
 # The SUMO layer: generation and the child process without SUMO; real co-simulations when it is

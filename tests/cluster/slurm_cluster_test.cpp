@@ -31,9 +31,9 @@ using Clock = std::chrono::steady_clock;
 const std::string kBin = std::string(MERGE_BINARY_DIR) + "/merge-studio";
 const std::string kScn = std::string(MERGE_SOURCE_DIR) + "/scenarios/";
 // 2 scenarios x 5 durations x 2 discount factors x 2 planners = 40 cheap runs (coarse lattice,
-// short runs): about 0.1 s each in Release.
+// 3 to 7 s): 2.5 s of CPU for all in Release, about 4 times that under ASan.
 const std::string kSweep = kScn + "empty_road.json " + kScn + "paper_scenario1.json" +
-                           " --set planner.lattice.dj_mps3=1 --set sim.duration_s=6,7,8,9,10"
+                           " --set planner.lattice.dj_mps3=1 --set sim.duration_s=3,4,5,6,7"
                            " --set planner.lattice.gamma=0.95,0.99 --planner safe,idm";
 
 struct Result {
