@@ -197,7 +197,9 @@ std::string SlurmCluster::start_cluster() {
   ::gethostname(host, sizeof host - 1);
   std::string user = sh("id -un").out;
   user = user.substr(0, user.find('\n'));
-  const int ctld_port = free_port(), slurmd_port = free_port();
+  const int ctld_port = free_port();
+  int slurmd_port = free_port();
+  while (slurmd_port == ctld_port) slurmd_port = free_port();
   std::ofstream(dir_ / "slurm.conf")
       << "ClusterName=mergetest\nSlurmctldHost=localhost(127.0.0.1)\n"
       << "SlurmctldPort=" << ctld_port << "\nSlurmdPort=" << slurmd_port << "\n"
