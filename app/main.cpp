@@ -29,7 +29,7 @@ void usage(std::ostream& os) {
         "  With no command, starts the GUI.\n\ncommands:\n";
   for (const auto& c : merge::cli::list_commands()) {
     std::string n = c.name;
-    n.resize(std::max<std::size_t>(n.size(), 10), ' ');
+    n.resize(std::max<std::size_t>(n.size(), 12), ' ');
     os << "  " << n << "  " << c.summary << "\n";
   }
   os << "\n`merge-studio COMMAND --help` shows a command's options.\n"

@@ -15,6 +15,11 @@ set(MERGE_CORE_INCLUDE $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
 target_include_directories(merge_dmdp PUBLIC ${MERGE_CORE_INCLUDE})
 target_link_libraries(merge_dmdp PUBLIC Threads::Threads
                                  PRIVATE $<BUILD_INTERFACE:Eigen3::Eigen> $<BUILD_INTERFACE:merge_warnings>)
+if(MERGE_STUDIO_SANITIZE)
+  # The sanitizer build compiles at -O1 (scripts/test.sh); the planner's sweep stays at -O2 so the
+  # closed-loop campaigns run at a usable speed under the sanitizers.
+  target_compile_options(merge_dmdp PRIVATE -O2)
+endif()
 
 file(GLOB MERGE_SCENARIO_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/scenario/*.cpp)
 if(MERGE_SCENARIO_SOURCES)

@@ -32,7 +32,11 @@ if [ "${MERGE_SKIP_ASAN:-0}" != 1 ]; then
   # ImGui's GL loader from a patched copy of Debian's header (cmake/PatchImGuiLoader.cmake).
   # The benchmarks are not tests and are not built. Leaks inside Mesa/LLVM and fontconfig, if
   # any, are suppressed by scripts/lsan.supp, nothing of ours.
+  # -O1 -g1 (line tables): about half the compile time of -O2 -g, with stack traces that name
+  # files and lines; the planner's own sources stay at -O2 (core/CMakeLists.txt) so that the
+  # campaigns' hot loop is not slowed down.
   cmake -S . -B build/asan -DMERGE_STUDIO_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG" "-DCMAKE_C_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG" \
     -DMERGE_STUDIO_BUILD_BENCH=OFF
   cmake --build build/asan -j2
   stage "asan build"
