@@ -293,144 +293,197 @@ void for_rows_in_block(const WorkLayer& L, std::size_t block, Fn&& fn) {
   }
 }
 
-}  // namespace
+// One worker's scratch space, on cache lines of its own (its pair counter is written per row).
+struct alignas(64) WorkerScratch {
+  std::vector<double> best;      // best Q of a row's computed cells, and kBlock more (row_best)
+  SpeedFactorMemo speed_factors;
+  std::vector<std::pair<std::int64_t, std::int64_t>> excluded;  // excluded_cells of a row
+  std::int64_t pairs = 0;        // state-action pairs of the rows this worker computed
+};
 
-std::int64_t value_sweep(const PlanContext& ctx, std::vector<WorkLayer>& layers, ThreadPool& pool) {
-  const int n_t = ctx.params.horizon_steps;
-  const int n_j = ctx.quanta.n_j;
-  const double gamma = ctx.params.gamma;
-  const int workers = pool.size();
-  const bool has_terminal_set = !ctx.problem->terminal.empty();
-
+// Scratch for each worker, `best` long enough for the longest row of every layer.
+std::vector<WorkerScratch> make_scratch(const std::vector<WorkLayer>& layers, int workers) {
   std::size_t longest = 1;
   for (const WorkLayer& L : layers)
     for (std::int64_t gi : L.rows)
       longest = std::max(longest, static_cast<std::size_t>(L.grid[static_cast<std::size_t>(gi)].size()));
-  std::vector<std::vector<double>> best(static_cast<std::size_t>(workers),
-                                       std::vector<double>(longest + kBlock));
-  std::vector<SpeedFactorMemo> memos(static_cast<std::size_t>(workers));
-  std::vector<std::vector<std::pair<std::int64_t, std::int64_t>>> cuts(static_cast<std::size_t>(workers));
-  std::vector<std::int64_t> pairs(static_cast<std::size_t>(workers) * 8, 0);  // padded counters
+  std::vector<WorkerScratch> scratch(static_cast<std::size_t>(workers));
+  for (WorkerScratch& w : scratch) w.best.assign(longest + kBlock, 0.0);
+  return scratch;
+}
 
+// A row being computed and what is known of it so far.
+struct RowInProgress {
+  const RowSpan& r;
+  int g;
+  std::int64_t v;
+  std::int64_t n;       // cells
+  bool uniform;         // every cell has the same V and W (so far)
+  double uniform_best;  // max(0, Q) over the actions, while the row is uniform
+  std::int64_t h0, h1;  // the cells computed per cell, relative to the row's first
+};
+
+// The actions of a row that reach cells of nonzero value: slices of stored successor rows and
+// constant slices of uniform ones.
+struct RowActions {
+  ActionSlice slices[2 * kMaxJerkLevels + 1];
+  ConstantSlice constants[2 * kMaxJerkLevels + 1];
+  int count_slices = 0, count_constants = 0;
+  bool none() const { return count_slices == 0 && count_constants == 0; }
+};
+
+// The sweep of layer L (time index k) from its successor layer N (nullptr when k = n_t).
+struct LayerSweep {
+  const PlanContext& ctx;
+  WorkLayer& L;
+  const WorkLayer* N;
+  int k;
+  bool terminal;          // k = n_t
+  bool has_terminal_set;  // the problem has an end-of-horizon condition
+
+  // V and W of row gi of L, and its RowValue, by the worker owning `w`.
+  void compute_row(std::int64_t gi, WorkerScratch& w) const {
+    const RowSpan& r = L.grid[static_cast<std::size_t>(gi)];
+    const int g = L.row_g(gi);
+    const std::int64_t n = r.size();
+    // Uniform so far if the row's table entries agree. Computed per cell: all of a terminal
+    // row, the hull of the actions' slices otherwise (best_on_hull).
+    RowInProgress row{r, g, L.row_v(gi), n, uniform_tables(ctx, L, g, r), 0.0,
+                      terminal ? 0 : n, terminal ? n - 1 : -1};
+    // End-of-horizon condition: a row it excludes whole is uniform with value 0 (terminal and
+    // prohibited); one they exclude in part is computed per cell and then zeroed there.
+    bool excluded_whole = false;
+    w.excluded.clear();
+    if (terminal && has_terminal_set) {
+      excluded_whole = excluded_cells(ctx, L, g, row.v, r, w.excluded);
+      if (!excluded_whole && !w.excluded.empty()) row.uniform = false;
+    }
+    if (!terminal) {
+      RowActions actions;
+      gather_actions(row, actions, w.pairs);
+      if (actions.none()) {  // Q = 0 for every action and cell
+        set_zero_row(L, r);
+        return;
+      }
+      if (!row.uniform) best_on_hull(row, actions, w.best.data());
+    }
+    if (excluded_whole) set_zero_row(L, r);
+    else if (row.uniform) finish_uniform_row(ctx, L, r, g, row.v, row.uniform_best, terminal, w.speed_factors);
+    else store_computed_row(row, w.best.data(), w.excluded);
+  }
+
+  // The available actions of a row below n_t are those whose successor row lies in N's grid:
+  // the forward pass bounded it by the allowed accelerations and speeds (reachable_set). Keeps
+  // those that reach cells of nonzero value, adds the row's state-action pairs to `pairs`, and
+  // marks the row not uniform unless each action gives one Q to all of its cells.
+  void gather_actions(RowInProgress& row, RowActions& a, std::int64_t& pairs) const {
+    const int n_j = ctx.quanta.n_j;
+    const double gamma = ctx.params.gamma;
+    const int g = row.g;
+    const std::int64_t v = row.v, n = row.n;
+    bool uniform = row.uniform;
+    double uniform_best = row.uniform_best;
+    const std::int64_t v2_0 = v + 2 * std::int64_t{g};  // successor speed for ij = 0
+    const int ij_lo = static_cast<int>(std::max<std::int64_t>({-n_j, N->g_min - g, N->v_min - v2_0}));
+    const int ij_hi = static_cast<int>(std::min<std::int64_t>({n_j, N->g_max - g, N->v_max - v2_0}));
+    if (ij_lo <= ij_hi) pairs += n * (ij_hi - ij_lo + 1);
+    const std::int64_t nv2 = N->v_max - N->v_min + 1;
+    // successor of action ij at grid index i2 (an index, not a pointer stepped past the end)
+    std::int64_t i2 = ij_lo <= ij_hi ? N->grid_index(g + ij_lo, v2_0 + ij_lo) : 0;
+    for (int ij = ij_lo; ij <= ij_hi; ++ij, i2 += nv2 + 1) {
+      const RowSpan* r2 = &N->grid[static_cast<std::size_t>(i2)];
+      if (r2->empty()) continue;  // every successor prohibited: Q = 0
+      const RowValue& rv2 = N->row_values[static_cast<std::size_t>(r2->index)];
+      if (rv2.nz_lo > rv2.nz_hi) continue;  // a row of zeros: Q = 0
+      // Cell c of this row (relative) has its successor at cell c + d of r2 (relative).
+      const std::int64_t d = row.r.lo + ctx.shift(k, g, v, ij) - r2->lo;
+      const std::int64_t c0 = std::max<std::int64_t>(0, rv2.nz_lo - d);
+      const std::int64_t c1 = std::min(n - 1, rv2.nz_hi - d);
+      if (c0 > c1) continue;  // only zero cells reached: Q = 0
+      const double ra = ctx.action_reward[static_cast<std::size_t>(ij + n_j)];
+      if (rv2.uniform_v >= 0.0) {  // (> 0: a zero row was skipped above)
+        const double q = ra * rv2.uniform_w + gamma * rv2.uniform_v;
+        if (c0 == 0 && c1 == n - 1) uniform_best = uniform_best > q ? uniform_best : q;
+        else uniform = false;
+        a.constants[a.count_constants++] = {c0, c1, q};
+      } else {
+        uniform = false;
+        // successor of cell c (relative) at r2->offset + c + d, its table entry (thinned)
+        // at c + r.lo + off - tab_min_cell = c + d + r2->lo - tab_min_cell
+        const double* att = rv2.rs >= 0.0
+                                ? N->att_padded.data() + kPad + (d + r2->lo - N->tab_min_cell)
+                                : nullptr;
+        a.slices[a.count_slices++] = {c0, c1, r2->offset + d, ra, att, rv2.rs};
+      }
+    }
+    row.uniform = uniform;
+    row.uniform_best = uniform_best;
+  }
+
+  // Zero cells: best = 0 outside the hull [h0, h1] of the actions' slices, so V = 0 there. Sets
+  // the row's [h0, h1], makes the slices relative to h0 and computes best[0 .. h1 - h0].
+  void best_on_hull(RowInProgress& row, RowActions& a, double* best) const {
+    std::int64_t h0 = row.h0, h1 = row.h1;
+    for (int i = 0; i < a.count_slices; ++i) h0 = std::min(h0, a.slices[i].c0), h1 = std::max(h1, a.slices[i].c1);
+    for (int i = 0; i < a.count_constants; ++i)
+      h0 = std::min(h0, a.constants[i].c0), h1 = std::max(h1, a.constants[i].c1);
+    for (int i = 0; i < a.count_slices; ++i) {
+      ActionSlice& sl = a.slices[i];
+      sl.c0 -= h0, sl.c1 -= h0, sl.base += h0;
+      if (sl.att != nullptr) sl.att += h0;
+    }
+    for (int i = 0; i < a.count_constants; ++i) a.constants[i].c0 -= h0, a.constants[i].c1 -= h0;
+    row_best(a.slices, a.count_slices, N->W, N->V, ctx.params.gamma, h1 - h0 + 1, best);
+    apply_constant_slices(a.constants, a.count_constants, best);
+    row.h0 = h0;
+    row.h1 = h1;
+  }
+
+  // V and W of a row computed per cell, zeroed on its excluded cells, and the range of its
+  // cells where V > 0 (W = 0 wherever V = 0).
+  void store_computed_row(const RowInProgress& row, const double* best,
+                          const std::vector<std::pair<std::int64_t, std::int64_t>>& excluded) const {
+    const RowSpan& r = row.r;
+    finish_row(ctx, L, r, row.g, row.v, best, terminal, row.h0, row.h1);
+    double* V = L.V + r.offset;
+    double* W = L.W + r.offset;
+    for (const auto& [c0, c1] : excluded)
+      for (std::int64_t c = c0; c <= c1; ++c) V[c] = W[c] = 0.0;  // (W unused if computed)
+    std::int64_t lo = row.h0, hi = row.h1;
+    while (lo <= hi && !(V[lo] > 0.0)) ++lo;
+    while (hi >= lo && !(V[hi] > 0.0)) --hi;
+    if (lo > hi) {
+      set_zero_row(L, r);
+    } else {
+      RowValue& rv = L.row_values[static_cast<std::size_t>(r.index)];
+      rv.nz_lo = lo;
+      rv.nz_hi = hi;
+    }
+  }
+};
+
+}  // namespace
+
+std::int64_t value_sweep(const PlanContext& ctx, std::vector<WorkLayer>& layers, ThreadPool& pool) {
+  const int n_t = ctx.params.horizon_steps;
+  const bool has_terminal_set = !ctx.problem->terminal.empty();
+  std::vector<WorkerScratch> scratch = make_scratch(layers, pool.size());
   for (int k = n_t; k >= 0; --k) {
     WorkLayer& L = layers[static_cast<std::size_t>(k)];
     if (L.rows.empty()) continue;
     const bool terminal = k == n_t;
     const WorkLayer* N = terminal ? nullptr : &layers[static_cast<std::size_t>(k) + 1];
-    for (SpeedFactorMemo& m : memos) m.reset(L.v_min, L.v_max);
-    // One row, by one worker.
-    auto compute_row = [&](std::int64_t gi, int worker) {
-      std::vector<double>& b = best[static_cast<std::size_t>(worker)];
-      std::int64_t& count = pairs[static_cast<std::size_t>(worker) * 8];
-      const RowSpan& r = L.grid[static_cast<std::size_t>(gi)];
-      const int g = L.row_g(gi);
-      const std::int64_t v = L.row_v(gi);
-      const std::int64_t n = r.size();
-      // Uniform so far: the row's table entries agree.
-      bool uniform = uniform_tables(ctx, L, g, r);
-      double uniform_best = 0.0;  // max(0, Q) over the actions, while the row is uniform
-      // Cells computed per cell (relative): all of a terminal row, the hull of the actions'
-      // slices otherwise (below).
-      std::int64_t h0 = terminal ? 0 : n, h1 = terminal ? n - 1 : -1;
-      // End-of-horizon condition: a row it excludes whole is uniform with value 0 (terminal and
-      // prohibited); one they exclude in part is computed per cell and then zeroed there.
-      bool excluded_whole = false;
-      std::vector<std::pair<std::int64_t, std::int64_t>>& excluded = cuts[static_cast<std::size_t>(worker)];
-      excluded.clear();
-      if (terminal && has_terminal_set) {
-        excluded_whole = excluded_cells(ctx, L, g, v, r, excluded);
-        if (!excluded_whole && !excluded.empty()) uniform = false;
-      }
-      if (!terminal) {
-        ActionSlice slices[2 * kMaxJerkLevels + 1];
-        ConstantSlice constants[2 * kMaxJerkLevels + 1];
-        int count_slices = 0, count_constants = 0;
-        // The available actions are those whose successor row lies in N's grid: the forward
-        // pass bounded it by the allowed accelerations and speeds (reachable_set).
-        const std::int64_t v2_0 = v + 2 * std::int64_t{g};  // successor speed for ij = 0
-        const int ij_lo = static_cast<int>(std::max<std::int64_t>({-n_j, N->g_min - g, N->v_min - v2_0}));
-        const int ij_hi = static_cast<int>(std::min<std::int64_t>({n_j, N->g_max - g, N->v_max - v2_0}));
-        if (ij_lo <= ij_hi) count += n * (ij_hi - ij_lo + 1);
-        const std::int64_t nv2 = N->v_max - N->v_min + 1;
-        // successor of action ij at grid index i2 (an index, not a pointer stepped past the end)
-        std::int64_t i2 = ij_lo <= ij_hi ? N->grid_index(g + ij_lo, v2_0 + ij_lo) : 0;
-        for (int ij = ij_lo; ij <= ij_hi; ++ij, i2 += nv2 + 1) {
-          const RowSpan* r2 = &N->grid[static_cast<std::size_t>(i2)];
-          if (r2->empty()) continue;  // every successor prohibited: Q = 0
-          const RowValue& rv2 = N->row_values[static_cast<std::size_t>(r2->index)];
-          if (rv2.nz_lo > rv2.nz_hi) continue;  // a row of zeros: Q = 0
-          // Cell c of this row (relative) has its successor at cell c + d of r2 (relative).
-          const std::int64_t d = r.lo + ctx.shift(k, g, v, ij) - r2->lo;
-          const std::int64_t c0 = std::max<std::int64_t>(0, rv2.nz_lo - d);
-          const std::int64_t c1 = std::min(n - 1, rv2.nz_hi - d);
-          if (c0 > c1) continue;  // only zero cells reached: Q = 0
-          const double ra = ctx.action_reward[static_cast<std::size_t>(ij + n_j)];
-          if (rv2.uniform_v >= 0.0) {  // (> 0: a zero row was skipped above)
-            const double q = ra * rv2.uniform_w + gamma * rv2.uniform_v;
-            if (c0 == 0 && c1 == n - 1) uniform_best = uniform_best > q ? uniform_best : q;
-            else uniform = false;
-            constants[count_constants++] = {c0, c1, q};
-          } else {
-            uniform = false;
-            // successor of cell c (relative) at r2->offset + c + d, its table entry (thinned)
-            // at c + r.lo + off - tab_min_cell = c + d + r2->lo - tab_min_cell
-            const double* att = rv2.rs >= 0.0
-                                    ? N->att_padded.data() + kPad + (d + r2->lo - N->tab_min_cell)
-                                    : nullptr;
-            slices[count_slices++] = {c0, c1, r2->offset + d, ra, att, rv2.rs};
-          }
-        }
-        if (count_slices == 0 && count_constants == 0) {  // Q = 0 for every action and cell
-          set_zero_row(L, r);
-          return;
-        }
-        if (!uniform) {
-          // Zero cells: best = 0 outside the hull [h0, h1] of the slices, so V = 0 there.
-          for (int a = 0; a < count_slices; ++a) h0 = std::min(h0, slices[a].c0), h1 = std::max(h1, slices[a].c1);
-          for (int a = 0; a < count_constants; ++a)
-            h0 = std::min(h0, constants[a].c0), h1 = std::max(h1, constants[a].c1);
-          for (int a = 0; a < count_slices; ++a) {
-            ActionSlice& sl = slices[a];
-            sl.c0 -= h0, sl.c1 -= h0, sl.base += h0;
-            if (sl.att != nullptr) sl.att += h0;
-          }
-          for (int a = 0; a < count_constants; ++a) constants[a].c0 -= h0, constants[a].c1 -= h0;
-          row_best(slices, count_slices, N->W, N->V, gamma, h1 - h0 + 1, b.data());
-          apply_constant_slices(constants, count_constants, b.data());
-        }
-      }
-      SpeedFactorMemo& sf = memos[static_cast<std::size_t>(worker)];
-      if (excluded_whole) {
-        set_zero_row(L, r);
-      } else if (uniform) {
-        finish_uniform_row(ctx, L, r, g, v, uniform_best, terminal, sf);
-      } else {
-        finish_row(ctx, L, r, g, v, b.data(), terminal, h0, h1);
-        double* V = L.V + r.offset;
-        double* W = L.W + r.offset;
-        for (const auto& [c0, c1] : excluded)
-          for (std::int64_t c = c0; c <= c1; ++c) V[c] = W[c] = 0.0;  // (W unused if computed)
-        // The cells where V > 0 (W = 0 wherever V = 0).
-        std::int64_t lo = h0, hi = h1;
-        while (lo <= hi && !(V[lo] > 0.0)) ++lo;
-        while (hi >= lo && !(V[hi] > 0.0)) --hi;
-        if (lo > hi) {
-          set_zero_row(L, r);
-        } else {
-          RowValue& rv = L.row_values[static_cast<std::size_t>(r.index)];
-          rv.nz_lo = lo;
-          rv.nz_hi = hi;
-        }
-      }
-    };
+    const LayerSweep sweep{ctx, L, N, k, terminal, has_terminal_set};
+    for (WorkerScratch& w : scratch) w.speed_factors.reset(L.v_min, L.v_max);
     auto job = [&](std::size_t begin, std::size_t end, int worker) {
+      WorkerScratch& w = scratch[static_cast<std::size_t>(worker)];
       for (std::size_t block = begin; block < end; ++block)
-        for_rows_in_block(L, block, [&](std::int64_t gi) { compute_row(gi, worker); });
+        for_rows_in_block(L, block, [&](std::int64_t gi) { sweep.compute_row(gi, w); });
     };
     pool.parallel_for(static_cast<std::size_t>(L.speed_blocks()), 1, job, /*two_ended=*/true);
   }
   std::int64_t total = 0;
-  for (int w = 0; w < workers; ++w) total += pairs[static_cast<std::size_t>(w) * 8];
+  for (const WorkerScratch& w : scratch) total += w.pairs;
   return total;
 }
 
