@@ -30,6 +30,35 @@ Status over_budget(double states, double bytes, std::size_t budget, const char* 
   return Status::Error(ErrorCode::kOverMemoryBudget, os.str());
 }
 
+// The trajectory of a plan that does not move the ego: its initial state alone.
+void stay_at_initial_state(const Problem& problem, PlanResult& result) {
+  result.trajectory.push_back({0.0, problem.ego.a_mps2, problem.ego.v_mps, problem.ego.l_m, 0.0});
+}
+
+// The values of every layer, rows without the sweep's zero padding (PlanOptions::keep_values).
+std::shared_ptr<ValueTable> value_table(const detail::PlanContext& ctx,
+                                        const std::vector<detail::WorkLayer>& layers) {
+  auto table = std::make_shared<ValueTable>();
+  table->frame = ctx.frame;
+  table->exact = ctx.exact;
+  table->stride = ctx.stride;
+  table->layers.resize(layers.size());
+  for (std::size_t k = 0; k < layers.size(); ++k) {
+    const detail::WorkLayer& L = layers[k];
+    ValueLayer& out = table->layers[k];
+    out.k = L.k;
+    out.value.reserve(static_cast<std::size_t>(L.states));
+    for (std::int64_t gi : L.rows) {
+      const detail::RowSpan& r = L.grid[static_cast<std::size_t>(gi)];
+      const int g = L.row_g(gi);
+      const auto offset = static_cast<std::int64_t>(out.value.size());
+      out.rows.push_back({g, L.row_v(gi), r.lo, r.hi, offset, ctx.residue(L.k, g)});
+      for (std::int64_t c = r.lo; c <= r.hi; ++c) out.value.push_back(L.value_at(r, c));
+    }
+  }
+  return table;
+}
+
 }  // namespace
 
 struct Planner::Impl {
@@ -68,6 +97,25 @@ struct Planner::Impl {
     }
     return true;
   }
+
+  // One arena for the values of all layers. Grown with 50 % headroom and touched here, at the
+  // first plan that needs it: the next plans of a closed loop (a little more or fewer states,
+  // moving between layers) then reuse memory whose pages are already mapped, instead of paying
+  // page faults (about 25 us each on the machine measured) in the middle of a control period.
+  void place_values_in_arena() {
+    std::size_t total = 0;
+    for (const auto& L : layers) total += static_cast<std::size_t>(L.slots);
+    if (arena_v.size() < total) {
+      arena_v.assign(total + total / 2, 0.0);
+      arena_w.assign(total + total / 2, 0.0);
+    }
+    std::size_t at = 0;
+    for (auto& L : layers) {
+      L.V = arena_v.data() + at;
+      L.W = arena_w.data() + at;
+      at += static_cast<std::size_t>(L.slots);
+    }
+  }
 };
 
 Planner::Planner() : impl_(std::make_unique<Impl>()) {}
@@ -100,28 +148,11 @@ PlanResult Planner::plan(const Problem& problem, const LatticeParams& params,
   auto& layers = impl_->layers;
   if (layers[0].rows.empty()) {
     result.feasibility = Feasibility::kInitialStateProhibited;
-    result.trajectory.push_back({0.0, problem.ego.a_mps2, problem.ego.v_mps, problem.ego.l_m, 0.0});
+    stay_at_initial_state(problem, result);
     result.stats.total_ms = ms_since(t0);
     return result;
   }
-  // One arena for the values of all layers. Grown with 50 % headroom and touched here, at the
-  // first plan that needs it: the next plans of a closed loop (a little more or fewer states,
-  // moving between layers) then reuse memory whose pages are already mapped, instead of paying
-  // page faults (about 25 us each on the machine measured) in the middle of a control period.
-  std::size_t total = 0;
-  for (const auto& L : layers) total += static_cast<std::size_t>(L.slots);
-  auto& arena_v = impl_->arena_v;
-  auto& arena_w = impl_->arena_w;
-  if (arena_v.size() < total) {
-    arena_v.assign(total + total / 2, 0.0);
-    arena_w.assign(total + total / 2, 0.0);
-  }
-  std::size_t at = 0;
-  for (auto& L : layers) {
-    L.V = arena_v.data() + at;
-    L.W = arena_w.data() + at;
-    at += static_cast<std::size_t>(L.slots);
-  }
+  impl_->place_values_in_arena();
   impl_->pool.resize(params.threads);
   const auto t1 = Clock::now();
   result.stats.state_action_pairs = detail::value_sweep(ctx, layers, impl_->pool);
@@ -137,31 +168,10 @@ PlanResult Planner::plan(const Problem& problem, const LatticeParams& params,
   } else {
     result.feasibility = Feasibility::kNoSafeSequence;
     result.value = 0.0;
-    result.trajectory.push_back({0.0, problem.ego.a_mps2, problem.ego.v_mps, problem.ego.l_m, 0.0});
+    stay_at_initial_state(problem, result);
   }
   result.stats.extract_ms = ms_since(t2);
-
-  if (options.keep_values) {
-    auto table = std::make_shared<ValueTable>();
-    table->frame = ctx.frame;
-    table->exact = ctx.exact;
-    table->stride = ctx.stride;
-    table->layers.resize(layers.size());
-    for (std::size_t k = 0; k < layers.size(); ++k) {
-      detail::WorkLayer& L = layers[k];
-      ValueLayer& out = table->layers[k];
-      out.k = L.k;
-      out.value.reserve(static_cast<std::size_t>(L.states));
-      for (std::int64_t gi : L.rows) {  // rows without the sweep's zero padding
-        const detail::RowSpan& r = L.grid[static_cast<std::size_t>(gi)];
-        const int g = L.row_g(gi);
-        const auto offset = static_cast<std::int64_t>(out.value.size());
-        out.rows.push_back({g, L.row_v(gi), r.lo, r.hi, offset, ctx.residue(L.k, g)});
-        for (std::int64_t c = r.lo; c <= r.hi; ++c) out.value.push_back(L.value_at(r, c));
-      }
-    }
-    result.values = std::move(table);
-  }
+  if (options.keep_values) result.values = value_table(ctx, layers);
   result.stats.total_ms = ms_since(t0);
   return result;
 }
