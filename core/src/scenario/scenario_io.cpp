@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <initializer_list>
 #include <random>
 #include <set>
 #include <sstream>
@@ -37,6 +38,27 @@ std::string fmt(double x) {
 }
 
 const char* type_name(const json& j) { return j.type_name(); }
+
+/// The reason given for a string that is neither of two choices.
+std::string not_one_of(const char* a, const char* b, const std::string& got) {
+  return std::string("must be \"") + a + "\" or \"" + b + "\", got \"" + got + "\"";
+}
+
+bool supported_version(int version) {
+  return version >= kOldestFormatVersion && version <= kFormatVersion;
+}
+
+std::string unsupported_version(int version) {
+  return "unsupported format version " + std::to_string(version) + " (this program reads versions " +
+         std::to_string(kOldestFormatVersion) + " to " + std::to_string(kFormatVersion) + ")";
+}
+
+/// A number field of a JSON object and where to store it (Obj::numbers).
+struct NumberField {
+  const char* key;
+  double* out;
+  bool required = false;
+};
 
 /// Reads one JSON object field by field, remembering which keys were read, so that unknown keys
 /// can be refused at the end. Every error carries the JSON pointer of the field.
@@ -68,6 +90,14 @@ class Obj {
     return &*it;
   }
 
+  /// The array at `key` (nullptr if it is absent and not required); anything else is refused as
+  /// not being `what`.
+  const json* array(const std::string& key, bool required, const char* what = "an array") {
+    const json* v = get(key, required);
+    if (v && !v->is_array()) fail(key, std::string("must be ") + what + ", got " + type_name(*v));
+    return v;
+  }
+
   void number(const std::string& key, double& out, bool required = false) {
     const json* v = get(key, required);
     if (!v) return;
@@ -75,6 +105,10 @@ class Obj {
     const double x = v->get<double>();
     if (!std::isfinite(x)) fail(key, "must be finite");
     out = x;
+  }
+  /// number() of each field, in order.
+  void numbers(std::initializer_list<NumberField> fields) {
+    for (const NumberField& f : fields) number(f.key, *f.out, f.required);
   }
   void integer(const std::string& key, int& out, bool required = false) {
     const json* v = get(key, required);
@@ -110,21 +144,38 @@ class Obj {
 
 // ---- checks --------------------------------------------------------------------------------
 
+/// What a number field must be; every rule also asks for a finite number.
+enum class Rule { kFinite, kPositive, kNonNegative };
+
+/// One row of a table of field checks (Checker::fields).
+struct FieldRule {
+  const char* field;  // its pointer below the table's prefix
+  Rule rule;
+  double value;
+};
+
 struct Checker {
   const std::string& file;
   [[noreturn]] void fail(const std::string& ptr, const std::string& reason) const {
     throw ScenarioError(file, ptr, reason);
   }
-  void finite(const std::string& p, double x) const {
+  void check(const std::string& p, Rule rule, double x) const {
     if (!std::isfinite(x)) fail(p, "must be finite, got " + fmt(x));
+    if (rule == Rule::kPositive && !(x > 0)) fail(p, "must be > 0, got " + fmt(x));
+    if (rule == Rule::kNonNegative && !(x >= 0)) fail(p, "must be >= 0, got " + fmt(x));
   }
-  void positive(const std::string& p, double x) const {
-    finite(p, x);
-    if (!(x > 0)) fail(p, "must be > 0, got " + fmt(x));
+  /// The rows in order, each at prefix/field: the first one broken throws.
+  void fields(const std::string& prefix, std::initializer_list<FieldRule> rows) const {
+    for (const FieldRule& f : rows) check(prefix + "/" + f.field, f.rule, f.value);
   }
-  void non_negative(const std::string& p, double x) const {
-    finite(p, x);
-    if (!(x >= 0)) fail(p, "must be >= 0, got " + fmt(x));
+  /// The field at p, x, must be >= the field `lo_name`, lo.
+  void at_least(const std::string& p, const char* lo_name, double lo, double x) const {
+    if (!(lo <= x)) fail(p, std::string("must be >= ") + lo_name + " = " + fmt(lo) + ", got " + fmt(x));
+  }
+  /// The field at p, x, must be above the one before it, prev (`what`: "positions", ...).
+  void increasing(const std::string& p, const char* what, double prev, double x) const {
+    if (!(x > prev))
+      fail(p, std::string(what) + " must be strictly increasing, got " + fmt(x) + " after " + fmt(prev));
   }
 };
 
@@ -145,13 +196,151 @@ const char* lattice_field(dmdp::ErrorCode c) {
   }
 }
 
+void check_road(const Checker& c, const Road& r) {
+  c.fields("/road", {{"merge_start_m", Rule::kFinite, r.merge_start_m},
+                     {"lane_end_m", Rule::kFinite, r.lane_end_m}});
+  if (!(r.lane_end_m > r.merge_start_m))
+    c.fail("/road/lane_end_m", "must be > merge_start_m = " + fmt(r.merge_start_m) + ", got " +
+                                   fmt(r.lane_end_m));
+  c.check("/road/merge_by_m", Rule::kFinite, r.merge_by_m);
+  if (r.merge_by_m < r.merge_start_m || r.merge_by_m > r.lane_end_m)
+    c.fail("/road/merge_by_m", "must be in [merge_start_m, lane_end_m] = [" + fmt(r.merge_start_m) +
+                                   ", " + fmt(r.lane_end_m) + "], got " + fmt(r.merge_by_m));
+  c.check("/road/target_lane_speed_limit_mps", Rule::kPositive, r.target_lane_speed_limit_mps);
+}
+
+void check_speed_limit(const Checker& c, const dmdp::SpeedLimit& limit) {
+  if (limit.points.empty()) c.fail("/speed_limit", "needs at least one point");
+  for (std::size_t i = 0; i < limit.points.size(); ++i) {
+    const std::string p = "/speed_limit/" + std::to_string(i);
+    const dmdp::SpeedLimitPoint& pt = limit.points[i];
+    c.fields(p, {{"l_m", Rule::kFinite, pt.l_m}, {"v_mps", Rule::kNonNegative, pt.v_mps}});
+    if (i > 0) c.increasing(p + "/l_m", "positions", limit.points[i - 1].l_m, pt.l_m);
+  }
+}
+
+void check_ego(const Checker& c, const Ego& ego, const dmdp::LatticeParams& lattice) {
+  c.fields("/ego", {{"l_m", Rule::kFinite, ego.l_m},
+                    {"v_mps", Rule::kNonNegative, ego.v_mps},
+                    {"a_mps2", Rule::kFinite, ego.a_mps2},
+                    {"length_m", Rule::kPositive, ego.length_m}});
+  if (ego.v_mps > lattice.v_cap_mps)
+    c.fail("/ego/v_mps", "must be <= planner v_cap_mps = " + fmt(lattice.v_cap_mps) + ", got " +
+                             fmt(ego.v_mps));
+  if (std::abs(ego.a_mps2) > lattice.a_max_mps2)
+    c.fail("/ego/a_mps2", "|a| must be <= planner a_max_mps2 = " + fmt(lattice.a_max_mps2) +
+                              ", got " + fmt(ego.a_mps2));
+}
+
+// Inside the merge section the ego runs beside the target lane: a vehicle whose body overlaps the
+// ego's there is a collision at t = 0, not a situation to plan from. (Before the merge section
+// the lanes are apart and vehicles may start level with the ego.)
+void check_start_apart(const Checker& c, const std::string& p, const Vehicle& v, const Ego& ego,
+                       const Road& r) {
+  if (ego.l_m >= r.merge_start_m && v.l_m > ego.l_m - ego.length_m && v.l_m - v.length_m < ego.l_m)
+    c.fail(p + "/l_m", "overlaps the ego at the start inside the merge section (vehicle [" +
+                           fmt(v.l_m - v.length_m) + ", " + fmt(v.l_m) + "] m, ego [" +
+                           fmt(ego.l_m - ego.length_m) + ", " + fmt(ego.l_m) + "] m)");
+}
+
+void check_zones(const Checker& c, const std::string& z, const ZoneSpec& zones) {
+  if (zones.kind == ZoneKind::kOffsets) {
+    const dmdp::ZoneOffsets& o = zones.offsets;
+    c.fields(z, {{"cr_m", Rule::kFinite, o.cr_m},
+                 {"pr_m", Rule::kFinite, o.pr_m},
+                 {"pf_m", Rule::kFinite, o.pf_m},
+                 {"cf_m", Rule::kFinite, o.cf_m}});
+    c.at_least(z + "/pr_m", "cr_m", o.cr_m, o.pr_m);
+    c.at_least(z + "/pf_m", "pr_m", o.pr_m, o.pf_m);
+    c.at_least(z + "/cf_m", "pf_m", o.pf_m, o.cf_m);
+  } else {
+    c.fields(z, {{"prohibited/standstill_m", Rule::kNonNegative, zones.prohibited.standstill_m},
+                 {"prohibited/time_gap_s", Rule::kNonNegative, zones.prohibited.time_gap_s},
+                 {"caution/standstill_m", Rule::kNonNegative, zones.caution.standstill_m},
+                 {"caution/time_gap_s", Rule::kNonNegative, zones.caution.time_gap_s}});
+  }
+}
+
+void check_behaviour(const Checker& c, const std::string& b, const Behaviour& behaviour) {
+  if (behaviour.kind == BehaviourKind::kConstantSpeed && !behaviour.changes.empty())
+    c.fail(b + "/changes", "a constant-speed behaviour has no changes");
+  for (std::size_t k = 0; k < behaviour.changes.size(); ++k) {
+    const std::string q = b + "/changes/" + std::to_string(k);
+    const SpeedChange& ch = behaviour.changes[k];
+    c.fields(q, {{"t_s", Rule::kNonNegative, ch.t_s},
+                 {"v_mps", Rule::kNonNegative, ch.v_mps},
+                 {"a_mps2", Rule::kPositive, ch.a_mps2}});
+    if (k > 0) c.increasing(q + "/t_s", "change times", behaviour.changes[k - 1].t_s, ch.t_s);
+  }
+}
+
+void check_vehicles(const Checker& c, const Scenario& s) {
+  std::set<std::string> ids;
+  for (std::size_t i = 0; i < s.vehicles.size(); ++i) {
+    const std::string p = "/vehicles/" + std::to_string(i);
+    const Vehicle& v = s.vehicles[i];
+    if (v.id.empty()) c.fail(p + "/id", "must not be empty");
+    if (!ids.insert(v.id).second) c.fail(p + "/id", "duplicate id \"" + v.id + "\"");
+    c.fields(p, {{"l_m", Rule::kFinite, v.l_m},
+                 {"v_mps", Rule::kNonNegative, v.v_mps},
+                 {"length_m", Rule::kPositive, v.length_m}});
+    check_start_apart(c, p, v, s.ego, s.road);
+    check_zones(c, p + "/zones", v.zones);
+    check_behaviour(c, p + "/behaviour", v.behaviour);
+  }
+}
+
+void check_planner(const Checker& c, const PlannerSettings& planner) {
+  const dmdp::Status st = dmdp::validate(planner.lattice);
+  if (!st.ok()) {
+    const std::string f = lattice_field(st.code);
+    c.fail("/planner/lattice" + (f.empty() ? std::string() : "/" + f), st.message);
+  }
+  c.fields("/planner", {{"control_period_s", Rule::kPositive, planner.control_period_s},
+                        {"prediction/accel_mps2", Rule::kNonNegative, planner.prediction.accel_mps2},
+                        {"prediction/decel_mps2", Rule::kNonNegative, planner.prediction.decel_mps2}});
+}
+
+void check_idm(const Checker& c, const IdmParams& m) {
+  c.fields("/idm", {{"time_gap_s", Rule::kNonNegative, m.time_gap_s},
+                    {"max_accel_mps2", Rule::kPositive, m.max_accel_mps2},
+                    {"comfort_decel_mps2", Rule::kPositive, m.comfort_decel_mps2},
+                    {"delta", Rule::kPositive, m.delta},
+                    {"min_gap_m", Rule::kNonNegative, m.min_gap_m},
+                    {"max_decel_mps2", Rule::kPositive, m.max_decel_mps2}});
+}
+
+void check_rss(const Checker& c, const RssParams& rss) {
+  c.fields("/merge_rule/rss",
+           {{"response_time_s", Rule::kNonNegative, rss.response_time_s},
+            {"accel_during_response_mps2", Rule::kNonNegative, rss.accel_during_response_mps2},
+            {"min_brake_rear_mps2", Rule::kPositive, rss.min_brake_rear_mps2},
+            {"max_brake_front_mps2", Rule::kPositive, rss.max_brake_front_mps2}});
+  c.at_least("/merge_rule/rss/max_brake_front_mps2", "min_brake_rear_mps2", rss.min_brake_rear_mps2,
+             rss.max_brake_front_mps2);
+}
+
+void check_sim(const Checker& c, const Scenario& s) {
+  c.fields("/sim", {{"duration_s", Rule::kPositive, s.sim.duration_s},
+                    {"after_merge_s", Rule::kNonNegative, s.sim.after_merge_s},
+                    {"standstill_stop_s", Rule::kNonNegative, s.sim.standstill_stop_s}});
+  validate_traffic(s.traffic, "/traffic", c.file);
+  if (s.sim.duration_s / s.planner.control_period_s > 1e7)
+    c.fail("/sim/duration_s", "more than 1e7 control periods");
+}
+
 // ---- parsing -------------------------------------------------------------------------------
 
-void parse_headway(const json& j, const std::string& ptr, const std::string& file, Headway& h) {
+/// Reads an object made of number fields only.
+void parse_numbers(const json& j, const std::string& ptr, const std::string& file,
+                   std::initializer_list<NumberField> fields) {
   Obj o(j, ptr, file);
-  o.number("standstill_m", h.standstill_m, true);
-  o.number("time_gap_s", h.time_gap_s, true);
+  o.numbers(fields);
   o.finish();
+}
+
+void parse_headway(const json& j, const std::string& ptr, const std::string& file, Headway& h) {
+  parse_numbers(j, ptr, file, {{"standstill_m", &h.standstill_m, true}, {"time_gap_s", &h.time_gap_s, true}});
 }
 
 void parse_zones(const json& j, const std::string& ptr, const std::string& file, ZoneSpec& z) {
@@ -160,16 +349,16 @@ void parse_zones(const json& j, const std::string& ptr, const std::string& file,
   o.string("type", type, true);
   if (type == "offsets") {
     z.kind = ZoneKind::kOffsets;
-    o.number("cr_m", z.offsets.cr_m, true);
-    o.number("pr_m", z.offsets.pr_m, true);
-    o.number("pf_m", z.offsets.pf_m, true);
-    o.number("cf_m", z.offsets.cf_m, true);
+    o.numbers({{"cr_m", &z.offsets.cr_m, true},
+               {"pr_m", &z.offsets.pr_m, true},
+               {"pf_m", &z.offsets.pf_m, true},
+               {"cf_m", &z.offsets.cf_m, true}});
   } else if (type == "headway") {
     z.kind = ZoneKind::kHeadway;
     parse_headway(*o.get("prohibited", true), o.at("prohibited"), file, z.prohibited);
     parse_headway(*o.get("caution", true), o.at("caution"), file, z.caution);
   } else {
-    o.fail("type", "must be \"offsets\" or \"headway\", got \"" + type + "\"");
+    o.fail("type", not_one_of("offsets", "headway", type));
   }
   o.finish();
 }
@@ -182,10 +371,9 @@ void parse_prediction(const json& j, const std::string& file, PredictionSettings
     p.kind = PredictionKind::kConstantSpeed;
   } else if (type == "bounded") {
     p.kind = PredictionKind::kBoundedAcceleration;
-    o.number("accel_mps2", p.accel_mps2);
-    o.number("decel_mps2", p.decel_mps2);
+    o.numbers({{"accel_mps2", &p.accel_mps2}, {"decel_mps2", &p.decel_mps2}});
   } else {
-    o.fail("type", "must be \"constant\" or \"bounded\", got \"" + type + "\"");
+    o.fail("type", not_one_of("constant", "bounded", type));
   }
   o.finish();
 }
@@ -200,73 +388,72 @@ void parse_behaviour(const json& j, const std::string& ptr, const std::string& f
     b.kind = BehaviourKind::kConstantSpeed;
   } else if (type == "scripted") {
     b.kind = BehaviourKind::kScripted;
-    const json* ch = o.get("changes", true);
-    if (!ch->is_array()) o.fail("changes", std::string("must be an array, got ") + type_name(*ch));
+    const json* ch = o.array("changes", true);
     for (std::size_t i = 0; i < ch->size(); ++i) {
-      Obj c((*ch)[i], o.at("changes") + "/" + std::to_string(i), file);
       SpeedChange s;
-      c.number("t_s", s.t_s, true);
-      c.number("v_mps", s.v_mps, true);
-      c.number("a_mps2", s.a_mps2, true);
-      c.finish();
+      parse_numbers((*ch)[i], o.at("changes") + "/" + std::to_string(i), file,
+                    {{"t_s", &s.t_s, true}, {"v_mps", &s.v_mps, true}, {"a_mps2", &s.a_mps2, true}});
       b.changes.push_back(s);
     }
   } else {
-    o.fail("type", "must be \"constant\" or \"scripted\", got \"" + type + "\"");
+    o.fail("type", not_one_of("constant", "scripted", type));
   }
   o.finish();
+}
+
+// horizon_s: a whole number of time steps dt_s.
+int horizon_steps_of(Obj& o, double dt_s) {
+  double h = 0;
+  o.number("horizon_s", h);
+  if (!(h > 0)) o.fail("horizon_s", "must be > 0, got " + fmt(h));
+  if (!(dt_s > 0)) o.fail("dt_s", "must be > 0, got " + fmt(dt_s));
+  const double steps = h / dt_s;
+  const double r = std::round(steps);
+  if (std::abs(steps - r) > 1e-9 * std::max(1.0, r))
+    o.fail("horizon_s", "must be a whole number of time steps dt_s = " + fmt(dt_s) + ", got " + fmt(h));
+  if (r > dmdp::kMaxHorizonSteps) o.fail("horizon_s", "too many steps: " + fmt(r));
+  return static_cast<int>(r);
+}
+
+// thinning: "exact", {"factor": n} or {"cell_m": x}.
+void parse_thinning(const json& t, const std::string& ptr, const std::string& file,
+                    dmdp::Thinning& thinning) {
+  if (t.is_string()) {
+    if (t.get<std::string>() != "exact")
+      throw ScenarioError(file, ptr, "must be \"exact\", {\"factor\": n} or {\"cell_m\": x}");
+    thinning = {1, 0.0};
+    return;
+  }
+  Obj th(t, ptr, file);
+  if (th.has("factor") == th.has("cell_m"))
+    th.fail("", "give exactly one of \"factor\" (position quanta per cell, 1 = exact) or "
+                "\"cell_m\" (cell size [m])");
+  thinning = {1, 0.0};
+  if (th.has("factor")) {
+    th.integer("factor", thinning.factor);
+    if (thinning.factor < 1) th.fail("factor", "must be >= 1, got " + std::to_string(thinning.factor));
+  } else {
+    th.number("cell_m", thinning.cell_m);
+    if (!(thinning.cell_m > 0)) th.fail("cell_m", "must be > 0, got " + fmt(thinning.cell_m));
+  }
+  th.finish();
 }
 
 void parse_lattice(const json& j, const std::string& ptr, const std::string& file,
                    dmdp::LatticeParams& p) {
   Obj o(j, ptr, file);
-  o.number("dt_s", p.dt_s);
-  o.number("dj_mps3", p.dj_mps3);
-  o.number("j_max_mps3", p.j_max_mps3);
-  o.number("a_max_mps2", p.a_max_mps2);
-  o.number("v_cap_mps", p.v_cap_mps);
-  o.number("gamma", p.gamma);
+  o.numbers({{"dt_s", &p.dt_s},
+             {"dj_mps3", &p.dj_mps3},
+             {"j_max_mps3", &p.j_max_mps3},
+             {"a_max_mps2", &p.a_max_mps2},
+             {"v_cap_mps", &p.v_cap_mps},
+             {"gamma", &p.gamma}});
   o.integer("threads", p.threads);
   if (o.has("horizon_s") && o.has("horizon_steps"))
     o.fail("horizon_s", "give either horizon_s or horizon_steps, not both");
-  if (o.has("horizon_s")) {
-    double h = 0;
-    o.number("horizon_s", h);
-    if (!(h > 0)) o.fail("horizon_s", "must be > 0, got " + fmt(h));
-    if (!(p.dt_s > 0)) o.fail("dt_s", "must be > 0, got " + fmt(p.dt_s));
-    const double steps = h / p.dt_s;
-    const double r = std::round(steps);
-    if (std::abs(steps - r) > 1e-9 * std::max(1.0, r))
-      o.fail("horizon_s", "must be a whole number of time steps dt_s = " + fmt(p.dt_s) +
-                              ", got " + fmt(h));
-    if (r > dmdp::kMaxHorizonSteps) o.fail("horizon_s", "too many steps: " + fmt(r));
-    p.horizon_steps = static_cast<int>(r);
-  } else {
-    o.integer("horizon_steps", p.horizon_steps);
-  }
-  if (const json* t = o.get("thinning", false)) {
-    const std::string tp = o.at("thinning");
-    if (t->is_string()) {
-      if (t->get<std::string>() != "exact")
-        throw ScenarioError(file, tp, "must be \"exact\", {\"factor\": n} or {\"cell_m\": x}");
-      p.thinning = {1, 0.0};
-    } else {
-      Obj th(*t, tp, file);
-      if (th.has("factor") == th.has("cell_m"))
-        th.fail("", "give exactly one of \"factor\" (position quanta per cell, 1 = exact) or "
-                    "\"cell_m\" (cell size [m])");
-      p.thinning = {1, 0.0};
-      if (th.has("factor")) {
-        th.integer("factor", p.thinning.factor);
-        if (p.thinning.factor < 1)
-          th.fail("factor", "must be >= 1, got " + std::to_string(p.thinning.factor));
-      } else {
-        th.number("cell_m", p.thinning.cell_m);
-        if (!(p.thinning.cell_m > 0)) th.fail("cell_m", "must be > 0, got " + fmt(p.thinning.cell_m));
-      }
-      th.finish();
-    }
-  }
+  if (o.has("horizon_s")) p.horizon_steps = horizon_steps_of(o, p.dt_s);
+  else o.integer("horizon_steps", p.horizon_steps);
+  if (const json* t = o.get("thinning", false)) parse_thinning(*t, o.at("thinning"), file, p.thinning);
   if (o.has("memory_budget_mib")) {
     double mib = 0;
     o.number("memory_budget_mib", mib);
@@ -278,7 +465,68 @@ void parse_lattice(const json& j, const std::string& ptr, const std::string& fil
     o.string("origin", s);
     if (s == "anchored") p.origin = dmdp::Origin::kAnchored;
     else if (s == "global") p.origin = dmdp::Origin::kGlobal;
-    else o.fail("origin", "must be \"anchored\" or \"global\", got \"" + s + "\"");
+    else o.fail("origin", not_one_of("anchored", "global", s));
+  }
+  o.finish();
+}
+
+void parse_road(const json& j, const std::string& file, Road& road) {
+  Obj o(j, "/road", file);
+  o.number("merge_start_m", road.merge_start_m, true);
+  o.number("lane_end_m", road.lane_end_m, true);
+  road.merge_by_m = road.lane_end_m;  // unless given
+  o.number("merge_by_m", road.merge_by_m);
+  o.number("target_lane_speed_limit_mps", road.target_lane_speed_limit_mps, true);
+  o.finish();
+}
+
+void parse_speed_limit(Obj& top, const std::string& file, dmdp::SpeedLimit& limit) {
+  const json* sl = top.array("speed_limit", true, "an array of {l_m, v_mps}");
+  limit.points.clear();
+  for (std::size_t i = 0; i < sl->size(); ++i) {
+    dmdp::SpeedLimitPoint p;
+    parse_numbers((*sl)[i], "/speed_limit/" + std::to_string(i), file,
+                  {{"l_m", &p.l_m, true}, {"v_mps", &p.v_mps, true}});
+    limit.points.push_back(p);
+  }
+}
+
+Vehicle parse_vehicle(const json& j, const std::string& ptr, const std::string& file) {
+  Obj o(j, ptr, file);
+  Vehicle v;
+  o.string("id", v.id, true);
+  o.string("label", v.label);
+  o.number("l_m", v.l_m, true);
+  o.number("v_mps", v.v_mps, true);
+  o.number("length_m", v.length_m);
+  if (const json* z = o.get("zones", false)) parse_zones(*z, ptr + "/zones", file, v.zones);
+  if (const json* b = o.get("behaviour", false)) parse_behaviour(*b, ptr + "/behaviour", file, v.behaviour);
+  o.finish();
+  return v;
+}
+
+void parse_planner(const json& j, const std::string& file, PlannerSettings& planner) {
+  Obj o(j, "/planner", file);
+  if (const json* l = o.get("lattice", false)) parse_lattice(*l, "/planner/lattice", file, planner.lattice);
+  o.number("control_period_s", planner.control_period_s);
+  std::string model = planner.model == PlannerModel::kPaper ? "paper" : "safe";
+  o.string("model", model);
+  if (model == "paper") planner.model = PlannerModel::kPaper;
+  else if (model == "safe") planner.model = PlannerModel::kSafe;
+  else o.fail("model", not_one_of("safe", "paper", model));
+  if (const json* pr = o.get("prediction", false)) parse_prediction(*pr, file, planner.prediction);
+  o.finish();
+}
+
+void parse_merge_rule(const json& j, const std::string& file, MergeRule& rule) {
+  Obj o(j, "/merge_rule", file);
+  if (const json* rss = o.get("rss", false)) {
+    RssParams& p = rule.rss;
+    parse_numbers(*rss, "/merge_rule/rss", file,
+                  {{"response_time_s", &p.response_time_s},
+                   {"accel_during_response_mps2", &p.accel_during_response_mps2},
+                   {"min_brake_rear_mps2", &p.min_brake_rear_mps2},
+                   {"max_brake_front_mps2", &p.max_brake_front_mps2}});
   }
   o.finish();
 }
@@ -288,227 +536,44 @@ void parse_lattice(const json& j, const std::string& ptr, const std::string& fil
 // ---- validation ----------------------------------------------------------------------------
 
 void validate_scenario(const Scenario& s, const std::string& file) {
-  Checker c{file};
-  if (s.version < kOldestFormatVersion || s.version > kFormatVersion)
-    c.fail("/version", "unsupported format version " + std::to_string(s.version) +
-                           " (this program reads versions " + std::to_string(kOldestFormatVersion) +
-                           " to " + std::to_string(kFormatVersion) + ")");
-  const Road& r = s.road;
-  c.finite("/road/merge_start_m", r.merge_start_m);
-  c.finite("/road/lane_end_m", r.lane_end_m);
-  if (!(r.lane_end_m > r.merge_start_m))
-    c.fail("/road/lane_end_m", "must be > merge_start_m = " + fmt(r.merge_start_m) + ", got " +
-                                   fmt(r.lane_end_m));
-  c.finite("/road/merge_by_m", r.merge_by_m);
-  if (r.merge_by_m < r.merge_start_m || r.merge_by_m > r.lane_end_m)
-    c.fail("/road/merge_by_m", "must be in [merge_start_m, lane_end_m] = [" + fmt(r.merge_start_m) +
-                                   ", " + fmt(r.lane_end_m) + "], got " + fmt(r.merge_by_m));
-  c.positive("/road/target_lane_speed_limit_mps", r.target_lane_speed_limit_mps);
-
-  if (s.speed_limit.points.empty()) c.fail("/speed_limit", "needs at least one point");
-  for (std::size_t i = 0; i < s.speed_limit.points.size(); ++i) {
-    const std::string p = "/speed_limit/" + std::to_string(i);
-    const auto& pt = s.speed_limit.points[i];
-    c.finite(p + "/l_m", pt.l_m);
-    c.non_negative(p + "/v_mps", pt.v_mps);
-    if (i > 0 && !(pt.l_m > s.speed_limit.points[i - 1].l_m))
-      c.fail(p + "/l_m", "positions must be strictly increasing, got " + fmt(pt.l_m) + " after " +
-                             fmt(s.speed_limit.points[i - 1].l_m));
-  }
-
-  c.finite("/ego/l_m", s.ego.l_m);
-  c.non_negative("/ego/v_mps", s.ego.v_mps);
-  c.finite("/ego/a_mps2", s.ego.a_mps2);
-  c.positive("/ego/length_m", s.ego.length_m);
-  if (s.ego.v_mps > s.planner.lattice.v_cap_mps)
-    c.fail("/ego/v_mps", "must be <= planner v_cap_mps = " + fmt(s.planner.lattice.v_cap_mps) +
-                             ", got " + fmt(s.ego.v_mps));
-  if (std::abs(s.ego.a_mps2) > s.planner.lattice.a_max_mps2)
-    c.fail("/ego/a_mps2", "|a| must be <= planner a_max_mps2 = " +
-                              fmt(s.planner.lattice.a_max_mps2) + ", got " + fmt(s.ego.a_mps2));
-
-  std::set<std::string> ids;
-  for (std::size_t i = 0; i < s.vehicles.size(); ++i) {
-    const std::string p = "/vehicles/" + std::to_string(i);
-    const Vehicle& v = s.vehicles[i];
-    if (v.id.empty()) c.fail(p + "/id", "must not be empty");
-    if (!ids.insert(v.id).second) c.fail(p + "/id", "duplicate id \"" + v.id + "\"");
-    c.finite(p + "/l_m", v.l_m);
-    c.non_negative(p + "/v_mps", v.v_mps);
-    c.positive(p + "/length_m", v.length_m);
-    // Inside the merge section the ego runs beside the target lane: a vehicle whose body overlaps
-    // the ego's there is a collision at t = 0, not a situation to plan from. (Before the merge
-    // section the lanes are apart and vehicles may start level with the ego.)
-    if (s.ego.l_m >= r.merge_start_m && v.l_m > s.ego.l_m - s.ego.length_m &&
-        v.l_m - v.length_m < s.ego.l_m)
-      c.fail(p + "/l_m", "overlaps the ego at the start inside the merge section (vehicle [" +
-                             fmt(v.l_m - v.length_m) + ", " + fmt(v.l_m) + "] m, ego [" +
-                             fmt(s.ego.l_m - s.ego.length_m) + ", " + fmt(s.ego.l_m) + "] m)");
-    const std::string z = p + "/zones";
-    if (v.zones.kind == ZoneKind::kOffsets) {
-      const auto& o = v.zones.offsets;
-      c.finite(z + "/cr_m", o.cr_m);
-      c.finite(z + "/pr_m", o.pr_m);
-      c.finite(z + "/pf_m", o.pf_m);
-      c.finite(z + "/cf_m", o.cf_m);
-      if (!(o.cr_m <= o.pr_m)) c.fail(z + "/pr_m", "must be >= cr_m = " + fmt(o.cr_m) + ", got " + fmt(o.pr_m));
-      if (!(o.pr_m <= o.pf_m)) c.fail(z + "/pf_m", "must be >= pr_m = " + fmt(o.pr_m) + ", got " + fmt(o.pf_m));
-      if (!(o.pf_m <= o.cf_m)) c.fail(z + "/cf_m", "must be >= pf_m = " + fmt(o.pf_m) + ", got " + fmt(o.cf_m));
-    } else {
-      c.non_negative(z + "/prohibited/standstill_m", v.zones.prohibited.standstill_m);
-      c.non_negative(z + "/prohibited/time_gap_s", v.zones.prohibited.time_gap_s);
-      c.non_negative(z + "/caution/standstill_m", v.zones.caution.standstill_m);
-      c.non_negative(z + "/caution/time_gap_s", v.zones.caution.time_gap_s);
-    }
-    const std::string b = p + "/behaviour";
-    if (v.behaviour.kind == BehaviourKind::kConstantSpeed && !v.behaviour.changes.empty())
-      c.fail(b + "/changes", "a constant-speed behaviour has no changes");
-    for (std::size_t k = 0; k < v.behaviour.changes.size(); ++k) {
-      const std::string q = b + "/changes/" + std::to_string(k);
-      const SpeedChange& ch = v.behaviour.changes[k];
-      c.non_negative(q + "/t_s", ch.t_s);
-      c.non_negative(q + "/v_mps", ch.v_mps);
-      c.positive(q + "/a_mps2", ch.a_mps2);
-      if (k > 0 && !(ch.t_s > v.behaviour.changes[k - 1].t_s))
-        c.fail(q + "/t_s", "change times must be strictly increasing, got " + fmt(ch.t_s) +
-                               " after " + fmt(v.behaviour.changes[k - 1].t_s));
-    }
-  }
-
-  const dmdp::Status st = dmdp::validate(s.planner.lattice);
-  if (!st.ok()) {
-    const std::string f = lattice_field(st.code);
-    c.fail("/planner/lattice" + (f.empty() ? std::string() : "/" + f), st.message);
-  }
-  c.positive("/planner/control_period_s", s.planner.control_period_s);
-  c.non_negative("/planner/prediction/accel_mps2", s.planner.prediction.accel_mps2);
-  c.non_negative("/planner/prediction/decel_mps2", s.planner.prediction.decel_mps2);
-
-  const IdmParams& m = s.idm;
-  c.non_negative("/idm/time_gap_s", m.time_gap_s);
-  c.positive("/idm/max_accel_mps2", m.max_accel_mps2);
-  c.positive("/idm/comfort_decel_mps2", m.comfort_decel_mps2);
-  c.positive("/idm/delta", m.delta);
-  c.non_negative("/idm/min_gap_m", m.min_gap_m);
-  c.positive("/idm/max_decel_mps2", m.max_decel_mps2);
-
-  const RssParams& rss = s.merge_rule.rss;
-  c.non_negative("/merge_rule/rss/response_time_s", rss.response_time_s);
-  c.non_negative("/merge_rule/rss/accel_during_response_mps2", rss.accel_during_response_mps2);
-  c.positive("/merge_rule/rss/min_brake_rear_mps2", rss.min_brake_rear_mps2);
-  c.positive("/merge_rule/rss/max_brake_front_mps2", rss.max_brake_front_mps2);
-  if (rss.max_brake_front_mps2 < rss.min_brake_rear_mps2)
-    c.fail("/merge_rule/rss/max_brake_front_mps2",
-           "must be >= min_brake_rear_mps2 = " + fmt(rss.min_brake_rear_mps2) + ", got " +
-               fmt(rss.max_brake_front_mps2));
-
-  c.positive("/sim/duration_s", s.sim.duration_s);
-  c.non_negative("/sim/after_merge_s", s.sim.after_merge_s);
-  c.non_negative("/sim/standstill_stop_s", s.sim.standstill_stop_s);
-  validate_traffic(s.traffic, "/traffic", file);
-  if (s.sim.duration_s / s.planner.control_period_s > 1e7)
-    c.fail("/sim/duration_s", "more than 1e7 control periods");
+  const Checker c{file};
+  if (!supported_version(s.version)) c.fail("/version", unsupported_version(s.version));
+  check_road(c, s.road);
+  check_speed_limit(c, s.speed_limit);
+  check_ego(c, s.ego, s.planner.lattice);
+  check_vehicles(c, s);
+  check_planner(c, s.planner);
+  check_idm(c, s.idm);
+  check_rss(c, s.merge_rule.rss);
+  check_sim(c, s);
 }
 
 Scenario scenario_from_json(const json& j, const std::string& file) {
   Scenario s;
   Obj top(j, "", file);
   top.integer("version", s.version, true);
-  if (s.version < kOldestFormatVersion || s.version > kFormatVersion)
-    top.fail("version", "unsupported format version " + std::to_string(s.version) +
-                            " (this program reads versions " + std::to_string(kOldestFormatVersion) +
-                            " to " + std::to_string(kFormatVersion) + ")");
+  if (!supported_version(s.version)) top.fail("version", unsupported_version(s.version));
   top.string("name", s.name);
   top.string("description", s.description, true);
-  {
-    Obj o(*top.get("road", true), "/road", file);
-    o.number("merge_start_m", s.road.merge_start_m, true);
-    o.number("lane_end_m", s.road.lane_end_m, true);
-    s.road.merge_by_m = s.road.lane_end_m;
-    o.number("merge_by_m", s.road.merge_by_m);
-    o.number("target_lane_speed_limit_mps", s.road.target_lane_speed_limit_mps, true);
-    o.finish();
-  }
-  {
-    const json* sl = top.get("speed_limit", true);
-    if (!sl->is_array()) top.fail("speed_limit", std::string("must be an array of {l_m, v_mps}, got ") + type_name(*sl));
-    s.speed_limit.points.clear();
-    for (std::size_t i = 0; i < sl->size(); ++i) {
-      Obj o((*sl)[i], "/speed_limit/" + std::to_string(i), file);
-      dmdp::SpeedLimitPoint p;
-      o.number("l_m", p.l_m, true);
-      o.number("v_mps", p.v_mps, true);
-      o.finish();
-      s.speed_limit.points.push_back(p);
-    }
-  }
-  {
-    Obj o(*top.get("ego", true), "/ego", file);
-    o.number("l_m", s.ego.l_m, true);
-    o.number("v_mps", s.ego.v_mps, true);
-    o.number("a_mps2", s.ego.a_mps2);
-    o.number("length_m", s.ego.length_m);
-    o.finish();
-  }
-  if (const json* vs = top.get("vehicles", false)) {
-    if (!vs->is_array()) top.fail("vehicles", std::string("must be an array, got ") + type_name(*vs));
-    for (std::size_t i = 0; i < vs->size(); ++i) {
-      const std::string p = "/vehicles/" + std::to_string(i);
-      Obj o((*vs)[i], p, file);
-      Vehicle v;
-      o.string("id", v.id, true);
-      o.string("label", v.label);
-      o.number("l_m", v.l_m, true);
-      o.number("v_mps", v.v_mps, true);
-      o.number("length_m", v.length_m);
-      if (const json* z = o.get("zones", false)) parse_zones(*z, p + "/zones", file, v.zones);
-      if (const json* b = o.get("behaviour", false)) parse_behaviour(*b, p + "/behaviour", file, v.behaviour);
-      o.finish();
-      s.vehicles.push_back(std::move(v));
-    }
-  }
-  if (const json* pl = top.get("planner", false)) {
-    Obj o(*pl, "/planner", file);
-    if (const json* l = o.get("lattice", false)) parse_lattice(*l, "/planner/lattice", file, s.planner.lattice);
-    o.number("control_period_s", s.planner.control_period_s);
-    std::string model = s.planner.model == PlannerModel::kPaper ? "paper" : "safe";
-    o.string("model", model);
-    if (model == "paper") s.planner.model = PlannerModel::kPaper;
-    else if (model == "safe") s.planner.model = PlannerModel::kSafe;
-    else o.fail("model", "must be \"safe\" or \"paper\", got \"" + model + "\"");
-    if (const json* pr = o.get("prediction", false)) parse_prediction(*pr, file, s.planner.prediction);
-    o.finish();
-  }
-  if (const json* idm = top.get("idm", false)) {
-    Obj o(*idm, "/idm", file);
-    o.number("time_gap_s", s.idm.time_gap_s);
-    o.number("max_accel_mps2", s.idm.max_accel_mps2);
-    o.number("comfort_decel_mps2", s.idm.comfort_decel_mps2);
-    o.number("delta", s.idm.delta);
-    o.number("min_gap_m", s.idm.min_gap_m);
-    o.number("max_decel_mps2", s.idm.max_decel_mps2);
-    o.finish();
-  }
-  if (const json* mr = top.get("merge_rule", false)) {
-    Obj o(*mr, "/merge_rule", file);
-    if (const json* rss = o.get("rss", false)) {
-      Obj r(*rss, "/merge_rule/rss", file);
-      RssParams& p = s.merge_rule.rss;
-      r.number("response_time_s", p.response_time_s);
-      r.number("accel_during_response_mps2", p.accel_during_response_mps2);
-      r.number("min_brake_rear_mps2", p.min_brake_rear_mps2);
-      r.number("max_brake_front_mps2", p.max_brake_front_mps2);
-      r.finish();
-    }
-    o.finish();
-  }
-  if (const json* sim = top.get("sim", false)) {
-    Obj o(*sim, "/sim", file);
-    o.number("duration_s", s.sim.duration_s);
-    o.number("after_merge_s", s.sim.after_merge_s);
-    o.number("standstill_stop_s", s.sim.standstill_stop_s);
-    o.finish();
-  }
+  parse_road(*top.get("road", true), file, s.road);
+  parse_speed_limit(top, file, s.speed_limit);
+  parse_numbers(*top.get("ego", true), "/ego", file,
+                {{"l_m", &s.ego.l_m, true}, {"v_mps", &s.ego.v_mps, true},
+                 {"a_mps2", &s.ego.a_mps2}, {"length_m", &s.ego.length_m}});
+  if (const json* vs = top.array("vehicles", false))
+    for (std::size_t i = 0; i < vs->size(); ++i)
+      s.vehicles.push_back(parse_vehicle((*vs)[i], "/vehicles/" + std::to_string(i), file));
+  if (const json* pl = top.get("planner", false)) parse_planner(*pl, file, s.planner);
+  if (const json* idm = top.get("idm", false))
+    parse_numbers(*idm, "/idm", file,
+                  {{"time_gap_s", &s.idm.time_gap_s}, {"max_accel_mps2", &s.idm.max_accel_mps2},
+                   {"comfort_decel_mps2", &s.idm.comfort_decel_mps2}, {"delta", &s.idm.delta},
+                   {"min_gap_m", &s.idm.min_gap_m}, {"max_decel_mps2", &s.idm.max_decel_mps2}});
+  if (const json* mr = top.get("merge_rule", false)) parse_merge_rule(*mr, file, s.merge_rule);
+  if (const json* sim = top.get("sim", false))
+    parse_numbers(*sim, "/sim", file,
+                  {{"duration_s", &s.sim.duration_s}, {"after_merge_s", &s.sim.after_merge_s},
+                   {"standstill_stop_s", &s.sim.standstill_stop_s}});
   // Read whatever the version, so that `--set traffic.engine=sumo` works on version 1 files.
   if (const json* t = top.get("traffic", false)) s.traffic = traffic_from_json(*t, "/traffic", file);
   top.finish();
