@@ -11,10 +11,20 @@
 namespace merge::dmdp {
 namespace {
 
-// The states of one layer of the box, (g, v, cell) for every allowed acceleration index g, speed
-// index v in s and cell in c, and their values.
-struct Box {
+// Where the states of one layer of the box are: (g, v, cell) for every allowed acceleration index
+// g (g_off from the lowest), speed index v in s and cell in c, one after the other.
+struct BoxLayout {
   IndexRange s, c;
+
+  std::int64_t index(std::int64_t g_off, std::int64_t v, std::int64_t cell) const {
+    const std::int64_t nv = s.hi - s.lo + 1, nc = c.hi - c.lo + 1;
+    return (g_off * nv + (v - s.lo)) * nc + (cell - c.lo);
+  }
+  bool contains(std::int64_t v, std::int64_t cell) const { return s.contains(v) && c.contains(cell); }
+};
+
+// One layer of the box and the values of its states.
+struct Box : BoxLayout {
   std::vector<double> V, W;
 
   // The box of `accels` acceleration indices, speeds s and cells c, every value 0.
@@ -26,11 +36,6 @@ struct Box {
     V.assign(static_cast<std::size_t>(accels * nv * nc), 0.0);
     W.assign(V.size(), 0.0);
   }
-  std::int64_t index(std::int64_t g_off, std::int64_t v, std::int64_t cell) const {
-    const std::int64_t nv = s.hi - s.lo + 1, nc = c.hi - c.lo + 1;
-    return (g_off * nv + (v - s.lo)) * nc + (cell - c.lo);
-  }
-  bool contains(std::int64_t v, std::int64_t cell) const { return s.contains(v) && c.contains(cell); }
 };
 
 // The acceleration indices of the box.
@@ -66,53 +71,73 @@ Status over_memory_budget(double bytes, std::size_t budget_bytes) {
   return Status::Error(ErrorCode::kOverMemoryBudget, os.str());
 }
 
-// The best Q of state (k, g, v, cell c) below n_t over the actions whose successor speed and
-// acceleration are allowed (counted in `pairs`), 0 through a successor outside the box.
-double best_action_value(const detail::PlanContext& ctx, const Box& next, int g, std::int64_t v,
-                         std::int64_t c, std::int64_t& pairs) {
-  const int n_j = ctx.quanta.n_j;
-  const std::int64_t m = ctx.quanta.thinning;  // cells of m position quanta (1: exact)
-  double best = 0.0;
-  for (int ij = -n_j; ij <= n_j; ++ij) {
-    const int g2 = g + ij;
-    const std::int64_t v2 = v + 2 * std::int64_t{g} + ij;
-    if (!ctx.accel.contains(g2) || !next.s.contains(v2)) continue;
-    ++pairs;
-    const std::int64_t d = 3 * v + 3 * std::int64_t{g} + ij;
-    const std::int64_t c2 = m == 1 ? c + d : c + nearest_cell(d, m);
-    if (!next.contains(v2, c2)) continue;  // outside the box: no value
-    const auto i2 = static_cast<std::size_t>(next.index(g2 - ctx.accel.lo, v2, c2));
-    const double q = ctx.action_reward[static_cast<std::size_t>(ij + n_j)] * next.W[i2] +
-                     ctx.params.gamma * next.V[i2];
-    best = best > q ? best : q;
+// What the actions of one layer's states read: the next layer's box, the allowed accelerations
+// and the rewards. Held by value, with the arrays' addresses, so that the compiler keeps them in
+// registers over the layer (through references, any store to the layer's values could have
+// changed them for all it knows, and it would reload them at every state).
+struct Successors {
+  BoxLayout box;
+  const double* V;
+  const double* W;
+  IndexRange accel;
+  const double* action_reward;  // r_a(ij * dj) at ij + n_j
+  double gamma;
+  int n_j;
+  std::int64_t m;  // cells of m position quanta (1: exact)
+
+  Successors(const detail::PlanContext& ctx, const Box& next)
+      : box{next.s, next.c}, V(next.V.data()), W(next.W.data()), accel(ctx.accel),
+        action_reward(ctx.action_reward.data()), gamma(ctx.params.gamma), n_j(ctx.quanta.n_j),
+        m(ctx.quanta.thinning) {}
+
+  // The best Q of state (g, v, cell c) over the actions whose successor speed and acceleration
+  // are allowed (added to `pairs`), 0 through a successor outside the box.
+  double best_action_value(int g, std::int64_t v, std::int64_t c, std::int64_t& pairs) const {
+    double best = 0.0;
+    for (int ij = -n_j; ij <= n_j; ++ij) {
+      const int g2 = g + ij;
+      const std::int64_t v2 = v + 2 * std::int64_t{g} + ij;
+      if (!accel.contains(g2) || !box.s.contains(v2)) continue;
+      ++pairs;
+      const std::int64_t d = 3 * v + 3 * std::int64_t{g} + ij;
+      const std::int64_t c2 = m == 1 ? c + d : c + nearest_cell(d, m);
+      if (!box.contains(v2, c2)) continue;  // outside the box: no value
+      const auto i2 = static_cast<std::size_t>(box.index(g2 - accel.lo, v2, c2));
+      const double q = action_reward[static_cast<std::size_t>(ij + n_j)] * W[i2] + gamma * V[i2];
+      best = best > q ? best : q;
+    }
+    return best;
   }
-  return best;
-}
+};
 
 // V and W of every state of layer k's box `cur`, from the box of layer k + 1 (`next`, unused at
-// k = n_t); counts the states and pairs into `out`.
+// k = n_t); adds the states and pairs to `out`. The frame and the counts are locals, for the
+// reason given at Successors.
 void sweep_box(const detail::PlanContext& ctx, int k, const Box& next, Box& cur, NaiveResult& out) {
-  const LatticeFrame& f = ctx.frame;
-  const LatticeParams& params = ctx.params;
-  const std::int64_t m = ctx.quanta.thinning;
-  for (std::int64_t go = 0; go < box_accels(ctx); ++go) {
+  const LatticeFrame f = ctx.frame;
+  const bool terminal = k == ctx.params.horizon_steps;
+  const double gamma = ctx.params.gamma, j_max_mps3 = ctx.params.j_max_mps3;
+  const std::int64_t m = ctx.quanta.thinning, ng = box_accels(ctx);
+  const Successors successors(ctx, next);
+  std::int64_t states = 0, pairs = 0;
+  for (std::int64_t go = 0; go < ng; ++go) {
     const int g = static_cast<int>(ctx.accel.lo + go);
     const double fa = accel_factor(f.accel(g), ctx.accel_norm);
     for (std::int64_t v = cur.s.lo; v <= cur.s.hi; ++v) {
       const double speed = f.speed(k, v);
       for (std::int64_t c = cur.c.lo; c <= cur.c.hi; ++c) {
-        ++out.states;
+        ++states;
         const double l = f.position(k, c * m);
         const detail::CellInfo info = detail::cell_info(ctx, k, l);
         if (info.zone || speed > info.vmax_mps) continue;  // prohibited: V = W = 0
         const double rs = state_reward(fa, speed_factor(speed, info.vmax_mps));
         double best = 0.0;
-        if (k == params.horizon_steps) {
-          const double settled = settled_speed(f.accel(g), speed, params.j_max_mps3);
+        if (terminal) {
+          const double settled = settled_speed(f.accel(g), speed, j_max_mps3);
           if (ctx.problem->terminal.excludes(l, settled)) continue;  // prohibited
-          best = rs * (1.0 / (1.0 - params.gamma));
+          best = rs * (1.0 / (1.0 - gamma));
         } else {
-          best = best_action_value(ctx, next, g, v, c, out.state_action_pairs);
+          best = successors.best_action_value(g, v, c, pairs);
         }
         const auto i = static_cast<std::size_t>(cur.index(go, v, c));
         cur.V[i] = best;
@@ -120,6 +145,8 @@ void sweep_box(const detail::PlanContext& ctx, int k, const Box& next, Box& cur,
       }
     }
   }
+  out.states += states;
+  out.state_action_pairs += pairs;
 }
 
 // V of the initial state from the box of layer 0 (0 outside it).

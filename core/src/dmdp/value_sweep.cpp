@@ -346,8 +346,8 @@ struct LayerSweep {
     const RowSpan& r = L.grid[static_cast<std::size_t>(gi)];
     const int g = L.row_g(gi);
     const std::int64_t n = r.size();
-    // Uniform so far if the row's table entries agree. Computed per cell: all of a terminal
-    // row, the hull of the actions' slices otherwise (best_on_hull).
+    // Uniform so far if the row's table entries agree. The cells computed one by one, [h0, h1]:
+    // all of a terminal row; below n_t, the hull of the actions' slices (best_on_hull).
     RowInProgress row{r, g, L.row_v(gi), n, uniform_tables(ctx, L, g, r), 0.0,
                       terminal ? 0 : n, terminal ? n - 1 : -1};
     // End-of-horizon condition: a row it excludes whole is uniform with value 0 (terminal and
