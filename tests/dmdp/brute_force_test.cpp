@@ -14,6 +14,7 @@
 #include "merge/dmdp/lattice.hpp"
 #include "merge/dmdp/planner.hpp"
 #include "random_problems.hpp"
+#include "transition.hpp"
 
 namespace merge::dmdp {
 namespace {

@@ -14,6 +14,8 @@
 #include "merge/dmdp/lattice.hpp"
 #include "merge/dmdp/planner.hpp"
 #include "random_problems.hpp"
+#include "quanta.hpp"
+#include "transition.hpp"
 
 namespace merge::dmdp {
 namespace {

@@ -9,6 +9,8 @@
 #include "brute_force.hpp"
 #include "merge/dmdp/lattice.hpp"
 #include "merge/dmdp/lattice_params.hpp"
+#include "quanta.hpp"
+#include "transition.hpp"
 
 namespace merge::dmdp {
 namespace {

@@ -229,7 +229,9 @@ TEST(Extreme, ThirtyVehicles) {
         EXPECT_EQ(m.merged, spacing > 50.0);
       }
       EXPECT_FALSE(m.safety.collision);
-      if (!m.merged) EXPECT_LT(run.steps.back().l_m, s.road.lane_end_m);
+      if (!m.merged) {
+        EXPECT_LT(run.steps.back().l_m, s.road.lane_end_m);
+      }
     }
   }
 }

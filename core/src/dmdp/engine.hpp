@@ -11,6 +11,8 @@
 #include "merge/dmdp/problem.hpp"
 #include "merge/dmdp/result.hpp"
 #include "thread_pool.hpp"
+#include "quanta.hpp"
+#include "transition.hpp"
 
 namespace merge::dmdp::detail {
 

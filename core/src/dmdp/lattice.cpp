@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include "quanta.hpp"
+#include "transition.hpp"
+
 namespace merge::dmdp {
 namespace {
 

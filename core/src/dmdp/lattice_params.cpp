@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <sstream>
+#include "quanta.hpp"
 
 namespace merge::dmdp {
 namespace {

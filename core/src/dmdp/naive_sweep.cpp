@@ -6,7 +6,8 @@
 #include <vector>
 
 #include "engine.hpp"
-#include "merge/dmdp/rewards.hpp"
+#include "rewards.hpp"
+#include "transition.hpp"
 
 namespace merge::dmdp {
 namespace {

@@ -6,7 +6,8 @@
 #include <chrono>
 
 #include "engine.hpp"
-#include "merge/dmdp/rewards.hpp"
+#include "rewards.hpp"
+#include "transition.hpp"
 
 namespace merge::dmdp::detail {
 namespace {

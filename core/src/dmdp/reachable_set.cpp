@@ -7,7 +7,9 @@
 #include <cmath>
 
 #include "engine.hpp"
-#include "merge/dmdp/rewards.hpp"
+#include "rewards.hpp"
+#include "quanta.hpp"
+#include "transition.hpp"
 
 namespace merge::dmdp::detail {
 

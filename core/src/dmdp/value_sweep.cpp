@@ -42,7 +42,7 @@
 #include <algorithm>
 
 #include "engine.hpp"
-#include "merge/dmdp/rewards.hpp"
+#include "rewards.hpp"
 
 namespace merge::dmdp::detail {
 namespace {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <limits>
+#include "transition.hpp"
 
 namespace merge::dmdp {
 

@@ -1,6 +1,7 @@
 #pragma once
-// The exact integer lattice of (time, acceleration, speed, position) and its transition
-// (docs/model.md §1). State s = (k, i_g, i_v, i_l): t = k*dt, and
+// The exact integer lattice of (time, acceleration, speed, position) (docs/model.md §1): a
+// state's indices and their physical values, as the kept value table (value_table.hpp) gives
+// them. State s = (k, i_g, i_v, i_l): t = k*dt, and
 //   a = a_base + i_g*qa,  v = v_base(k) + i_v*qv,  l = l_base(k) + i_l*ql.
 // Anchored origin: a_base = a0, v_base(k) = v0 + a0*t, l_base(k) = l0 + v0*t + a0*t^2/2 and the
 // initial indices are 0 (free motion of the initial state plus lattice offsets).
@@ -19,12 +20,6 @@ struct LatticeIndex {
   std::int64_t l = 0; // position index i_l (in position quanta, not cells)
   bool operator==(const LatticeIndex&) const = default;
 };
-
-/// f(s, i_j): the exact integration of constant jerk i_j*dj over one step, on the integers.
-inline LatticeIndex transition(const LatticeIndex& s, int i_j) {
-  return {s.k + 1, s.g + i_j, s.v + 2 * std::int64_t{s.g} + i_j,
-          s.l + 3 * s.v + 3 * std::int64_t{s.g} + i_j};
-}
 
 /// Maps lattice indices to physical values for one plan.
 struct LatticeFrame {
@@ -45,21 +40,5 @@ struct LatticeFrame {
     return (l0_m + v0_mps * t + 0.5 * a0_mps2 * t * t) + static_cast<double>(l) * ql_m;
   }
 };
-
-/// Integer index ranges allowed by |a| <= a_max and 0 <= v <= v_cap (inclusive, with a
-/// tolerance of 1e-9 quanta so that bounds that are exact multiples are kept).
-struct IndexRange {
-  std::int64_t lo = 0, hi = -1;
-  bool contains(std::int64_t i) const { return i >= lo && i <= hi; }
-  bool empty() const { return lo > hi; }
-};
-IndexRange accel_range(const LatticeFrame& frame, double a_max_mps2);
-IndexRange speed_range(const LatticeFrame& frame, int k, double v_cap_mps);
-
-/// floor(d / m + 1/2) for m >= 1: the nearest cell of position index d on cells of m quanta.
-inline std::int64_t nearest_cell(std::int64_t d, std::int64_t m) {
-  const std::int64_t n = 2 * d + m, q = 2 * m;
-  return n >= 0 ? n / q : -((-n + q - 1) / q);
-}
 
 }  // namespace merge::dmdp

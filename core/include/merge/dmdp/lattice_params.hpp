@@ -41,20 +41,7 @@ struct LatticeParams {
   Origin origin = Origin::kAnchored;
 };
 
-/// Quantities derived from the parameters (docs/model.md §1.1).
-struct Quanta {
-  double qa_mps2 = 0;  // acceleration quantum dj*dt
-  double qv_mps = 0;   // speed quantum dj*dt^2/2
-  double ql_m = 0;     // position quantum dj*dt^3/6
-  int n_j = 0;         // actions are i_j*dj for i_j in [-n_j, n_j]
-  int n_g = 0;         // floor(a_max / qa): the acceleration normaliser of r_s is n_g*qa
-  int thinning = 1;    // position quanta per stored cell
-};
-
 /// Checks every parameter; the first violated rule is returned with its own code.
 Status validate(const LatticeParams& params);
-
-/// The quanta of valid parameters (call validate first).
-Quanta quanta_of(const LatticeParams& params);
 
 }  // namespace merge::dmdp

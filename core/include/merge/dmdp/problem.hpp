@@ -42,6 +42,11 @@ struct ZoneBounds {
   double cf_m = 0;  // [m] front caution bound (ideal distance ahead of the vehicle)
 };
 
+/// True when l_m is inside the prohibited zone [pr, pf].
+inline bool in_prohibited_zone(const ZoneBounds& z, double l_m) {
+  return l_m >= z.pr_m && l_m <= z.pf_m;
+}
+
 /// Zone sizes as metre offsets from a vehicle's predicted position p(t): the bounds are
 /// p(t) + offset. Normally cr < pr < 0 < pf < cf.
 struct ZoneOffsets {

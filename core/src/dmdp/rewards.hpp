@@ -39,9 +39,4 @@ inline double attenuation(const ZoneBounds& z, double l_m) {
   return 0.0;
 }
 
-/// True when l_m is inside the prohibited zone [pr, pf].
-inline bool in_prohibited_zone(const ZoneBounds& z, double l_m) {
-  return l_m >= z.pr_m && l_m <= z.pf_m;
-}
-
 }  // namespace merge::dmdp
