@@ -2,9 +2,9 @@
 #   dmdp/     the DMDP speed planner (lattice, reachable set, value sweep, plan extraction)
 #   scenario/ scenarios and their JSON files        (depends on dmdp)
 #   sim/      IDM baseline, closed-loop simulator, metrics (depends on dmdp, scenario)
-#   study/    random scenarios, safety and liveness campaigns (depends on sim)
-#   sumo/     SUMO network and route generation, the World that runs SUMO in a child process
-#             (depends on scenario; never links libsumo)
+#   sumo/     SUMO network and route generation, the World that runs SUMO in a child process,
+#             the closed loop's world on it (depends on sim; never links libsumo)
+#   study/    random scenarios, safety and liveness campaigns, run_planner (depends on sim, sumo)
 #   worker/   merge-studio-sumo-worker, the child process: libsumo (only with SUMO)
 file(GLOB MERGE_DMDP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/dmdp/*.cpp)
 add_library(merge_dmdp STATIC ${MERGE_DMDP_SOURCES})
@@ -32,14 +32,6 @@ if(MERGE_SIM_SOURCES)
                                   PRIVATE $<BUILD_INTERFACE:Eigen3::Eigen> $<BUILD_INTERFACE:merge_warnings>)
 endif()
 
-# study/: random scenarios and safety campaigns over the simulator (depends on sim)
-file(GLOB MERGE_STUDY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/study/*.cpp)
-if(MERGE_STUDY_SOURCES)
-  add_library(merge_study STATIC ${MERGE_STUDY_SOURCES})
-  target_include_directories(merge_study PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-  target_link_libraries(merge_study PUBLIC merge_sim PRIVATE merge_warnings)
-endif()
-
 # The SUMO layer. merge_sumo_protocol is all the worker needs of it.
 add_library(merge_sumo_protocol STATIC ${CMAKE_CURRENT_SOURCE_DIR}/src/sumo/protocol.cpp)
 target_include_directories(merge_sumo_protocol PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
@@ -49,7 +41,14 @@ file(GLOB MERGE_SUMO_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/s
 list(FILTER MERGE_SUMO_SOURCES EXCLUDE REGEX "protocol\\.cpp$")
 add_library(merge_sumo STATIC ${MERGE_SUMO_SOURCES})
 target_include_directories(merge_sumo PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(merge_sumo PUBLIC merge_scenario merge_sumo_protocol PRIVATE merge_warnings)
+target_link_libraries(merge_sumo PUBLIC merge_sim merge_scenario merge_sumo_protocol PRIVATE merge_warnings)
+
+# study/: random scenarios, safety campaigns, the planners on a scenario in the world its traffic
+# block names (depends on sim and sumo)
+file(GLOB MERGE_STUDY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/study/*.cpp)
+add_library(merge_study STATIC ${MERGE_STUDY_SOURCES})
+target_include_directories(merge_study PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(merge_study PUBLIC merge_sim merge_sumo PRIVATE merge_warnings)
 
 if(MERGE_SUMO_ENABLED)
   file(GLOB MERGE_SUMO_WORKER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/worker/*.cpp)

@@ -6,55 +6,66 @@
 #include "merge/sim/metrics.hpp"
 #include "merge/sim/run_io.hpp"
 #include "merge/sim/simulator.hpp"
+#include "merge/study/planner_config.hpp"
 
 namespace merge::cli {
 namespace {
 
 const char* kHelp =
-    "usage: merge-studio simulate FILE [--planner dmdp|idm] [--out run.json|run.csv]\n"
+    "usage: merge-studio simulate FILE [--planner dmdp|idm|sumo] [--out run.json|run.csv]\n"
     "                                  [--set key=value ...]\n"
     "\n"
     "A closed-loop run (docs/simulation.md): the ego re-plans every control period and the\n"
-    "other vehicles follow their behaviour. Prints the run's metrics as JSON on stdout.\n"
+    "other vehicles follow their behaviour, or with traffic.engine=sumo SUMO's reactive traffic\n"
+    "(docs/sumo.md). Prints the run's metrics as JSON on stdout.\n"
     "\n"
-    "  --planner P      dmdp (default) or idm (the Intelligent Driver Model baseline)\n"
+    "  --planner P      dmdp (default), idm (the Intelligent Driver Model baseline), or sumo\n"
+    "                   (SUMO's own driver drives the ego; needs traffic.engine=sumo); also\n"
+    "                   bounded, paper (the DMDP planner's other models)\n"
     "  --out FILE       also write the whole run, one record a step: .json (metrics, merge event\n"
     "                   and steps) or .csv (one row a step); written atomically\n"
     "  --set key=value  override a scenario field first (repeatable)\n"
     "\n"
-    "Exit status: 0 the run completed, 1 the run failed (the ego reached the lane end inside a\n"
-    "prohibited zone, or the planner refused a request), 2 bad input.\n";
+    "Exit status: 0 the run completed, 1 the run failed (the ego reached the lane end unmerged,\n"
+    "collided, the planner refused a request or SUMO failed), 2 bad input.\n";
 
 int run_simulate(const std::vector<std::string>& args) {
   const ParsedArgs p = parse_args(args, {"planner", "out", "set"});
   if (p.positional.size() != 1) throw UsageError("simulate wants exactly one scenario FILE");
-  bool dmdp = true;
-  if (auto pl = p.get("planner"); pl && !parse_planner(*pl, dmdp))
-    throw UsageError("--planner must be dmdp or idm, got '" + *pl + "'");
+  study::PlannerConfig planner;
+  if (auto pl = p.get("planner")) {
+    if (pl->find(',') != std::string::npos) throw UsageError("--planner takes one planner: " + *pl);
+    planner = planner_list(*pl).front();
+  }
   const std::string out = p.get("out").value_or("");
   const bool csv = out.size() >= 4 && out.compare(out.size() - 4, 4, ".csv") == 0;
   const bool json = out.size() >= 5 && out.compare(out.size() - 5, 5, ".json") == 0;
   if (!out.empty() && !csv && !json) throw UsageError("--out must end in .json or .csv: " + out);
   const std::vector<Override> ov = single_overrides(p, "simulate");
-  const scenario::Scenario s = load_with_overrides(p.positional.front(), ov);
-  sim::SimOptions opt;
-  opt.planner = dmdp ? sim::PlannerKind::kDmdp : sim::PlannerKind::kIdm;
-  const sim::Run run = sim::simulate(s, opt);
+  const scenario::Scenario file = load_with_overrides(p.positional.front(), ov);
+  if (planner.label() == "dmdp") {  // the DMDP planner as the file sets it
+    planner.model = file.planner.model;
+    planner.prediction = file.planner.prediction;
+  }
+  const scenario::Scenario s = study::configured(file, planner);
+  const sim::Run run = study::run_planner(file, planner);
   const sim::Metrics m = sim::compute_metrics(run, s);
   if (!out.empty())
     write_output(out, csv ? sim::run_to_csv(run, s) : sim::run_to_json(run, s, m).dump(1) + "\n");
   nlohmann::json j = sim::metrics_to_json(m);
   j["scenario"] = s.name;
-  j["planner"] = sim::to_string(run.planner);
+  j["planner"] = planner.label();
   std::cout << j.dump(2) << "\n";
   if (run.end == sim::EndReason::kPlannerError)
     std::cerr << p.positional.front() << ": planner refused a request: " << run.error << "\n";
+  if (run.end == sim::EndReason::kWorldError)
+    std::cerr << p.positional.front() << ": " << run.error << "\n";
   if (run.end == sim::EndReason::kLaneEnd)
-    std::cerr << p.positional.front() << ": the ego reached the lane end inside a prohibited zone\n";
+    std::cerr << p.positional.front() << ": the ego reached the lane end unmerged\n";
   return run.failed() ? kExitFailed : kExitOk;
 }
 
-const Registration reg{{"simulate", "A closed-loop run with the DMDP or IDM planner", kHelp,
+const Registration reg{{"simulate", "A closed-loop run with the DMDP, IDM or SUMO's driver", kHelp,
                         run_simulate}};
 
 }  // namespace

@@ -213,13 +213,6 @@ void write_output(const std::string& out, const std::string& text) {
   scenario::write_file_atomically(out, text);
 }
 
-bool parse_planner(const std::string& s, bool& is_dmdp) {
-  if (s == "dmdp") is_dmdp = true;
-  else if (s == "idm") is_dmdp = false;
-  else return false;
-  return true;
-}
-
 std::vector<study::PlannerConfig> planner_list(const std::string& list) {
   try {
     return study::parse_planner_list(list);

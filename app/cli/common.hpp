@@ -61,10 +61,7 @@ scenario::Scenario load_with_overrides(const std::filesystem::path& file,
 /// Writes text to `out`, atomically, or to stdout when `out` is empty or "-".
 void write_output(const std::string& out, const std::string& text);
 
-/// "planner" option value: dmdp or idm.
-bool parse_planner(const std::string& s, bool& is_dmdp);
-
-/// A --planners list (safe, bounded, paper, idm); a UsageError names a bad item.
+/// A --planners list (safe, dmdp, bounded, paper, idm, sumo); a UsageError names a bad item.
 std::vector<study::PlannerConfig> planner_list(const std::string& list);
 
 /// Formats a number with `digits` decimals; "-" for NaN, "inf" for infinity.

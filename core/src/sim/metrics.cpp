@@ -33,6 +33,7 @@ void neighbours(const StepRecord& r, int& front, int& rear) {
   front = rear = -1;
   for (std::size_t i = 0; i < r.vehicles.size(); ++i) {
     const double p = r.vehicles[i].l_m;
+    if (!std::isfinite(p)) continue;  // not on the road at this step
     if (p > r.l_m) {
       if (front < 0 || p < r.vehicles[static_cast<std::size_t>(front)].l_m) front = static_cast<int>(i);
     } else if (rear < 0 || p > r.vehicles[static_cast<std::size_t>(rear)].l_m) {
@@ -42,6 +43,7 @@ void neighbours(const StepRecord& r, int& front, int& rear) {
 }
 
 void merge_gaps(const Run& run, const scenario::Scenario& s, Metrics& m) {
+  const std::vector<scenario::Vehicle>& vs = run_vehicles(run, s);
   const StepRecord& r = run.steps[static_cast<std::size_t>(run.merge.step)];
   m.merge_time_s = r.t_s;
   m.merge_position_m = r.l_m;
@@ -49,13 +51,13 @@ void merge_gaps(const Run& run, const scenario::Scenario& s, Metrics& m) {
   neighbours(r, fi, ri);
   if (fi >= 0) {
     const auto i = static_cast<std::size_t>(fi);
-    m.front.id = s.vehicles[i].id;
-    m.front.m = r.vehicles[i].l_m - s.vehicles[i].length_m - r.l_m;
+    m.front.id = vs[i].id;
+    m.front.m = r.vehicles[i].l_m - vs[i].length_m - r.l_m;
     m.front.s = r.v_mps > 0 ? m.front.m / r.v_mps : std::numeric_limits<double>::infinity();
   }
   if (ri >= 0) {
     const auto i = static_cast<std::size_t>(ri);
-    m.rear.id = s.vehicles[i].id;
+    m.rear.id = vs[i].id;
     m.rear.m = r.l_m - s.ego.length_m - r.vehicles[i].l_m;
     m.rear.s = r.vehicles[i].v_mps > 0 ? m.rear.m / r.vehicles[i].v_mps
                                        : std::numeric_limits<double>::infinity();
@@ -64,12 +66,13 @@ void merge_gaps(const Run& run, const scenario::Scenario& s, Metrics& m) {
 }
 
 // TTC, RSS margins and DRAC of one step after the merge.
-void after_merge_step(const StepRecord& r, const scenario::Scenario& s, SafetyMeasures& q) {
+void after_merge_step(const StepRecord& r, const scenario::Scenario& s,
+                      const std::vector<scenario::Vehicle>& vs, SafetyMeasures& q) {
   int fi, ri;
   neighbours(r, fi, ri);
   if (fi >= 0) {
     const auto i = static_cast<std::size_t>(fi);
-    const double gap = r.vehicles[i].l_m - s.vehicles[i].length_m - r.l_m;
+    const double gap = r.vehicles[i].l_m - vs[i].length_m - r.l_m;
     const double closing = r.v_mps - r.vehicles[i].v_mps;
     if (closing > 0 && gap > 0) q.min_ttc_s = min_nan(q.min_ttc_s, gap / closing);
     q.min_rss_margin_front_m = min_nan(
@@ -90,15 +93,16 @@ void after_merge_step(const StepRecord& r, const scenario::Scenario& s, SafetyMe
 
 void safety_measures(const Run& run, const scenario::Scenario& s, Metrics& m) {
   SafetyMeasures& q = m.safety;
+  const std::vector<scenario::Vehicle>& vs = run_vehicles(run, s);
   const double T = s.planner.control_period_s;
   for (const StepRecord& r : run.steps) {
     if (r.in_prohibited) ++(r.merged ? q.prohibited_steps_after_merge : q.prohibited_steps_before_merge);
     if (r.in_caution) q.caution_time_s += T;
-    if (r.merged) after_merge_step(r, s, q);
+    if (r.merged) after_merge_step(r, s, vs, q);
     if (r.collision_with >= 0 && !q.collision) {
       const auto i = static_cast<std::size_t>(r.collision_with);
       q.collision = true;
-      q.collision_id = s.vehicles[i].id;
+      q.collision_id = vs[i].id;
       q.collision_t_s = r.t_s;
       q.ego_at_fault = r.vehicles[i].l_m > r.l_m;  // the vehicle's front is ahead: the ego hit its rear
     }
@@ -123,6 +127,7 @@ Metrics compute_metrics(const Run& run, const scenario::Scenario& s) {
   m.sim_time_s = run.steps.back().t_s;
   if (run.merge.merged && run.merge.step >= 0) merge_gaps(run, s, m);
 
+  const std::vector<scenario::Vehicle>& vs = run_vehicles(run, s);
   double jsum = 0, verr = 0;
   int periods = 0;
   std::vector<double> ms;
@@ -147,7 +152,8 @@ Metrics compute_metrics(const Run& run, const scenario::Scenario& s) {
     if (r.l_m >= s.road.merge_start_m) {
       for (std::size_t i = 0; i < r.vehicles.size(); ++i) {
         const double p = r.vehicles[i].l_m;
-        const double g = p > r.l_m ? p - s.vehicles[i].length_m - r.l_m : r.l_m - s.ego.length_m - p;
+        if (!std::isfinite(p)) continue;
+        const double g = p > r.l_m ? p - vs[i].length_m - r.l_m : r.l_m - s.ego.length_m - p;
         m.min_gap_m = min_nan(m.min_gap_m, g);
       }
     }

@@ -83,7 +83,7 @@ json run_to_json(const Run& run, const scenario::Scenario& s, const Metrics& m) 
                 {"t_s", run.merge.t_s}, {"l_m", run.merge.l_m}};
   j["metrics"] = metrics_to_json(m);
   j["vehicles"] = json::array();
-  for (const auto& v : s.vehicles)
+  for (const auto& v : run_vehicles(run, s))
     j["vehicles"].push_back({{"id", v.id}, {"label", v.label}, {"length_m", v.length_m}});
   json steps = json::array();
   for (const StepRecord& r : run.steps) {
@@ -104,7 +104,7 @@ json run_to_json(const Run& run, const scenario::Scenario& s, const Metrics& m) 
 std::string run_to_csv(const Run& run, const scenario::Scenario& s) {
   std::ostringstream os;
   os << "t_s,a_mps2,v_mps,l_m,j_mps3,v_max_mps,merged,in_prohibited,in_caution,feasible,plan_ms,states";
-  for (const auto& v : s.vehicles) os << ',' << v.id << "_l_m," << v.id << "_v_mps";
+  for (const auto& v : run_vehicles(run, s)) os << ',' << v.id << "_l_m," << v.id << "_v_mps";
   os << '\n';
   for (const StepRecord& r : run.steps) {
     os << cell(r.t_s) << ',' << cell(r.a_mps2) << ',' << cell(r.v_mps) << ',' << cell(r.l_m) << ','

@@ -12,7 +12,14 @@
 
 namespace merge::sim {
 
-const char* to_string(PlannerKind k) { return k == PlannerKind::kDmdp ? "dmdp" : "idm"; }
+const char* to_string(PlannerKind k) {
+  switch (k) {
+    case PlannerKind::kDmdp: return "dmdp";
+    case PlannerKind::kIdm: return "idm";
+    case PlannerKind::kWorldDriver: return "world";
+  }
+  return "?";
+}
 
 const char* to_string(Decision d) {
   switch (d) {
@@ -24,6 +31,7 @@ const char* to_string(Decision d) {
     case Decision::kUnverified: return "unverified";
     case Decision::kBraking: return "braking";
     case Decision::kIdm: return "idm";
+    case Decision::kWorldDriver: return "world";
     case Decision::kNone: return "none";
   }
   return "?";
@@ -37,6 +45,8 @@ const char* to_string(EndReason r) {
     case EndReason::kLaneEnd: return "lane_end_violation";
     case EndReason::kCollision: return "collision";
     case EndReason::kPlannerError: return "planner_error";
+    case EndReason::kLeftWorld: return "left_world";
+    case EndReason::kWorldError: return "world_error";
   }
   return "?";
 }
@@ -72,7 +82,7 @@ int collision_with(const scenario::Scenario& s, const StepRecord& r) {
 
 // The real zones, the merge rule, collisions and the stop rules at step k. True: the run ends.
 bool observe(const scenario::Scenario& s, Run& run, StepRecord& r, LoopState& st, long k,
-             long max_steps) {
+             long max_steps, bool merge_rule) {
   bool any_prohibited = false, all_free = true;
   for (const auto& z : real_zones(s, r.vehicles)) {
     const ZoneRelation rel = zone_relation(z, st.ego.l_m);
@@ -96,7 +106,7 @@ bool observe(const scenario::Scenario& s, Run& run, StepRecord& r, LoopState& st
       run.end = EndReason::kLaneEnd;
       return true;
     }
-    if (merge_allowed(s, st.ego.l_m, st.ego.v_mps, measured(s, r.vehicles), 0.0)) {
+    if (merge_rule && merge_allowed(s, st.ego.l_m, st.ego.v_mps, measured(s, r.vehicles), 0.0)) {
       st.merged = true;
       mark(false);
     }
@@ -371,6 +381,10 @@ std::vector<VehicleSample> initial_samples(const scenario::Scenario& s) {
   return samples_at(motions, 0.0);
 }
 
+const std::vector<scenario::Vehicle>& run_vehicles(const Run& run, const scenario::Scenario& s) {
+  return run.vehicles.empty() ? s.vehicles : run.vehicles;
+}
+
 dmdp::Problem problem_at(const scenario::Scenario& s, const StepRecord& r) {
   const EgoKinematics ego{r.a_mps2, r.v_mps, r.l_m};
   if (s.planner.model == scenario::PlannerModel::kPaper)
@@ -378,26 +392,154 @@ dmdp::Problem problem_at(const scenario::Scenario& s, const StepRecord& r) {
   return make_problem(s, ego, predict(s, r.vehicles), r.merged, r.t_s);
 }
 
+namespace {
+
+/// The internal world: the listed vehicles' exact motions, the ego exactly as commanded.
+class InternalWorld final : public World {
+ public:
+  explicit InternalWorld(const scenario::Scenario& s)
+      : vehicles_(s.vehicles), T_(s.planner.control_period_s) {
+    for (const auto& v : s.vehicles) motions_.emplace_back(v);
+    ego_ = {s.ego.a_mps2, s.ego.v_mps, s.ego.l_m};
+  }
+  Observation start() override { return observe(); }
+  Observation advance(const EgoMotion& m) override {
+    ++k_;
+    ego_ = m.next;
+    return observe();
+  }
+  const std::vector<scenario::Vehicle>& vehicles() const override { return vehicles_; }
+
+ private:
+  Observation observe() const {
+    Observation o;
+    o.ego = ego_;
+    o.vehicles = samples_at(motions_, static_cast<double>(k_) * T_);
+    return o;
+  }
+  std::vector<scenario::Vehicle> vehicles_;
+  std::vector<VehicleMotion> motions_;
+  double T_;
+  long k_ = 0;
+  EgoKinematics ego_;
+};
+
+/// What the planners see at a step: the scenario with the vehicles on the road only (in the
+/// world's order) and their samples. With the internal world it is the scenario itself.
+class View {
+ public:
+  explicit View(const scenario::Scenario& s) : s_(s) { s_.vehicles.clear(); }
+  const scenario::Scenario& scenario() const { return s_; }
+  const std::vector<VehicleSample>& samples() const { return samples_; }
+  int world_index(int i) const { return i < 0 ? -1 : index_[static_cast<std::size_t>(i)]; }
+
+  void update(const std::vector<scenario::Vehicle>& known, const std::vector<VehicleSample>& obs) {
+    std::vector<int> index;
+    samples_.clear();
+    for (std::size_t i = 0; i < obs.size(); ++i)
+      if (on_road(obs[i])) {
+        index.push_back(static_cast<int>(i));
+        samples_.push_back(obs[i]);
+      }
+    if (index == index_ && known.size() == known_) return;
+    index_ = std::move(index);
+    known_ = known.size();
+    s_.vehicles.clear();
+    for (const int i : index_) s_.vehicles.push_back(known[static_cast<std::size_t>(i)]);
+  }
+
+ private:
+  scenario::Scenario s_;
+  std::vector<int> index_;
+  std::size_t known_ = static_cast<std::size_t>(-1);
+  std::vector<VehicleSample> samples_;
+};
+
+// The world's own verdicts at a step (its driver's lane change, its collisions, its wall).
+// True: the run ends.
+bool world_events(const Observation& o, Run& run, StepRecord& r, LoopState& st, bool drives_ego) {
+  if (drives_ego && o.ego_changed_lane && !st.merged) {
+    st.merged = true;
+    run.merge = {true, false, static_cast<int>(run.steps.size()), r.t_s, st.ego.l_m};
+  }
+  if (!st.merged && o.stopped_at_lane_end) {
+    run.merge = {false, true, static_cast<int>(run.steps.size()), r.t_s, st.ego.l_m};
+    run.end = EndReason::kLaneEnd;
+    return true;
+  }
+  if (o.ego_left) {
+    run.end = EndReason::kLeftWorld;
+    return true;
+  }
+  if (o.collision_with >= 0) {
+    r.merged = st.merged;
+    r.collision_with = o.collision_with;
+    run.end = EndReason::kCollision;
+    return true;
+  }
+  return false;
+}
+
+// The ego's decision at step k; nullopt: the planner refused.
+std::optional<EgoKinematics> decide(const scenario::Scenario& s, long k, long max_steps,
+                                    StepRecord& r, const LoopState& st, Run& run,
+                                    const SimOptions& options, SafeDmdp& safe,
+                                    dmdp::Planner& paper_planner) {
+  if (options.planner == PlannerKind::kIdm) return idm_decide_step(s, r, st);
+  if (s.planner.model == scenario::PlannerModel::kPaper)
+    return paper_decide(s, paper_planner, r, st, run, options);
+  return safe.decide(k, max_steps, r, st, run, options);
+}
+
+// Plans the first problems once, untimed and unused: the planner allocates and touches its
+// buffers, as a vehicle's planner does at start-up, so that the first control period is not
+// charged with the page faults of fresh memory.
+void warm_up(const scenario::Scenario& s, const View& view, const EgoKinematics& ego,
+             PlannerKind planner, SafeDmdp& safe, dmdp::Planner& paper_planner) {
+  if (planner != PlannerKind::kDmdp) return;
+  if (s.planner.model == scenario::PlannerModel::kPaper)
+    paper_planner.plan(make_paper_problem(s, ego, measured(s, view.samples()), false),
+                       s.planner.lattice);
+  else
+    safe.warm_up(view.samples(), ego);
+}
+
+// Every step has one sample a vehicle of the run (those that appeared after it: absent).
+void pad_vehicles(Run& run) {
+  for (StepRecord& r : run.steps) r.vehicles.resize(run.vehicles.size(), absent_sample());
+}
+
+}  // namespace
+
 Run simulate(const scenario::Scenario& s, const SimOptions& options) {
+  const std::unique_ptr<World> world = internal_world(s);
+  return simulate(s, *world, options);
+}
+
+std::unique_ptr<World> internal_world(const scenario::Scenario& s) {
+  return std::make_unique<InternalWorld>(s);
+}
+
+Run simulate(const scenario::Scenario& s, World& world, const SimOptions& options) {
   Run run;
   run.scenario_name = s.name;
   run.planner = options.planner;
   const double T = s.planner.control_period_s;
-  std::vector<VehicleMotion> motions;
-  for (const auto& v : s.vehicles) motions.emplace_back(v);
+  const bool world_driver = options.planner == PlannerKind::kWorldDriver;
+  if (world_driver != world.drives_ego()) {
+    run.end = EndReason::kPlannerError;
+    run.error = world_driver ? "this world has no driver of its own for the ego"
+                             : "this world drives the ego itself: use its own driver";
+    return run;
+  }
+  Observation obs = world.start();
   LoopState st;
-  st.ego = {s.ego.a_mps2, s.ego.v_mps, s.ego.l_m};
-  const bool dmdp_ego = options.planner == PlannerKind::kDmdp;
-  const bool paper = s.planner.model == scenario::PlannerModel::kPaper;
-  SafeDmdp safe(s);
+  st.ego = obs.ego;
+  View view(s);
+  view.update(world.vehicles(), obs.vehicles);
+  SafeDmdp safe(view.scenario());
   dmdp::Planner paper_planner;
-  // Warm-up, not timed and not used: the planner allocates and touches its buffers once, as a
-  // vehicle's planner does at start-up, so the first control period is not charged with the
-  // page faults of fresh memory.
-  if (dmdp_ego && !paper) safe.warm_up(samples_at(motions, 0.0), st.ego);
-  if (dmdp_ego && paper)
-    paper_planner.plan(make_paper_problem(s, st.ego, measured(s, samples_at(motions, 0.0)), false),
-                       s.planner.lattice);
+  warm_up(view.scenario(), view, st.ego, options.planner, safe, paper_planner);
   const long max_steps = static_cast<long>(std::ceil(s.sim.duration_s / T - 1e-9));
 
   for (long k = 0;; ++k) {
@@ -406,25 +548,36 @@ Run simulate(const scenario::Scenario& s, const SimOptions& options) {
     r.a_mps2 = st.ego.a_mps2;
     r.v_mps = st.ego.v_mps;
     r.l_m = st.ego.l_m;
-    r.vehicles = samples_at(motions, r.t_s);
-    if (observe(s, run, r, st, k, max_steps)) {
+    r.vehicles = view.samples();
+    const bool ends = world_events(obs, run, r, st, world_driver) ||
+                      observe(view.scenario(), run, r, st, k, max_steps, !world_driver);
+    if (r.collision_with >= 0 && obs.collision_with < 0)
+      r.collision_with = view.world_index(r.collision_with);
+    if (ends) {
+      r.vehicles = obs.vehicles;
       run.steps.push_back(std::move(r));
       break;
     }
     r.planned = true;
-    std::optional<EgoKinematics> next;
-    if (!dmdp_ego) next = idm_decide_step(s, r, st);
-    else if (paper) next = paper_decide(s, paper_planner, r, st, run, options);
-    else next = safe.decide(k, max_steps, r, st, run, options);
+    std::optional<EgoKinematics> next = st.ego;
+    if (world_driver) r.decision = Decision::kWorldDriver;
+    else next = decide(view.scenario(), k, max_steps, r, st, run, options, safe, paper_planner);
+    r.vehicles = obs.vehicles;  // the record holds every vehicle of the world, in its order
     if (!next) {
       run.end = EndReason::kPlannerError;
       r.planned = false;
       run.steps.push_back(std::move(r));
       break;
     }
+    const bool merges_now = run.merge.merged && run.merge.step == static_cast<int>(run.steps.size());
     run.steps.push_back(std::move(r));
-    st.ego = *next;
+    obs = world.advance({*next, merges_now});
+    if (world_driver) run.steps.back().j_mps3 = (obs.ego.a_mps2 - st.ego.a_mps2) / T;
+    st.ego = obs.ego;
+    view.update(world.vehicles(), obs.vehicles);
   }
+  run.vehicles = world.vehicles();
+  pad_vehicles(run);
   return run;
 }
 

@@ -1,27 +1,34 @@
 #include "merge/study/planner_config.hpp"
 
+#include <exception>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
+
+#include "merge/sumo/sim_world.hpp"
 
 namespace merge::study {
 
 std::string PlannerConfig::label() const {
   if (kind == sim::PlannerKind::kIdm) return "idm";
+  if (kind == sim::PlannerKind::kWorldDriver) return "sumo";
   if (model == scenario::PlannerModel::kPaper) return "dmdp-paper";
   return prediction.kind == scenario::PredictionKind::kBoundedAcceleration ? "dmdp-bounded" : "dmdp";
 }
 
 PlannerConfig parse_planner(const std::string& name) {
   PlannerConfig p;
-  if (name == "idm" ) {
+  if (name == "idm") {
     p.kind = sim::PlannerKind::kIdm;
+  } else if (name == "sumo") {
+    p.kind = sim::PlannerKind::kWorldDriver;
   } else if (name == "paper") {
     p.model = scenario::PlannerModel::kPaper;
   } else if (name == "bounded") {
     p.prediction.kind = scenario::PredictionKind::kBoundedAcceleration;
   } else if (name != "safe" && name != "dmdp") {
     throw std::invalid_argument("unknown planner '" + name +
-                                "' (safe, bounded, paper or idm)");
+                                "' (safe, dmdp, bounded, paper, idm or sumo)");
   }
   return p;
 }
@@ -35,17 +42,45 @@ std::vector<PlannerConfig> parse_planner_list(const std::string& list) {
 }
 
 scenario::Scenario configured(scenario::Scenario s, const PlannerConfig& p) {
-  if (p.kind == sim::PlannerKind::kIdm) return s;
+  if (p.kind != sim::PlannerKind::kDmdp) return s;
   s.planner.model = p.model;
   s.planner.prediction = p.prediction;
   return s;
 }
 
+namespace {
+
+// A run that ended before its first step.
+sim::Run failed_run(const scenario::Scenario& s, const PlannerConfig& p, sim::EndReason end,
+                    std::string error) {
+  sim::Run run;
+  run.scenario_name = s.name;
+  run.planner = p.kind;
+  run.end = end;
+  run.error = std::move(error);
+  return run;
+}
+
+}  // namespace
+
 sim::Run run_planner(const scenario::Scenario& s, const PlannerConfig& p,
                      const sim::SimOptions& hooks) {
   sim::SimOptions o = hooks;
   o.planner = p.kind;
-  return sim::simulate(configured(s, p), o);
+  const scenario::Scenario c = configured(s, p);
+  if (c.traffic.engine == scenario::TrafficEngine::kInternal) {
+    if (p.kind != sim::PlannerKind::kWorldDriver) return sim::simulate(c, o);
+    return failed_run(c, p, sim::EndReason::kPlannerError,
+                      "the sumo planner is SUMO's own driver: it needs traffic.engine=sumo");
+  }
+  const auto driver = p.kind == sim::PlannerKind::kWorldDriver ? sumo::EgoDriver::kSumo
+                                                                : sumo::EgoDriver::kExternal;
+  try {
+    sumo::SimWorld world(c, driver);
+    return sim::simulate(c, world, o);
+  } catch (const std::exception& e) {
+    return failed_run(c, p, sim::EndReason::kWorldError, std::string("SUMO: ") + e.what());
+  }
 }
 
 }  // namespace merge::study

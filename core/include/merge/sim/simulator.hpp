@@ -1,14 +1,17 @@
 #pragma once
 // The closed-loop simulator (docs/simulation.md). Every control period T (scenario
 // planner.control_period_s, 0.1 s by default):
-//   1. the vehicles' states are measured (exact, from their behaviour);
+//   1. the world (world.hpp) measures the vehicles: the internal world exactly, from their
+//      behaviours; another engine (the SUMO layer) from its own simulation;
 //   2. the merge rule (merge_rule.hpp), the collision check and the stop rules are applied;
 //   3. the ego's planner decides: the DMDP ego (safe model) plans from its exact state with the
 //      predicted vehicles and executes the first motion that verifies (committed_plan.hpp): the
 //      new plan, else the committed one, else a relaxed plan, else a backup speed change; the
 //      paper model executes every feasible new plan and brakes otherwise; the IDM baseline
 //      commands an acceleration held for T;
-//   4. the ego is integrated exactly over T (constant jerk), never below v = 0.
+//   4. the world moves the ego over T as commanded (internal: exactly, constant jerk, never
+//      below v = 0) and changes its lane at the merge. A world with its own driver (SUMO's)
+//      drives the ego instead: the loop only records and judges.
 // Before and after the merge the ego stays under control until the run ends.
 #include <cstdint>
 #include <functional>
@@ -21,11 +24,14 @@
 #include "merge/sim/kinematics.hpp"
 #include "merge/sim/merge_rule.hpp"
 #include "merge/sim/prediction.hpp"
+#include "merge/sim/world.hpp"
 
 namespace merge::sim {
 
-enum class PlannerKind { kDmdp, kIdm };
-const char* to_string(PlannerKind k);  // "dmdp", "idm"
+/// Who drives the ego: the DMDP planner, the IDM baseline, or the world's own driver (the SUMO
+/// world: SUMO's Krauss and LC2013).
+enum class PlannerKind { kDmdp, kIdm, kWorldDriver };
+const char* to_string(PlannerKind k);  // "dmdp", "idm", "world"
 
 /// What the ego executed at a control step.
 enum class Decision {
@@ -38,6 +44,7 @@ enum class Decision {
   kUnverified,   // DMDP: nothing verified; the motion that stays safe longest
   kBraking,      // DMDP paper model: no feasible plan, the firmest braking
   kIdm,          // the IDM baseline's command
+  kWorldDriver,  // the world's own driver moved the ego
   kNone,         // no decision (the last record)
 };
 const char* to_string(Decision d);
@@ -59,7 +66,7 @@ struct StepRecord {
   Decision decision = Decision::kNone;
   double plan_ms = 0;      // [ms] planner time (DMDP: PlanStats::total_ms of the new plan; IDM: measured)
   std::int64_t states = 0; // DMDP: PlanStats::states
-  std::vector<VehicleSample> vehicles;  // every vehicle, in scenario order
+  std::vector<VehicleSample> vehicles;  // every vehicle, in Run::vehicles order (absent: NaN)
 };
 
 /// When and how the ego merged.
@@ -77,6 +84,8 @@ enum class EndReason {
   kLaneEnd,       // reached the lane end unmerged (a violation)
   kCollision,     // merged, and its body overlapped another vehicle's
   kPlannerError,  // the DMDP planner refused a request (status not ok): see Run::error
+  kLeftWorld,     // the ego left the world's road (its downstream end)
+  kWorldError,    // the world failed (another engine's error): see Run::error
 };
 const char* to_string(EndReason r);
 
@@ -84,9 +93,13 @@ struct Run {
   std::string scenario_name;
   PlannerKind planner = PlannerKind::kDmdp;
   std::vector<StepRecord> steps;   // t = 0, T, 2T, ...; the last one has planned = false
+  /// The vehicles of StepRecord::vehicles, in that order: the scenario's with the internal
+  /// world, every vehicle the world showed (first appearance first) with another engine. Empty
+  /// in a hand-made Run: then the scenario's (run_vehicles).
+  std::vector<scenario::Vehicle> vehicles;
   MergeEvent merge;
   EndReason end = EndReason::kDuration;
-  std::string error;               // planner refusal message (kPlannerError)
+  std::string error;               // planner refusal or world failure message
   int fallbacks = 0;               // DMDP plans that were not feasible
   double first_fallback_t_s = -1;  // [s] first of them, -1 none
   int kept_plans = 0;              // feasible plans set aside for the committed motion
@@ -97,7 +110,7 @@ struct Run {
   int braking_steps = 0;           // paper model: steps of the firmest braking
   bool failed() const {
     return end == EndReason::kPlannerError || end == EndReason::kLaneEnd ||
-           end == EndReason::kCollision;
+           end == EndReason::kCollision || end == EndReason::kWorldError;
   }
 };
 
@@ -115,7 +128,16 @@ std::vector<VehicleSample> initial_samples(const scenario::Scenario& s);
 /// during the run: for figures, benchmarks and tests).
 dmdp::Problem problem_at(const scenario::Scenario& s, const StepRecord& r);
 
-/// Runs the closed loop. Never throws for a valid scenario.
+/// The vehicles of the run's steps: Run::vehicles, or the scenario's when that is empty.
+const std::vector<scenario::Vehicle>& run_vehicles(const Run& run, const scenario::Scenario& s);
+
+/// Runs the closed loop in the internal world. Never throws for a valid scenario.
 Run simulate(const scenario::Scenario& s, const SimOptions& options = {});
+
+/// Runs the closed loop in `world` (started here). The planners see, at each step, the vehicles
+/// the world has on the road; options.planner kWorldDriver needs a world that drives the ego,
+/// the others one that does not (else the run ends at once with kPlannerError). Exceptions of
+/// the world pass through.
+Run simulate(const scenario::Scenario& s, World& world, const SimOptions& options = {});
 
 }  // namespace merge::sim

@@ -1,7 +1,8 @@
 #pragma once
 // Which planner drives the ego in a run: the DMDP planner (safe model with constant-speed or
-// bounded prediction, or the paper's model) or the IDM baseline. One run function for every
-// front end (compare, batch, safety campaigns): run_planner.
+// bounded prediction, or the paper's model), the IDM baseline, or SUMO's own driver. One run
+// function for every front end (simulate, compare, batch, safety campaigns): run_planner, which
+// also chooses the world from the scenario's traffic block (internal, or SUMO).
 #include <string>
 #include <vector>
 
@@ -15,11 +16,12 @@ struct PlannerConfig {
   scenario::PlannerModel model = scenario::PlannerModel::kSafe;
   scenario::PredictionSettings prediction;  // the safe model's
 
-  /// "dmdp" (safe model, constant speed), "dmdp-bounded", "dmdp-paper", "idm".
+  /// "dmdp" (safe model, constant speed), "dmdp-bounded", "dmdp-paper", "idm", "sumo".
   std::string label() const;
 };
 
-/// Parses "safe", "bounded", "paper" or "idm" (comma-separated: a list). Throws
+/// Parses "safe" (or "dmdp"), "bounded", "paper", "idm" or "sumo" (SUMO's own driver; needs
+/// traffic.engine "sumo") (comma-separated: a list). Throws
 /// std::invalid_argument naming the item.
 PlannerConfig parse_planner(const std::string& name);
 std::vector<PlannerConfig> parse_planner_list(const std::string& list);
@@ -27,7 +29,10 @@ std::vector<PlannerConfig> parse_planner_list(const std::string& list);
 /// The scenario with the configuration's model and prediction (IDM: unchanged).
 scenario::Scenario configured(scenario::Scenario s, const PlannerConfig& p);
 
-/// One closed-loop run of the scenario with the configuration.
+/// One closed-loop run of the scenario with the configuration, in the world of its traffic block:
+/// the internal simulator, or SUMO (merge/sumo/sim_world.hpp; a SUMO failure ends the run with
+/// EndReason::kWorldError and SUMO's message). The sumo planner on the internal engine ends at
+/// once with kPlannerError, saying so.
 sim::Run run_planner(const scenario::Scenario& s, const PlannerConfig& p,
                      const sim::SimOptions& hooks = {});
 
