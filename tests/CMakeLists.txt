@@ -52,7 +52,7 @@ if(TARGET merge-studio)
 endif()
 # The SUMO layer: generation and the child process without SUMO; real co-simulations when it is
 # built with SUMO (the tests that need it skip, saying so, otherwise).
-merge_add_test_suite(test_sumo sumo LIBS merge_sumo)
+merge_add_test_suite(test_sumo sumo LIBS merge_study)
 if(TARGET merge-studio-sumo-worker)
   add_dependencies(test_sumo merge-studio-sumo-worker)
   target_compile_definitions(test_sumo PRIVATE MERGE_TEST_WITH_SUMO=1)

@@ -5,6 +5,7 @@
 
 #include "cli/command.hpp"
 #include "cli/common.hpp"
+#include "cli/planner_summary.hpp"
 #include "cli/summary.hpp"
 #include "merge/scenario/scenario_io.hpp"
 #include "merge/sim/simulator.hpp"
@@ -15,7 +16,7 @@ namespace {
 
 const char* kHelp =
     "usage: merge-studio batch DIR|FILE... [--set key=v1[,v2...] ...] [--planner LIST]\n"
-    "                                      [--out summary.csv|summary.json]\n"
+    "                                      [--out summary.csv|summary.json] [--summary FILE.md]\n"
     "\n"
     "Closed-loop runs of many scenarios (a DIR means every *.json in it, sorted) over the\n"
     "cartesian product of the --set sweeps, with a progress bar on stderr and a summary of\n"
@@ -25,8 +26,12 @@ const char* kHelp =
     "                    (planner.lattice.gamma, vehicles.1.v_mps, /sim/duration_s), values are\n"
     "                    JSON, comma-separated; e.g. --set planner.lattice.gamma=0.9,0.95,0.99\n"
     "  --planner LIST    comma-separated from: safe or dmdp (default: the DMDP planner as the file\n"
-    "                    sets it), bounded, paper, idm; both = dmdp,idm\n"
+    "                    sets it), bounded, paper, idm, sumo (SUMO's own driver; with\n"
+    "                    traffic.engine=sumo); both = dmdp,idm\n"
     "  --out FILE        summary file (.csv or .json)\n"
+    "  --summary FILE    also a Markdown table per planner and sweep value, the seeds\n"
+    "                    (traffic.seed) pooled: merged, collisions, lane-end stops, min TTC,\n"
+    "                    merge time, RMS jerk (\"-\": stdout)\n"
     "\n"
     "Every combination is validated before anything runs. Exit status: 0 every run completed,\n"
     "1 some run failed (lane-end violation or planner refusal; the summary is still written),\n"
@@ -41,7 +46,7 @@ void progress(std::size_t done, std::size_t total, const std::string& what) {
 }
 
 int run_batch(const std::vector<std::string>& args) {
-  const ParsedArgs p = parse_args(args, {"set", "planner", "out"});
+  const ParsedArgs p = parse_args(args, {"set", "planner", "out", "summary"});
   if (p.positional.empty()) throw UsageError("batch wants a DIR or scenario FILEs");
   std::string list = p.get("planner").value_or("dmdp");
   if (list == "both") list = "dmdp,idm";
@@ -97,6 +102,8 @@ int run_batch(const std::vector<std::string>& args) {
     if (run.end == sim::EndReason::kPlannerError) {
       std::cerr << "\n" << jobs[i].file << ": planner refused a request: " << run.error << "\n";
     }
+    if (run.end == sim::EndReason::kWorldError)
+      std::cerr << "\n" << jobs[i].file << " [" << jobs[i].overrides << "]: " << run.error << "\n";
     rows.push_back({jobs[i].file, jobs[i].s.name, jobs[i].planner.label(), jobs[i].overrides,
                     sim::compute_metrics(run, study::configured(jobs[i].s, jobs[i].planner))});
   }
@@ -117,6 +124,7 @@ int run_batch(const std::vector<std::string>& args) {
             << " reached the lane end unmerged, " << collisions << " collided), " << fell_back
             << " used a fallback\n";
   write_output(out, json_out ? json_table(rows) : csv_table(rows));
+  if (const auto summary = p.get("summary")) write_output(*summary, planner_summary_markdown(rows, "traffic.seed"));
   return failed ? kExitFailed : kExitOk;
 }
 

@@ -60,6 +60,7 @@ Episode make_episode(const scenario::Scenario& s, const scenario::TrafficSpec& t
   e.cooperation = t.cooperation;
   e.clear_gap_s = t.car_following.tau_s;
   e.clear_gap_m = t.car_following.min_gap_m;
+  e.clear_decel_mps2 = t.car_following.decel_mps2;
   for (const auto& v : s.vehicles) e.vehicles.push_back({v.id, 1, v.l_m, v.v_mps, v.length_m});
   e.ego = {"ego", 0, s.ego.l_m, s.ego.v_mps, s.ego.length_m};
   return e;

@@ -73,12 +73,14 @@ sim::Observation SimWorld::observe(const WorldState& w, double commanded_a_mps2)
   o.ego_left = !w.ego_present;
   o.ego_changed_lane = w.ego_present && w.ego.lane >= 1;
   o.stopped_at_lane_end = w.ego_stopped_at_lane_end;
+  // The target lane, or the lane SUMO's driver moved the ego to after it.
+  const int lane = std::max(1, w.ego_present ? w.ego.lane : 1);
   std::vector<std::pair<int, sim::VehicleSample>> seen;
   for (const VehicleState& v : w.vehicles) {
     const bool other = std::any_of(w.collisions.begin(), w.collisions.end(), [&](const Collision& c) {
       return (c.collider == v.id && c.victim == w.ego.id) || (c.victim == v.id && c.collider == w.ego.id);
     });
-    const bool sensed = v.lane == 1 && std::abs(v.l_m - ego_.l_m) <= kSensingRangeM;
+    const bool sensed = v.lane == lane && std::abs(v.l_m - ego_.l_m) <= kSensingRangeM;
     if (!sensed && !other) continue;
     const int i = index_of(v);
     seen.push_back({i, {v.l_m, v.v_mps, v.a_mps2}});

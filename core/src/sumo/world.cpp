@@ -56,12 +56,30 @@ fs::path make_temp_dir() {
 
 bool is_flow_vehicle(const std::string& id) { return id.rfind("flow", 0) == 0; }
 
-/// Flow vehicles on p's lane whose body comes closer to p's body than `gap_m`.
-std::vector<std::string> in_the_way(const WorldState& w, const Placement& p, double gap_m) {
+/// [m] the bumper gap a vehicle at v_rear_mps needs behind one at v_front_mps (Episode).
+double safe_gap_m(const Episode& e, double v_rear_mps, double v_front_mps) {
+  const double braking = std::max(0.0, v_rear_mps * v_rear_mps - v_front_mps * v_front_mps);
+  return e.clear_gap_m + e.clear_gap_s * v_rear_mps + braking / (2.0 * e.clear_decel_mps2);
+}
+
+/// How much room the placed vehicles are given: the safe gap times `scale`, on their own lane
+/// and, with `beside`, on the main lanes next to it too.
+struct Clearance {
+  double scale = 1.0;
+  bool beside = false;
+};
+
+/// Flow vehicles closer to p than the clearance.
+std::vector<std::string> in_the_way(const Episode& e, const WorldState& w, const Placement& p,
+                                    Clearance c) {
+  const double scale = c.scale;
   std::vector<std::string> out;
   for (const auto& v : w.vehicles) {
-    if (!is_flow_vehicle(v.id) || v.lane != p.lane) continue;
-    const bool apart = v.l_m - v.length_m > p.l_m + gap_m || v.l_m < p.l_m - p.length_m - gap_m;
+    const bool near_lane = v.lane == p.lane || (c.beside && v.lane >= 1 && std::abs(v.lane - p.lane) == 1);
+    if (!is_flow_vehicle(v.id) || !near_lane) continue;
+    const bool apart = v.l_m > p.l_m
+                           ? v.l_m - v.length_m - p.l_m >= scale * safe_gap_m(e, p.v_mps, v.v_mps)
+                           : p.l_m - p.length_m - v.l_m >= scale * safe_gap_m(e, v.v_mps, p.v_mps);
     if (!apart) out.push_back(v.id);
   }
   return out;
@@ -245,10 +263,10 @@ protocol::Placement sumo_placement(const Network& n, const Placement& p, const c
 }
 
 /// Placing the listed vehicles and the ego: flow vehicles in their way go first.
-protocol::InsertRequest placements(const Episode& e, const WorldState& warm) {
+protocol::InsertRequest placements(const Episode& e, const WorldState& warm, Clearance c) {
   protocol::InsertRequest r;
   auto place = [&](const Placement& p, const char* type, double max_speed, bool external) {
-    for (auto& id : in_the_way(warm, p, e.clear_gap_m + e.clear_gap_s * p.v_mps))
+    for (auto& id : in_the_way(e, warm, p, c))
       if (std::find(r.remove.begin(), r.remove.end(), id) == r.remove.end()) r.remove.push_back(id);
     r.add.push_back(sumo_placement(e.network, p, type, max_speed, external));
   };
@@ -266,16 +284,29 @@ WorldState World::load(const Episode& e) {
   if (m.pid < 0) m.start_worker();
   m.episode.reset();
   const double t = m.options.load_timeout_s;
-  protocol::Snapshot s = m.request(Type::kStart, protocol::encode(protocol::StartRequest{sumo_arguments(e)}), t, "start");
-  if (e.warmup_steps > 0) s = m.request(Type::kAdvance, protocol::encode_steps(e.warmup_steps), t, "the warm-up");
-  const WorldState warm = map_snapshot(e.network, s, kEgoId, 0.0);
-  protocol::InsertRequest ins;
-  try {
-    ins = placements(e, warm);
-  } catch (const std::out_of_range& err) {
-    throw WorldError(std::string("cannot place a vehicle on the SUMO road: ") + err.what());
+  protocol::Snapshot s;
+  // SUMO's insertion check may want more room than the safe gap on the vehicle's lane (a vehicle
+  // beside it, on the next lane, can block it too): the episode is started again with the main
+  // lanes next to the placed vehicles cleared as well, then with the gaps doubled.
+  const Clearance tries[] = {{1.0, false}, {1.0, true}, {2.0, true}};
+  for (const Clearance& clearance : tries) {
+    s = m.request(Type::kStart, protocol::encode(protocol::StartRequest{sumo_arguments(e)}), t, "start");
+    if (e.warmup_steps > 0) s = m.request(Type::kAdvance, protocol::encode_steps(e.warmup_steps), t, "the warm-up");
+    const WorldState warm = map_snapshot(e.network, s, kEgoId, 0.0);
+    protocol::InsertRequest ins;
+    try {
+      ins = placements(e, warm, clearance);
+    } catch (const std::out_of_range& err) {
+      throw WorldError(std::string("cannot place a vehicle on the SUMO road: ") + err.what());
+    }
+    try {
+      s = m.request(Type::kInsert, protocol::encode(ins), t, "placing the vehicles");
+      break;
+    } catch (const WorldError& err) {
+      const bool no_room = std::string(err.what()).find("could not be inserted") != std::string::npos;
+      if (!no_room || &clearance == &tries[2] || m.pid < 0) throw;
+    }
   }
-  s = m.request(Type::kInsert, protocol::encode(ins), t, "placing the vehicles");
   m.episode = e;
   m.t0_s = s.t_s;
   m.last = map_snapshot(e.network, s, kEgoId, m.t0_s);

@@ -36,8 +36,12 @@ struct Episode {
   Placement ego;                    // on lane 0 (the ramp, or the acceleration lane)
   EgoDriver driver = EgoDriver::kExternal;
   scenario::Cooperation cooperation;
-  double clear_gap_s = 1.0;      // [s] flow vehicles closer to a listed vehicle than
-  double clear_gap_m = 2.5;      //     clear_gap_m + clear_gap_s v are removed when it is placed
+  // Flow vehicles closer to a placed vehicle than its safe gap are removed when it is placed:
+  // the rear one of the two at speed v_r, the front one at v_f, the bumper gap must be at least
+  // clear_gap_m + clear_gap_s v_r + max(0, v_r^2 - v_f^2) / (2 clear_decel_mps2).
+  double clear_gap_s = 1.0;         // [s]
+  double clear_gap_m = 2.5;         // [m]
+  double clear_decel_mps2 = 4.5;    // [m/s^2]
 };
 
 /// How far the generated road reaches beyond the scenario's positions [m].

@@ -2,8 +2,9 @@
 // The closed loop's world (merge/sim/world.hpp) run by SUMO (docs/sumo.md, "The closed loop"):
 // one episode of the scenario and its traffic block in a World (child process).
 //
-// - The vehicles the planners see: every vehicle on the target lane (road lane 1) whose front
-//   is within kSensingRangeM of the ego's, ahead or behind. A vehicle appears in vehicles() the
+// - The vehicles the planners see: every vehicle on the target lane (road lane 1; for SUMO's
+//   driver, which may change lanes again after the merge, the ego's lane once it has left the
+//   acceleration lane) whose front is within kSensingRangeM of the ego's, ahead or behind. A vehicle appears in vehicles() the
 //   first time it is seen and keeps its index; at a step where it is not seen (not yet inserted,
 //   out of range, on another lane, gone downstream) its sample is absent (NaN).
 // - The ego driven from outside: each SUMO step of the period gets the speed the commanded
