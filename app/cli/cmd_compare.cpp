@@ -1,4 +1,4 @@
-// merge-studio compare FILE...: both planners on every scenario, a metrics table.
+// merge-studio compare FILE...: the planners on every scenario, a metrics table.
 #include <iostream>
 
 #include "cli/command.hpp"
@@ -21,13 +21,15 @@ const char* kHelp =
     "  --planners LIST  comma-separated from: safe (the DMDP planner as the file sets it; the\n"
     "                   safe model by default), bounded (the safe model with bounded-acceleration\n"
     "                   prediction), paper (the paper's closed loop, to see what the safety\n"
-    "                   additions change), idm; default safe,idm\n"
+    "                   additions change), idm, sumo (SUMO's own driver: with\n"
+    "                   traffic.engine=sumo, docs/sumo.md); default safe,idm\n"
     "  --format F       markdown (default), csv or json\n"
     "  --out FILE       write the table there (atomically) instead of stdout\n"
     "  --set key=value  override a field of every scenario (repeatable)\n"
     "\n"
     "Every file is validated before anything runs. Exit status: 0 every run completed (lane-end\n"
-    "violations are results, shown in the table), 1 a planner refused a request, 2 bad input.\n";
+    "violations are results, shown in the table), 1 a planner refused a request or SUMO failed,\n"
+    "2 bad input.\n";
 
 int run_compare(const std::vector<std::string>& args) {
   const ParsedArgs p = parse_args(args, {"format", "out", "set", "planners"});
@@ -51,8 +53,10 @@ int run_compare(const std::vector<std::string>& args) {
       }
       std::cerr << "compare: " << scenarios[i].name << " (" << pc.label() << ")\n";
       const sim::Run run = study::run_planner(scenarios[i], pc);
-      if (run.end == sim::EndReason::kPlannerError) {
-        std::cerr << p.positional[i] << ": planner refused a request: " << run.error << "\n";
+      if (run.end == sim::EndReason::kPlannerError || run.end == sim::EndReason::kWorldError) {
+        const bool refused = run.end == sim::EndReason::kPlannerError;
+        std::cerr << p.positional[i] << ": " << (refused ? "planner refused a request: " : "")
+                  << run.error << "\n";
         failed = true;
       }
       rows.push_back({p.positional[i], scenarios[i].name, pc.label(), "",

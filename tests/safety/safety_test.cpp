@@ -14,26 +14,14 @@
 #include "merge/scenario/scenario_io.hpp"
 #include "merge/sim/metrics.hpp"
 #include "merge/study/safety_campaign.hpp"
+#include "../sanitizers.hpp"
 
 using namespace merge;
 
 namespace {
 
-#if defined(__SANITIZE_ADDRESS__)
-constexpr bool kSanitized = true;
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-constexpr bool kSanitized = true;
-#else
-constexpr bool kSanitized = false;
-#endif
-#else
-constexpr bool kSanitized = false;
-#endif
-
-// Under the sanitizers (about 10 times slower) the same property on fewer runs; the full counts
-// run in the Release suite.
-int runs_for(int full, int divisor) { return kSanitized ? std::max(1, full / divisor) : full; }
+// Under the sanitizers the same property on fewer runs (tests/sanitizers.hpp).
+int runs_for(int full, int divisor) { return test::count_for(full, divisor); }
 
 study::PlannerConfig planner(sim::PlannerKind kind,
                                scenario::PlannerModel model = scenario::PlannerModel::kSafe,

@@ -7,32 +7,23 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <string>
 
 #include "merge/scenario/scenario_io.hpp"
 #include "merge/sim/metrics.hpp"
 #include "merge/sim/run_io.hpp"
 #include "merge/study/planner_config.hpp"
+#include "merge/study/scenario_generator.hpp"
+#include "../sanitizers.hpp"
 #include "sumo_test_util.hpp"
 
 using namespace merge;
 
 namespace {
 
-#if defined(__SANITIZE_ADDRESS__)
-constexpr bool kSanitized = true;
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-constexpr bool kSanitized = true;
-#else
-constexpr bool kSanitized = false;
-#endif
-#else
-constexpr bool kSanitized = false;
-#endif
-
-// Under the sanitizers (about 10 times slower) the same property on fewer seeds.
-int seeds_for(int full, int divisor) { return kSanitized ? std::max(1, full / divisor) : full; }
+// Under the sanitizers the same property on fewer seeds (tests/sanitizers.hpp).
+int seeds_for(int full, int divisor) { return test::count_for(full, divisor); }
 
 /// Paper scenario 1 (two listed vehicles at 80 km/h) in SUMO traffic of `flow_vph` on two lanes.
 scenario::Scenario sumo_scenario(double flow_vph, std::int64_t seed) {
@@ -47,6 +38,33 @@ study::PlannerConfig planner(const std::string& name) { return study::parse_plan
 void expect_well_formed(const sim::Run& run) {
   ASSERT_FALSE(run.steps.empty());
   for (const sim::StepRecord& r : run.steps) ASSERT_EQ(r.vehicles.size(), run.vehicles.size());
+}
+
+/// The DMDP ego on the coarse grid (docs/safety.md), so that many seeds fit the test's time.
+scenario::Scenario coarse(scenario::Scenario s) {
+  s.planner.lattice = study::reference_grid("coarse", s.planner.lattice.threads);
+  return s;
+}
+
+/// `seeds` runs of the DMDP ego at `flow_vph`: none may end in a collision the ego caused, none
+/// may fail to run.
+void expect_no_collision_caused_by_the_ego(double flow_vph, int seeds) {
+  const auto t0 = std::chrono::steady_clock::now();
+  int merged = 0, collisions = 0;
+  for (int seed = 1; seed <= seeds; ++seed) {
+    const scenario::Scenario s = coarse(sumo_scenario(flow_vph, seed));
+    const sim::Run run = study::run_planner(s, planner("dmdp"));
+    ASSERT_NE(run.end, sim::EndReason::kWorldError) << "seed " << seed << ": " << run.error;
+    ASSERT_NE(run.end, sim::EndReason::kPlannerError) << "seed " << seed << ": " << run.error;
+    const sim::Metrics m = sim::compute_metrics(run, s);
+    EXPECT_FALSE(m.safety.collision && m.safety.ego_at_fault) << "seed " << seed;
+    EXPECT_FALSE(m.lane_end_violation) << "seed " << seed;
+    merged += m.merged;
+    collisions += m.safety.collision;
+  }
+  std::printf("[ sumo ] DMDP (coarse grid) at %.0f veh/h: %d seeds, %d merged, %d collisions, %.1f s\n",
+              flow_vph, seeds, merged, collisions,
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
 }
 
 std::string run_json(const sim::Run& run, const scenario::Scenario& s, bool zero_plan_ms) {
@@ -84,7 +102,37 @@ TEST(SumoClosedLoop, TheSameSeedGivesTheSameRunByteForByte) {
   // SUMO's driver: the whole file; the DMDP planner: all but its measured planning times.
   EXPECT_EQ(run_json(study::run_planner(s, planner("sumo")), s, false),
             run_json(study::run_planner(s, planner("sumo")), s, false));
-  const scenario::Scenario d = study::configured(s, planner("dmdp"));
-  EXPECT_EQ(run_json(study::run_planner(s, planner("dmdp")), d, true),
-            run_json(study::run_planner(s, planner("dmdp")), d, true));
+  const scenario::Scenario c = coarse(s);
+  const scenario::Scenario d = study::configured(c, planner("dmdp"));
+  EXPECT_EQ(run_json(study::run_planner(c, planner("dmdp")), d, true),
+            run_json(study::run_planner(c, planner("dmdp")), d, true));
+}
+
+TEST(SumoClosedLoop, TheDmdpEgoCausesNoCollisionOver50SeedsAt1200VehPerHour) {
+  MERGE_REQUIRE_SUMO();
+  expect_no_collision_caused_by_the_ego(1200, seeds_for(50, 10));
+}
+
+TEST(SumoClosedLoop, TheDmdpEgoCausesNoCollisionOver50SeedsAt2400VehPerHour) {
+  MERGE_REQUIRE_SUMO();
+  expect_no_collision_caused_by_the_ego(2400, seeds_for(50, 10));
+}
+
+// Every scenario kept in tests/data/sumo (failures found once) runs with each planner: SUMO
+// places its vehicles, and no collision is recorded.
+TEST(SumoClosedLoop, RegressionScenariosRun) {
+  MERGE_REQUIRE_SUMO();
+  const std::filesystem::path dir = std::string(MERGE_SOURCE_DIR) + "/tests/data/sumo";
+  int files = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    if (e.path().extension() != ".json") continue;
+    ++files;
+    const scenario::Scenario s = coarse(scenario::load_scenario(e.path()));
+    for (const char* name : {"dmdp", "idm", "sumo"}) {
+      const sim::Run run = study::run_planner(s, planner(name));
+      EXPECT_NE(run.end, sim::EndReason::kWorldError) << e.path() << " " << name << ": " << run.error;
+      EXPECT_FALSE(sim::compute_metrics(run, s).safety.collision) << e.path() << " " << name;
+    }
+  }
+  EXPECT_GT(files, 0);
 }
