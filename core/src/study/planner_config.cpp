@@ -1,6 +1,7 @@
 #include "merge/study/planner_config.hpp"
 
 #include <exception>
+#include <memory>
 #include <sstream>
 #include <stdexcept>
 #include <utility>
@@ -50,6 +51,14 @@ scenario::Scenario configured(scenario::Scenario s, const PlannerConfig& p) {
 
 namespace {
 
+// One SUMO worker a thread, reused by its runs (SUMO reloads cleanly; after a failure the next
+// load starts a new worker), stopped when the thread ends.
+sumo::World& thread_worker() {
+  thread_local std::unique_ptr<sumo::World> worker;
+  if (!worker) worker = std::make_unique<sumo::World>();
+  return *worker;
+}
+
 // A run that ended before its first step.
 sim::Run failed_run(const scenario::Scenario& s, const PlannerConfig& p, sim::EndReason end,
                     std::string error) {
@@ -76,7 +85,7 @@ sim::Run run_planner(const scenario::Scenario& s, const PlannerConfig& p,
   const auto driver = p.kind == sim::PlannerKind::kWorldDriver ? sumo::EgoDriver::kSumo
                                                                 : sumo::EgoDriver::kExternal;
   try {
-    sumo::SimWorld world(c, driver);
+    sumo::SimWorld world(c, driver, &thread_worker());
     return sim::simulate(c, world, o);
   } catch (const std::exception& e) {
     return failed_run(c, p, sim::EndReason::kWorldError, std::string("SUMO: ") + e.what());

@@ -6,10 +6,11 @@
 
 namespace merge::sumo {
 
-SimWorld::SimWorld(const scenario::Scenario& s, EgoDriver driver, const EpisodeFiles& files,
-                   WorldOptions options)
+SimWorld::SimWorld(const scenario::Scenario& s, EgoDriver driver, sumo::World* worker,
+                   const EpisodeFiles& files, WorldOptions options)
     : episode_(make_episode(s, s.traffic, driver, files)),
       options_(std::move(options)),
+      world_(worker),
       period_s_(s.planner.control_period_s),
       steps_per_period_(std::max(1, static_cast<int>(std::lround(period_s_ / s.traffic.step_s)))) {
   initial_a_mps2_ = s.ego.a_mps2;
@@ -18,7 +19,10 @@ SimWorld::SimWorld(const scenario::Scenario& s, EgoDriver driver, const EpisodeF
 }
 
 sim::Observation SimWorld::start() {
-  world_ = std::make_unique<sumo::World>(options_);
+  if (!world_) {
+    own_ = std::make_unique<sumo::World>(options_);
+    world_ = own_.get();
+  }
   vehicles_.clear();
   index_.clear();
   last_ = world_->load(episode_);

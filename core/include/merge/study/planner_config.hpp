@@ -30,8 +30,9 @@ std::vector<PlannerConfig> parse_planner_list(const std::string& list);
 scenario::Scenario configured(scenario::Scenario s, const PlannerConfig& p);
 
 /// One closed-loop run of the scenario with the configuration, in the world of its traffic block:
-/// the internal simulator, or SUMO (merge/sumo/sim_world.hpp; a SUMO failure ends the run with
-/// EndReason::kWorldError and SUMO's message). The sumo planner on the internal engine ends at
+/// the internal simulator, or SUMO (merge/sumo/sim_world.hpp, in one worker process a calling
+/// thread, kept for its later runs; a SUMO failure ends the run with EndReason::kWorldError and
+/// SUMO's message). The sumo planner on the internal engine ends at
 /// once with kPlannerError, saying so.
 sim::Run run_planner(const scenario::Scenario& s, const PlannerConfig& p,
                      const sim::SimOptions& hooks = {});

@@ -31,9 +31,10 @@ inline constexpr double kSensingRangeM = 300.0;
 class SimWorld final : public sim::World {
  public:
   /// The episode of `s` with its traffic block (s.traffic); the files are built here (throws
-  /// what make_episode throws), the worker starts at start() (WorldError).
-  SimWorld(const scenario::Scenario& s, EgoDriver driver, const EpisodeFiles& files = {},
-           WorldOptions options = {});
+  /// what make_episode throws). start() loads it into `worker` (a World that may have run other
+  /// episodes: SUMO reloads cleanly), or into a worker of its own started then (WorldError).
+  SimWorld(const scenario::Scenario& s, EgoDriver driver, sumo::World* worker = nullptr,
+           const EpisodeFiles& files = {}, WorldOptions options = {});
 
   sim::Observation start() override;
   sim::Observation advance(const sim::EgoMotion& m) override;
@@ -46,7 +47,8 @@ class SimWorld final : public sim::World {
 
   Episode episode_;
   WorldOptions options_;
-  std::unique_ptr<sumo::World> world_;
+  std::unique_ptr<sumo::World> own_;
+  sumo::World* world_ = nullptr;
   double period_s_;
   int steps_per_period_;
   scenario::ZoneSpec flow_zones_;                 // the zones of vehicles the scenario does not list
