@@ -16,7 +16,8 @@ namespace {
 using namespace merge;
 
 scenario::Scenario episode(scenario::TrafficEngine engine) {
-  scenario::Scenario s = scenario::load_scenario(std::string(MERGE_SOURCE_DIR) + "/scenarios/sumo_merge.json");
+  scenario::Scenario s =
+      scenario::load_scenario(std::string(MERGE_SOURCE_DIR) + "/scenarios/sumo_merge.json");
   s.traffic.engine = engine;
   s.sim.duration_s = 40.0;
   s.sim.after_merge_s = 40.0;  // the whole 40 s, merged or not
@@ -43,7 +44,9 @@ void run_episodes(benchmark::State& state, scenario::TrafficEngine engine) {
 void BM_Episode40s_Internal(benchmark::State& state) {
   run_episodes(state, scenario::TrafficEngine::kInternal);
 }
-void BM_Episode40s_Sumo(benchmark::State& state) { run_episodes(state, scenario::TrafficEngine::kSumo); }
+void BM_Episode40s_Sumo(benchmark::State& state) {
+  run_episodes(state, scenario::TrafficEngine::kSumo);
+}
 
 }  // namespace
 

@@ -41,7 +41,8 @@ file(GLOB MERGE_SUMO_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/s
 list(FILTER MERGE_SUMO_SOURCES EXCLUDE REGEX "protocol\\.cpp$")
 add_library(merge_sumo STATIC ${MERGE_SUMO_SOURCES})
 target_include_directories(merge_sumo PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(merge_sumo PUBLIC merge_sim merge_scenario merge_sumo_protocol PRIVATE merge_warnings)
+target_link_libraries(merge_sumo PUBLIC merge_sim merge_scenario merge_sumo_protocol
+                                 PRIVATE merge_warnings)
 
 # study/: random scenarios, safety campaigns, the planners on a scenario in the world its traffic
 # block names (depends on sim and sumo)

@@ -124,7 +124,8 @@ int run_batch(const std::vector<std::string>& args) {
             << " reached the lane end unmerged, " << collisions << " collided), " << fell_back
             << " used a fallback\n";
   write_output(out, json_out ? json_table(rows) : csv_table(rows));
-  if (const auto summary = p.get("summary")) write_output(*summary, planner_summary_markdown(rows, "traffic.seed"));
+  if (const auto summary = p.get("summary"))
+    write_output(*summary, planner_summary_markdown(rows, "traffic.seed"));
   return failed ? kExitFailed : kExitOk;
 }
 

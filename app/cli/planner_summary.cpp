@@ -75,7 +75,8 @@ std::string planner_summary_markdown(const std::vector<SummaryRow>& rows,
   for (const auto& key : order) {
     const Pool& p = pools[key];
     const int ran = p.runs - p.errors;
-    const double smallest = p.ttc_s.empty() ? NAN : *std::min_element(p.ttc_s.begin(), p.ttc_s.end());
+    const double smallest =
+        p.ttc_s.empty() ? NAN : *std::min_element(p.ttc_s.begin(), p.ttc_s.end());
     os << "| " << (key.first.empty() ? "-" : key.first) << " | " << key.second << " | " << p.runs
        << " | " << percent(p.merged, ran) << " | " << p.collisions << " (" << p.at_fault << ") | "
        << p.lane_end << " | " << p.errors << " | " << fixed(smallest, 2) << " / "

@@ -78,7 +78,9 @@ std::string run_json(const sim::Run& run, const scenario::Scenario& s, bool zero
 
 TEST(SumoClosedLoop, EachPlannerRunsInSumoTrafficAt1200VehPerHour) {
   MERGE_REQUIRE_SUMO();
-  const scenario::Scenario s = sumo_scenario(1200, 1);
+  // The DMDP ego on the shipped grid R1 (under the sanitizers on the coarse grid).
+  const scenario::Scenario r1 = sumo_scenario(1200, 1);
+  const scenario::Scenario s = test::kSanitized ? coarse(r1) : r1;
   for (const char* name : {"dmdp", "idm", "sumo"}) {
     const auto t0 = std::chrono::steady_clock::now();
     const sim::Run run = study::run_planner(s, planner(name));

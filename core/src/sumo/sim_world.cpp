@@ -81,9 +81,11 @@ sim::Observation SimWorld::observe(const WorldState& w, double commanded_a_mps2)
   const int lane = std::max(1, w.ego_present ? w.ego.lane : 1);
   std::vector<std::pair<int, sim::VehicleSample>> seen;
   for (const VehicleState& v : w.vehicles) {
-    const bool other = std::any_of(w.collisions.begin(), w.collisions.end(), [&](const Collision& c) {
-      return (c.collider == v.id && c.victim == w.ego.id) || (c.victim == v.id && c.collider == w.ego.id);
-    });
+    const auto with_ego = [&](const Collision& c) {
+      return (c.collider == v.id && c.victim == w.ego.id) ||
+             (c.victim == v.id && c.collider == w.ego.id);
+    };
+    const bool other = std::any_of(w.collisions.begin(), w.collisions.end(), with_ego);
     const bool sensed = v.lane == lane && std::abs(v.l_m - ego_.l_m) <= kSensingRangeM;
     if (!sensed && !other) continue;
     const int i = index_of(v);

@@ -75,7 +75,8 @@ std::vector<std::string> in_the_way(const Episode& e, const WorldState& w, const
   const double scale = c.scale;
   std::vector<std::string> out;
   for (const auto& v : w.vehicles) {
-    const bool near_lane = v.lane == p.lane || (c.beside && v.lane >= 1 && std::abs(v.lane - p.lane) == 1);
+    const bool beside = c.beside && v.lane >= 1 && std::abs(v.lane - p.lane) == 1;
+    const bool near_lane = v.lane == p.lane || beside;
     if (!is_flow_vehicle(v.id) || !near_lane) continue;
     const bool apart = v.l_m > p.l_m
                            ? v.l_m - v.length_m - p.l_m >= scale * safe_gap_m(e, p.v_mps, v.v_mps)

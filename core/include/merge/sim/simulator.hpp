@@ -124,8 +124,8 @@ struct SimOptions {
 /// given at the first control step.
 std::vector<VehicleSample> initial_samples(const scenario::Scenario& s);
 
-/// The problem the DMDP ego of the scenario's model was given at a recorded step (the same as
-/// during the run: for figures, benchmarks and tests).
+/// The problem the DMDP ego of the scenario's model was given at a recorded step of a run in the
+/// internal world (the same as during the run: for figures, benchmarks and tests).
 dmdp::Problem problem_at(const scenario::Scenario& s, const StepRecord& r);
 
 /// The vehicles of the run's steps: Run::vehicles, or the scenario's when that is empty.

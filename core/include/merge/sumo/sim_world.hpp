@@ -4,15 +4,18 @@
 //
 // - The vehicles the planners see: every vehicle on the target lane (road lane 1; for SUMO's
 //   driver, which may change lanes again after the merge, the ego's lane once it has left the
-//   acceleration lane) whose front is within kSensingRangeM of the ego's, ahead or behind. A vehicle appears in vehicles() the
-//   first time it is seen and keeps its index; at a step where it is not seen (not yet inserted,
-//   out of range, on another lane, gone downstream) its sample is absent (NaN).
+//   acceleration lane) whose front is within kSensingRangeM of the ego's, ahead or behind. A
+//   vehicle appears in vehicles() the first time it is seen and keeps its index; at a step where
+//   it is not seen (not yet inserted, out of range, on another lane, gone downstream) its sample
+//   is absent (NaN).
 // - The ego driven from outside: each SUMO step of the period gets the speed the commanded
 //   constant-jerk motion has at its end; the merge is changeLane at that step. The measured ego
 //   is SUMO's speed and position with the commanded acceleration.
 // - SUMO's own driver (EgoDriver::kSumo): the ego is measured entirely from SUMO; its change to
 //   the target lane is the merge.
 // - SUMO's collisions involving the ego and its wall at the lane end are reported.
+//
+// Deliberately not kept: the scripted behaviours of listed vehicles (SUMO drives them).
 #include <map>
 #include <memory>
 #include <string>
@@ -51,7 +54,7 @@ class SimWorld final : public sim::World {
   sumo::World* world_ = nullptr;
   double period_s_;
   int steps_per_period_;
-  scenario::ZoneSpec flow_zones_;                 // the zones of vehicles the scenario does not list
+  scenario::ZoneSpec flow_zones_;  // the zones of vehicles the scenario does not list
   std::map<std::string, scenario::Vehicle> listed_;
   std::vector<scenario::Vehicle> vehicles_;
   std::map<std::string, int> index_;
