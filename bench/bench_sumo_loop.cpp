@@ -2,8 +2,9 @@
 // SUMO as the world (1200 veh/h, seed 1) against the internal simulator on the same scenario
 // (its two listed vehicles only), in one run (docs/performance.md, "SUMO as the world").
 //   build/release/bench_sumo_loop [--benchmark_repetitions=3]
-// Counters: control steps and DMDP plans per episode, the planner's share of the time
-// (PlanStats::total_ms summed), vehicles seen.
+// Counters: control steps per episode, the planner's time (PlanStats::total_ms of the new plans,
+// summed), vehicles seen. BM_Episode40s_SumoWorldOnly: SUMO's own driver, no planner (the
+// world's own cost).
 #include <benchmark/benchmark.h>
 
 #include <string>
@@ -24,9 +25,10 @@ scenario::Scenario episode(scenario::TrafficEngine engine) {
   return s;
 }
 
-void run_episodes(benchmark::State& state, scenario::TrafficEngine engine) {
+void run_episodes(benchmark::State& state, scenario::TrafficEngine engine,
+                  const char* planner = "dmdp") {
   const scenario::Scenario s = episode(engine);
-  const study::PlannerConfig dmdp = study::parse_planner("dmdp");
+  const study::PlannerConfig dmdp = study::parse_planner(planner);
   double steps = 0, plan_ms = 0, vehicles = 0;
   for (auto _ : state) {
     const sim::Run run = study::run_planner(s, dmdp);
@@ -48,8 +50,14 @@ void BM_Episode40s_Sumo(benchmark::State& state) {
   run_episodes(state, scenario::TrafficEngine::kSumo);
 }
 
+// SUMO alone: its own driver drives the ego (no planner), the world's cost of the episode.
+void BM_Episode40s_SumoWorldOnly(benchmark::State& state) {
+  run_episodes(state, scenario::TrafficEngine::kSumo, "sumo");
+}
+
 }  // namespace
 
 BENCHMARK(BM_Episode40s_Internal)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
 BENCHMARK(BM_Episode40s_Sumo)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
+BENCHMARK(BM_Episode40s_SumoWorldOnly)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
 BENCHMARK_MAIN();

@@ -120,8 +120,8 @@ TEST(SumoClosedLoop, TheDmdpEgoCausesNoCollisionOver50SeedsAt2400VehPerHour) {
   expect_no_collision_caused_by_the_ego(2400, seeds_for(50, 10));
 }
 
-// Every scenario kept in tests/data/sumo (failures found once) runs with each planner: SUMO
-// places its vehicles, and no collision is recorded.
+// Every scenario kept in tests/data/sumo (failures found once, each on its own grid) runs with
+// each planner: SUMO places its vehicles, no collision, no lane-end stop.
 TEST(SumoClosedLoop, RegressionScenariosRun) {
   MERGE_REQUIRE_SUMO();
   const std::filesystem::path dir = std::string(MERGE_SOURCE_DIR) + "/tests/data/sumo";
@@ -129,11 +129,14 @@ TEST(SumoClosedLoop, RegressionScenariosRun) {
   for (const auto& e : std::filesystem::directory_iterator(dir)) {
     if (e.path().extension() != ".json") continue;
     ++files;
-    const scenario::Scenario s = coarse(scenario::load_scenario(e.path()));
+    const scenario::Scenario file = scenario::load_scenario(e.path());
+    const scenario::Scenario s = test::kSanitized ? coarse(file) : file;
     for (const char* name : {"dmdp", "idm", "sumo"}) {
       const sim::Run run = study::run_planner(s, planner(name));
       EXPECT_NE(run.end, sim::EndReason::kWorldError) << e.path() << " " << name << ": " << run.error;
-      EXPECT_FALSE(sim::compute_metrics(run, s).safety.collision) << e.path() << " " << name;
+      const sim::Metrics m = sim::compute_metrics(run, s);
+      EXPECT_FALSE(m.safety.collision) << e.path() << " " << name;
+      EXPECT_FALSE(m.lane_end_violation) << e.path() << " " << name;
     }
   }
   EXPECT_GT(files, 0);

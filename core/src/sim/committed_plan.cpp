@@ -78,6 +78,7 @@ Verification verify(const scenario::Scenario& s, const CommittedMotion& c, long 
       if (x.l_m >= s.road.lane_end_m) {
         fail(i);
         v.failing_steps += k_end - i;  // the run would end here
+        v.lane_end = true;
         return v;
       }
       merged = merge_allowed(s, x.l_m, x.v_mps, pred, tau);

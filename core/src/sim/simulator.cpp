@@ -162,7 +162,7 @@ struct Choice {
   std::optional<CommittedMotion> verified;
   Decision decision = Decision::kUnverified;
   std::optional<CommittedMotion> best_unverified;
-  Verification best_failure{false, -2, 0};
+  Verification best_failure{false, -2, 0, true};  // worse than any candidate
 
   bool offer(const scenario::Scenario& s, const Candidate& cand, long k, const LoopState& st,
              const std::vector<PredictedVehicle>& pred, long k_end) {

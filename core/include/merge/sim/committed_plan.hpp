@@ -50,9 +50,12 @@ struct Verification {
   bool ok = false;
   long failed_at = -1;    // the first control step that fails (ok: -1)
   long failing_steps = 0; // how many steps fail (inside a zone; the lane end ends the count)
+  bool lane_end = false;  // it reaches the lane end unmerged (a certain failure, not a predicted one)
 
-  /// A better motion among failing ones: fails later, then fails fewer steps.
+  /// A better motion among failing ones: one that stays before the lane end, then fails later,
+  /// then fails fewer steps.
   bool better_than(const Verification& o) const {
+    if (lane_end != o.lane_end) return o.lane_end;
     return failed_at > o.failed_at || (failed_at == o.failed_at && failing_steps < o.failing_steps);
   }
 };
