@@ -129,8 +129,7 @@ TEST(SumoClosedLoop, RegressionScenariosRun) {
   for (const auto& e : std::filesystem::directory_iterator(dir)) {
     if (e.path().extension() != ".json") continue;
     ++files;
-    const scenario::Scenario file = scenario::load_scenario(e.path());
-    const scenario::Scenario s = test::kSanitized ? coarse(file) : file;
+    const scenario::Scenario s = scenario::load_scenario(e.path());
     for (const char* name : {"dmdp", "idm", "sumo"}) {
       const sim::Run run = study::run_planner(s, planner(name));
       EXPECT_NE(run.end, sim::EndReason::kWorldError) << e.path() << " " << name << ": " << run.error;
