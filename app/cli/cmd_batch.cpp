@@ -7,6 +7,7 @@
 #include "cli/batch_shards.hpp"
 #include "cli/command.hpp"
 #include "cli/common.hpp"
+#include "cli/planner_summary.hpp"
 #include "cli/slurm_jobs.hpp"
 #include "cli/summary.hpp"
 #include "merge/scenario/scenario_io.hpp"
@@ -19,7 +20,7 @@ namespace {
 
 const char* kHelp =
     "usage: merge-studio batch DIR|FILE... [--set key=v1[,v2...] ...] [--planner LIST]\n"
-    "                                      [--out summary.csv|summary.json]\n"
+    "                                      [--out summary.csv|summary.json] [--summary FILE.md]\n"
     "       merge-studio batch ... --shard K/N --out part.json\n"
     "       merge-studio batch ... --slurm --dir SHARED_DIR [--tasks N] [--partition P]\n"
     "                              [--time-limit T] [--wait] [--only-shards LIST]\n"
@@ -32,8 +33,12 @@ const char* kHelp =
     "                    (planner.lattice.gamma, vehicles.1.v_mps, /sim/duration_s), values are\n"
     "                    JSON, comma-separated; e.g. --set planner.lattice.gamma=0.9,0.95,0.99\n"
     "  --planner LIST    comma-separated from: safe or dmdp (default: the DMDP planner as the file\n"
-    "                    sets it), bounded, paper, idm; both = dmdp,idm\n"
+    "                    sets it), bounded, paper, idm, sumo (SUMO's own driver; with\n"
+    "                    traffic.engine=sumo); both = dmdp,idm\n"
     "  --out FILE        summary file (.csv or .json)\n"
+    "  --summary FILE    also a Markdown table per planner and sweep value, the seeds\n"
+    "                    (traffic.seed) pooled: merged, collisions, lane-end stops, min TTC,\n"
+    "                    merge time, RMS jerk (\"-\": stdout; not with --shard or --slurm)\n"
     "\n"
     "Sweeps beyond one machine (docs/cluster.md):\n"
     "  --shard K/N       only the K-th of N disjoint, balanced slices of the runs (dealt in\n"
@@ -55,8 +60,8 @@ const char* kHelp =
     "1 some run failed (lane-end violation or planner refusal; the summary is still written),\n"
     "2 bad input.\n";
 
-const std::vector<std::string> kValued = {"set",  "planner",   "out",        "shard", "dir",
-                                          "tasks", "partition", "time-limit", "only-shards"};
+const std::vector<std::string> kValued = {"set",   "planner",   "out",        "summary",    "shard",
+                                          "dir",   "tasks",     "partition",  "time-limit", "only-shards"};
 const std::vector<std::string> kFlags = {"slurm", "wait"};
 // Options that shape the submission, not the sweep: the job scripts leave them out.
 const std::vector<std::string> kSubmissionOptions = {"out",        "shard", "dir",  "tasks",
@@ -129,23 +134,27 @@ std::string sweep_hash_of(const std::vector<BatchRun>& runs) {
   return sweep_hash(ids);
 }
 
-PartRun execute(const BatchRun& job, std::size_t index) {
+PartRun execute(const BatchRun& job, std::size_t index, std::vector<SummaryRow>* rows) {
   const sim::Run run = study::run_planner(job.s, job.planner);
   if (run.end == sim::EndReason::kPlannerError)
     std::cerr << "\n" << job.file << ": planner refused a request: " << run.error << "\n";
+  if (run.end == sim::EndReason::kWorldError)
+    std::cerr << "\n" << job.file << " [" << job.overrides << "]: " << run.error << "\n";
   const SummaryRow row{job.file, job.s.name, job.planner.label(), job.overrides,
                        sim::compute_metrics(run, study::configured(job.s, job.planner))};
+  rows->push_back(row);
   return {index, run_key(job.file, job.overrides, row.planner), to_json_row(row), run.failed(),
           run.end == sim::EndReason::kPlannerError ? run.error : ""};
 }
 
 std::vector<PartRun> execute_all(const std::vector<BatchRun>& runs,
-                                 const std::vector<std::size_t>& indices) {
+                                 const std::vector<std::size_t>& indices,
+                                 std::vector<SummaryRow>* rows) {
   std::vector<PartRun> done;
   for (std::size_t i = 0; i < indices.size(); ++i) {
     const BatchRun& job = runs[indices[i]];
     progress(i, indices.size(), job.s.name + " " + job.planner.label());
-    done.push_back(execute(job, indices[i]));
+    done.push_back(execute(job, indices[i], rows));
   }
   progress(indices.size(), indices.size(), "done");
   std::cerr << "\n";
@@ -191,6 +200,8 @@ int run_batch(const std::vector<std::string>& args) {
   const std::string out = p.get("out").value_or("");
   const bool json_out = summary_out_is_json(out);
   if (p.get("slurm") && p.get("shard")) throw UsageError("--slurm and --shard exclude each other");
+  if (p.get("summary") && (p.get("slurm") || p.get("shard")))
+    throw UsageError("--summary goes with a local batch, not with --shard or --slurm");
   for (const char* o : {"dir", "tasks", "partition", "time-limit", "wait", "only-shards"})
     if (!p.get("slurm") && p.get(o)) throw UsageError(std::string("--") + o + " goes with --slurm");
   const std::vector<BatchRun> runs = expand_runs(p);
@@ -206,13 +217,16 @@ int run_batch(const std::vector<std::string>& args) {
     shard = parse_shard(*s);
     indices = shard_runs(runs.size(), *shard);
   }
-  const std::vector<PartRun> done = execute_all(runs, indices);
+  std::vector<SummaryRow> rows;
+  const std::vector<PartRun> done = execute_all(runs, indices, &rows);
   std::cerr << tally_line(done);
   if (shard) {
     const BatchPart part{sweep_hash_of(runs), runs.size(), *shard, done};
     write_output(out, part_to_json(part).dump() + "\n");
   } else {
     write_output(out, json_out ? json_table(summary_rows(done)) : csv_table(summary_rows(done)));
+    if (const auto summary = p.get("summary"))
+      write_output(*summary, planner_summary_markdown(rows, "traffic.seed"));
   }
   return any_failed(done) ? kExitFailed : kExitOk;
 }
