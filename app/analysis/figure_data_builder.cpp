@@ -141,29 +141,35 @@ EgoTrack ego_track(const scenario::Scenario& s, const sim::Run& run) {
   return e;
 }
 
-// The vehicles from the longest run (they do not depend on the ego).
+// The vehicles from the longest run (with the internal world they do not depend on the ego;
+// another engine's run lists every vehicle it showed, NaN while one is not on the road).
 std::vector<VehicleTrack> vehicle_tracks(const scenario::Scenario& s,
                                          const std::vector<sim::Run>& runs) {
   const sim::Run* longest = nullptr;
   for (const auto& r : runs)
     if (longest == nullptr || r.steps.size() > longest->steps.size()) longest = &r;
-  std::vector<VehicleTrack> out;
-  for (std::size_t i = 0; i < s.vehicles.size(); ++i) {
-    VehicleTrack v;
-    v.name = s.vehicles[i].id + (s.vehicles[i].label.empty() ? "" : ": " + s.vehicles[i].label);
-    if (longest != nullptr)
-      for (const auto& st : longest->steps) {
-        if (i >= st.vehicles.size()) continue;
-        const auto z = sim::real_zones(s, st.vehicles);
-        v.t_s.push_back(st.t_s);
-        v.l_m.push_back(st.vehicles[i].l_m);
-        v.v_mps.push_back(st.vehicles[i].v_mps);
-        v.cr_m.push_back(z[i].cr_m);
-        v.pr_m.push_back(z[i].pr_m);
-        v.pf_m.push_back(z[i].pf_m);
-        v.cf_m.push_back(z[i].cf_m);
-      }
-    out.push_back(std::move(v));
+  if (longest == nullptr) return {};
+  scenario::Scenario with_run_vehicles = s;  // real_zones reads the vehicles' zone settings
+  with_run_vehicles.vehicles = sim::run_vehicles(*longest, s);
+  const auto& vehicles = with_run_vehicles.vehicles;
+  std::vector<VehicleTrack> out(vehicles.size());
+  for (std::size_t i = 0; i < vehicles.size(); ++i) {
+    out[i].id = vehicles[i].id;
+    out[i].name = vehicles[i].id + (vehicles[i].label.empty() ? "" : ": " + vehicles[i].label);
+    out[i].length_m = vehicles[i].length_m;
+  }
+  for (const auto& st : longest->steps) {
+    const auto z = sim::real_zones(with_run_vehicles, st.vehicles);
+    for (std::size_t i = 0; i < vehicles.size() && i < st.vehicles.size(); ++i) {
+      VehicleTrack& v = out[i];
+      v.t_s.push_back(st.t_s);
+      v.l_m.push_back(st.vehicles[i].l_m);
+      v.v_mps.push_back(st.vehicles[i].v_mps);
+      v.cr_m.push_back(z[i].cr_m);
+      v.pr_m.push_back(z[i].pr_m);
+      v.pf_m.push_back(z[i].pf_m);
+      v.cf_m.push_back(z[i].cf_m);
+    }
   }
   return out;
 }

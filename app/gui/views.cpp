@@ -354,8 +354,7 @@ void draw_markers_and_ruler(const RoadFrame& f, const scenario::Road& road) {
 // The other vehicles at time t with their zones (bounds of the ego's front position, drawn at
 // the bottom of the target lane).
 void draw_vehicles(AppState& app, const RoadFrame& f, const render::FigureData& d, double t) {
-  const scenario::Scenario& s = app.result->scenario;
-  for (std::size_t i = 0; i < d.vehicles.size() && i < s.vehicles.size(); ++i) {
+  for (std::size_t i = 0; i < d.vehicles.size(); ++i) {
     const auto& v = d.vehicles[i];
     if (v.t_s.empty()) continue;
     const double l = interp(v.t_s, v.l_m, t);
@@ -368,12 +367,13 @@ void draw_vehicles(AppState& app, const RoadFrame& f, const render::FigureData& 
       f.dl->AddRectFilled(ImVec2(f.X(pr), zy0), ImVec2(f.X(std::min(pf, f.lane_end_m)), zy1),
                           render::with_alpha(app.theme().palette.reddish_purple, 210));
     }
-    const ImVec2 p(f.X(l - s.vehicles[i].length_m), f.y_top + f.lane * 0.15f);
+    if (!std::isfinite(l)) continue;  // not on the road at t (another engine's vehicle)
+    const ImVec2 p(f.X(l - v.length_m), f.y_top + f.lane * 0.15f);
     const ImVec2 q(f.X(l), f.y_top + f.lane * 0.75f);
     f.dl->AddRectFilled(p, q, IM_COL32(235, 235, 235, 255), 2);
     f.dl->AddRect(p, q, IM_COL32(20, 20, 20, 255), 2, 0, 1.5f);
     f.dl->AddText(f.font, f.fpx, ImVec2(p.x, f.y_top - f.lane * 0.5f - f.fpx * 0.5f),
-                  IM_COL32(255, 255, 255, 255), s.vehicles[i].id.c_str());
+                  IM_COL32(255, 255, 255, 255), v.id.c_str());
   }
 }
 

@@ -29,8 +29,10 @@ struct EgoTrack {
 
 /// A target-lane vehicle: its path and its zone bounds (absolute ego positions) over time.
 struct VehicleTrack {
-  std::string name;  // "v1 (lead)"
-  std::vector<double> t_s, l_m, v_mps;
+  std::string name;      // "v1: lead", shown in legends
+  std::string id;        // "v1", shown on the vehicle
+  double length_m = 5;   // [m]
+  std::vector<double> t_s, l_m, v_mps;  // NaN while the vehicle is not on the road (other engines)
   std::vector<double> cr_m, pr_m, pf_m, cf_m;  // same length as t_s
 };
 
