@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <optional>
+#include <utility>
 
 #include "merge/sim/committed_plan.hpp"
 #include "merge/sim/idm_planner.hpp"
@@ -12,44 +13,37 @@
 
 namespace merge::sim {
 
-const char* to_string(PlannerKind k) {
-  switch (k) {
-    case PlannerKind::kDmdp: return "dmdp";
-    case PlannerKind::kIdm: return "idm";
-    case PlannerKind::kWorldDriver: return "world";
-  }
+namespace {
+
+// The names of an enum's values (run files, CSV columns, tables), looked up in a table.
+template <class E, std::size_t N>
+const char* name_in(const std::pair<E, const char*> (&names)[N], E value) {
+  for (const auto& [v, name] : names)
+    if (v == value) return name;
   return "?";
 }
 
-const char* to_string(Decision d) {
-  switch (d) {
-    case Decision::kNewPlan: return "new_plan";
-    case Decision::kCommitted: return "committed";
-    case Decision::kRelaxedPlan: return "relaxed_plan";
-    case Decision::kBackup: return "backup";
-    case Decision::kNominalOnly: return "nominal_only";
-    case Decision::kUnverified: return "unverified";
-    case Decision::kBraking: return "braking";
-    case Decision::kIdm: return "idm";
-    case Decision::kWorldDriver: return "world";
-    case Decision::kNone: return "none";
-  }
-  return "?";
-}
+constexpr std::pair<PlannerKind, const char*> kPlannerNames[] = {
+    {PlannerKind::kDmdp, "dmdp"}, {PlannerKind::kIdm, "idm"}, {PlannerKind::kWorldDriver, "world"}};
 
-const char* to_string(EndReason r) {
-  switch (r) {
-    case EndReason::kDuration: return "duration";
-    case EndReason::kAfterMerge: return "after_merge";
-    case EndReason::kStandstill: return "standstill";
-    case EndReason::kLaneEnd: return "lane_end_violation";
-    case EndReason::kCollision: return "collision";
-    case EndReason::kPlannerError: return "planner_error";
-    case EndReason::kLeftWorld: return "left_world";
-    case EndReason::kWorldError: return "world_error";
-  }
-  return "?";
-}
+constexpr std::pair<Decision, const char*> kDecisionNames[] = {
+    {Decision::kNewPlan, "new_plan"},         {Decision::kCommitted, "committed"},
+    {Decision::kRelaxedPlan, "relaxed_plan"}, {Decision::kBackup, "backup"},
+    {Decision::kNominalOnly, "nominal_only"}, {Decision::kUnverified, "unverified"},
+    {Decision::kBraking, "braking"},          {Decision::kIdm, "idm"},
+    {Decision::kWorldDriver, "world"},        {Decision::kNone, "none"}};
+
+constexpr std::pair<EndReason, const char*> kEndReasonNames[] = {
+    {EndReason::kDuration, "duration"},       {EndReason::kAfterMerge, "after_merge"},
+    {EndReason::kStandstill, "standstill"},   {EndReason::kLaneEnd, "lane_end_violation"},
+    {EndReason::kCollision, "collision"},     {EndReason::kPlannerError, "planner_error"},
+    {EndReason::kLeftWorld, "left_world"},    {EndReason::kWorldError, "world_error"}};
+
+}  // namespace
+
+const char* to_string(PlannerKind k) { return name_in(kPlannerNames, k); }
+const char* to_string(Decision d) { return name_in(kDecisionNames, d); }
+const char* to_string(EndReason r) { return name_in(kEndReasonNames, r); }
 
 namespace {
 
@@ -291,18 +285,15 @@ Choice SafeDmdp::choose(const dmdp::PlanResult& plan, long k, long k_end, const 
   return c;
 }
 
-std::optional<EgoKinematics> SafeDmdp::decide(long k, long k_end, StepRecord& r,
-                                              const LoopState& st, Run& run,
-                                              const SimOptions& opt) {
-  const auto& lat = s_.planner.lattice;
-  const std::vector<PredictedVehicle> pred = predict(s_, r.vehicles);
-  const dmdp::Problem problem = make_problem(s_, st.ego, pred, st.merged, r.t_s);
-  const dmdp::PlanResult res = planner_.plan(problem, lat);
+/// Records a new plan in the step and the run: its time and size, the caller's hook, whether it
+/// is feasible (else one more fallback). False when the planner refused (Run::error set).
+bool record_plan(const dmdp::Problem& problem, const dmdp::PlanResult& res, StepRecord& r,
+                 Run& run, const SimOptions& opt) {
   r.plan_ms = res.stats.total_ms;
   r.states = res.stats.states;
   if (!res.status.ok()) {
     run.error = res.status.message;
-    return std::nullopt;
+    return false;
   }
   if (opt.on_plan) opt.on_plan(r, problem, res);
   r.feasible = res.feasible() && !res.jerk_mps3.empty();
@@ -310,6 +301,17 @@ std::optional<EgoKinematics> SafeDmdp::decide(long k, long k_end, StepRecord& r,
     ++run.fallbacks;
     if (run.first_fallback_t_s < 0) run.first_fallback_t_s = r.t_s;
   }
+  return true;
+}
+
+std::optional<EgoKinematics> SafeDmdp::decide(long k, long k_end, StepRecord& r,
+                                              const LoopState& st, Run& run,
+                                              const SimOptions& opt) {
+  const auto& lat = s_.planner.lattice;
+  const std::vector<PredictedVehicle> pred = predict(s_, r.vehicles);
+  const dmdp::Problem problem = make_problem(s_, st.ego, pred, st.merged, r.t_s);
+  const dmdp::PlanResult res = planner_.plan(problem, lat);
+  if (!record_plan(problem, res, r, run, opt)) return std::nullopt;
   const Choice c = choose(res, k, k_end, st, pred);
   r.decision = c.decision;
   switch (c.decision) {
@@ -335,20 +337,11 @@ std::optional<EgoKinematics> paper_decide(const scenario::Scenario& s, dmdp::Pla
   const auto& lat = s.planner.lattice;
   const dmdp::Problem problem = make_paper_problem(s, st.ego, measured(s, r.vehicles), st.merged);
   const dmdp::PlanResult res = planner.plan(problem, lat);
-  r.plan_ms = res.stats.total_ms;
-  r.states = res.stats.states;
-  if (!res.status.ok()) {
-    run.error = res.status.message;
-    return std::nullopt;
-  }
-  if (opt.on_plan) opt.on_plan(r, problem, res);
-  r.feasible = res.feasible() && !res.jerk_mps3.empty();
+  if (!record_plan(problem, res, r, run, opt)) return std::nullopt;
   if (r.feasible) {
     r.decision = Decision::kNewPlan;
     r.j_mps3 = res.jerk_mps3.front();
   } else {
-    ++run.fallbacks;
-    if (run.first_fallback_t_s < 0) run.first_fallback_t_s = r.t_s;
     ++run.braking_steps;
     r.decision = Decision::kBraking;
     r.j_mps3 = fallback_jerk(st.ego.a_mps2, lat.j_max_mps3, lat.a_max_mps2, s.planner.control_period_s);
