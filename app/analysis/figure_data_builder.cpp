@@ -141,14 +141,16 @@ EgoTrack ego_track(const scenario::Scenario& s, const sim::Run& run) {
   return e;
 }
 
-// The vehicles from the longest run (with the internal world they do not depend on the ego;
-// another engine's run lists every vehicle it showed, NaN while one is not on the road).
+// The vehicles of one run. In the internal world they do not depend on the ego: the longest
+// run's. Reactive traffic (SUMO) differs from run to run: the first run's (the scenario's own
+// planner), every vehicle it showed, NaN while one is not on the road.
 std::vector<VehicleTrack> vehicle_tracks(const scenario::Scenario& s,
                                          const std::vector<sim::Run>& runs) {
-  const sim::Run* longest = nullptr;
-  for (const auto& r : runs)
-    if (longest == nullptr || r.steps.size() > longest->steps.size()) longest = &r;
-  if (longest == nullptr) return {};
+  if (runs.empty()) return {};
+  const sim::Run* longest = &runs.front();
+  if (s.traffic.engine == scenario::TrafficEngine::kInternal)
+    for (const auto& r : runs)
+      if (r.steps.size() > longest->steps.size()) longest = &r;
   scenario::Scenario with_run_vehicles = s;  // real_zones reads the vehicles' zone settings
   with_run_vehicles.vehicles = sim::run_vehicles(*longest, s);
   const auto& vehicles = with_run_vehicles.vehicles;
