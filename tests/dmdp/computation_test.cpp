@@ -305,13 +305,7 @@ std::int64_t count_reachable(const LatticeParams& p, const EgoState& ego) {
 }
 
 TEST(LatticeSize, StateCountIsTheReachableSet) {
-  LatticeParams p;
-  p.dt_s = 0.5;
-  p.dj_mps3 = 1.0;
-  p.j_max_mps3 = 2.0;
-  p.a_max_mps2 = 2.0;
-  p.v_cap_mps = 35.0;
-  p.horizon_steps = 8;
+  const LatticeParams p = merge_test::medium_params(8);
   Problem pr;
   pr.speed_limit = SpeedLimit::constant(50);  // above v_cap: nothing prohibited
   for (const EgoState& e : {EgoState{0, 22, 0}, EgoState{0.37, 1.3, 5.5}, EgoState{-1.1, 33.9, 0}}) {

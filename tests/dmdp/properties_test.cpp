@@ -24,16 +24,7 @@ using merge_test::integrate;
 using merge_test::near_rel;
 using merge_test::Phys;
 
-LatticeParams medium_params(int horizon) {
-  LatticeParams p;
-  p.dt_s = 0.5;
-  p.dj_mps3 = 1.0;
-  p.j_max_mps3 = 2.0;
-  p.a_max_mps2 = 2.0;
-  p.v_cap_mps = 35.0;
-  p.horizon_steps = horizon;
-  return p;
-}
+using merge_test::medium_params;
 
 // Checks a plan independently of the library: every trajectory point is outside every
 // prohibited zone (where zones act) and at or below the speed limit, obeys |a| <= a_max,

@@ -113,16 +113,24 @@ inline Case random_small_case(std::mt19937_64& rng) {
   return c;
 }
 
-/// A medium problem: dt 0.5, dj 1, j_max 2, a_max 2, the given horizon, 1..2 vehicles.
-inline Case random_medium_case(std::mt19937_64& rng, int horizon_steps) {
-  Case c;
-  LatticeParams& p = c.params;
+/// The medium lattice of the dmdp tests: dt 0.5 s, dj 1, j_max 2, a_max 2, v_cap 35 and the
+/// given horizon (qa 0.5, qv 0.125, ql 1/48).
+inline LatticeParams medium_params(int horizon_steps) {
+  LatticeParams p;
   p.dt_s = 0.5;
   p.dj_mps3 = 1.0;
   p.j_max_mps3 = 2.0;
   p.a_max_mps2 = 2.0;
   p.v_cap_mps = 35.0;
   p.horizon_steps = horizon_steps;
+  return p;
+}
+
+/// A medium problem: medium_params, gamma 0.95, 1..2 vehicles.
+inline Case random_medium_case(std::mt19937_64& rng, int horizon_steps) {
+  Case c;
+  LatticeParams& p = c.params;
+  p = medium_params(horizon_steps);
   p.gamma = 0.95;
   EgoState& e = c.problem.ego;
   e.a_mps2 = uni(rng, -0.8, 0.8);
