@@ -13,6 +13,7 @@
 #include "merge/dmdp/planner.hpp"
 #include "merge/dmdp/problem.hpp"
 #include "merge/dmdp/status.hpp"
+#include "random_problems.hpp"
 
 namespace merge::dmdp {
 namespace {
@@ -20,15 +21,7 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-LatticeParams small_params() {
-  LatticeParams p;
-  p.dt_s = 0.5;
-  p.dj_mps3 = 1.0;
-  p.j_max_mps3 = 2.0;
-  p.a_max_mps2 = 2.0;
-  p.horizon_steps = 4;
-  return p;
-}
+LatticeParams small_params() { return merge_test::medium_params(4); }
 
 Problem small_problem() {
   Problem pr;
