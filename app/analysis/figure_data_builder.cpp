@@ -147,12 +147,12 @@ EgoTrack ego_track(const scenario::Scenario& s, const sim::Run& run) {
 std::vector<VehicleTrack> vehicle_tracks(const scenario::Scenario& s,
                                          const std::vector<sim::Run>& runs) {
   if (runs.empty()) return {};
-  const sim::Run* longest = &runs.front();
+  const sim::Run* shown = &runs.front();
   if (s.traffic.engine == scenario::TrafficEngine::kInternal)
     for (const auto& r : runs)
-      if (r.steps.size() > longest->steps.size()) longest = &r;
+      if (r.steps.size() > shown->steps.size()) shown = &r;
   scenario::Scenario with_run_vehicles = s;  // real_zones reads the vehicles' zone settings
-  with_run_vehicles.vehicles = sim::run_vehicles(*longest, s);
+  with_run_vehicles.vehicles = sim::run_vehicles(*shown, s);
   const auto& vehicles = with_run_vehicles.vehicles;
   std::vector<VehicleTrack> out(vehicles.size());
   for (std::size_t i = 0; i < vehicles.size(); ++i) {
@@ -160,7 +160,7 @@ std::vector<VehicleTrack> vehicle_tracks(const scenario::Scenario& s,
     out[i].name = vehicles[i].id + (vehicles[i].label.empty() ? "" : ": " + vehicles[i].label);
     out[i].length_m = vehicles[i].length_m;
   }
-  for (const auto& st : longest->steps) {
+  for (const auto& st : shown->steps) {
     const auto z = sim::real_zones(with_run_vehicles, st.vehicles);
     for (std::size_t i = 0; i < vehicles.size() && i < st.vehicles.size(); ++i) {
       VehicleTrack& v = out[i];
