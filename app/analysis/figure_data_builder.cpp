@@ -83,8 +83,7 @@ void fill_metrics(const scenario::Scenario& s, const std::vector<sim::Run>& runs
 }
 
 // What went wrong in a run, in a few words ("" when it was safe).
-std::string safety_note(const sim::Run& run, const scenario::Scenario& s) {
-  const sim::Metrics m = sim::compute_metrics(run, s);
+std::string safety_note(const sim::Metrics& m) {
   const auto& q = m.safety;
   if (!q.unsafe) return "";
   if (q.collision)
@@ -95,6 +94,34 @@ std::string safety_note(const sim::Run& run, const scenario::Scenario& s) {
          std::to_string(q.prohibited_steps_before_merge) + " steps)";
 }
 
+// One neighbour at the merge: "24.1 m (1.2 s) to v2", or "none".
+std::string gap_text(const sim::Gap& g) {
+  if (g.id.empty()) return "none";
+  return num(g.m, 1) + " m (" + num(g.s, 1) + " s) to " + g.id;
+}
+
+// Why the ego did not merge, in words.
+std::string no_merge_reason(const sim::Metrics& m, const sim::Run& run) {
+  const std::string& r = m.end_reason;
+  if (r == "standstill") return "stood still";
+  if (r == "lane_end_violation") return "reached the lane end";
+  if (r == "duration") return "not within the duration";
+  if (r == "planner_error" || r == "world_error") return run.error;
+  return r;
+}
+
+// The outcome of a run at a glance: where and when it merged with its gaps, or why it did not;
+// the fallbacks and the steps that were not fully verified.
+std::string outcome_text(const sim::Metrics& m, const sim::Run& run) {
+  std::string t = m.merged ? "merged at " + num(m.merge_time_s, 1) + " s, " +
+                                 num(m.merge_position_m, 0) + " m; gap ahead " +
+                                 gap_text(m.front) + ", behind " + gap_text(m.rear)
+                           : "no merge: " + no_merge_reason(m, run);
+  if (m.fallbacks > 0) t += "; " + std::to_string(m.fallbacks) + " fallbacks";
+  const int weak = m.relaxed_steps + m.backup_steps + m.unverified_steps;
+  if (weak > 0) t += "; " + std::to_string(weak) + " relaxed/backup/unverified steps";
+  return t;
+}
 
 void fill_road(const scenario::Scenario& s, FigureData* d) {
   d->scenario = s.name;
@@ -137,7 +164,9 @@ EgoTrack ego_track(const scenario::Scenario& s, const sim::Run& run) {
     e.unsafe_t_s.push_back(run.merge.t_s);
     e.unsafe_l_m.push_back(run.merge.l_m);
   }
-  e.safety_note = safety_note(run, s);
+  const sim::Metrics m = sim::compute_metrics(run, s);
+  e.safety_note = safety_note(m);
+  e.outcome = outcome_text(m, run);
   return e;
 }
 

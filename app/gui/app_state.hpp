@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "merge/dmdp/planner.hpp"
+#include "field_labels.hpp"
 #include "merge/scenario/scenario.hpp"
 #include "render/figure_data.hpp"
 #include "render/figures.hpp"
@@ -110,6 +111,13 @@ struct ExportJob {
 
 enum class Modal { kNone, kError, kOpen, kSaveAs, kQuit, kRecover };
 
+/// A press on a speed-limit point: it moves only once the mouse has left the press by a few px.
+struct SpeedLimitDrag {
+  ImVec2 press{0, 0};           // [px] where the button went down
+  double l0_m = 0, v0_mps = 0;  // the point then
+  bool moving = false;          // the mouse has moved beyond the click slop
+};
+
 struct AppState {
   AppState();
   ~AppState();
@@ -124,11 +132,23 @@ struct AppState {
   int stale_dropped = 0;                // outcomes dropped because a newer edit existed
   int results_accepted = 0;
   std::string validation_error;         // of doc.scenario, "" when valid
+  FieldError field_error;               // the field it names, outlined in the editor
+
+  // Edit semantics (widgets.cpp).
+  struct Typing { ImGuiID id = 0; double value = 0; };
+  Typing typing;                        // the number being typed (applies on commit)
+  std::pair<ImGuiID, std::string> typing_text;  // the text being typed
+  bool own_undo_step = false;           // this frame's edit is an undo step of its own
+  FieldScope field_scope;               // the list entries of the widgets being drawn
+  std::string edit_note;                // what this frame's edit did, for the status bar
+  std::string hover_text;               // the last figure readout shown (scripts read it)
 
   // Selection and views.
   int selected_vehicle = 0;
+  bool scroll_to_selected = false;  // scroll the vehicle list to the selected vehicle once
   int selected_point = -1;      // speed-limit point
   int drag_point = -1;          // speed-limit point being dragged
+  SpeedLimitDrag limit_drag;    // where its drag started
   int figure_tab = 0;           // index into kAllFigures, or 6 = metrics
   std::map<std::string, render::FigureView> views;  // zoom/pan per interactive figure
   double birdseye_span_m = 300; // visible road length of the bird's-eye view
@@ -147,6 +167,7 @@ struct AppState {
   Modal modal = Modal::kNone;   // requested modal; the UI opens it
   std::string active_modal;     // title of the modal shown in the last frame ("" none)
   std::string path_input;       // the Open / Save As path field
+  std::string replace_armed;    // Save As: the existing file a first Save asked to replace
   bool quit_requested = false;  // ask (unsaved changes) then quit
   bool quit_now = false;        // the platform leaves its loop
 

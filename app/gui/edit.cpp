@@ -15,8 +15,17 @@ void after_change(AppState& app) {
   try {
     scenario::validate_scenario(app.doc.scenario, "scenario");
     app.validation_error.clear();
+    app.field_error = {};
   } catch (const scenario::ScenarioError& e) {
-    app.validation_error = e.what();
+    // Named as on screen ("Vehicle v2 > Speed: must be >= 0"), the pointer in brackets.
+    const bool same = app.field_error.pointer == e.pointer();
+    app.field_error = field_of_pointer(app.doc.scenario, e.pointer(), e.reason());
+    app.field_error.scroll_to = !same;
+    // A new error about another vehicle selects it, so that its outlined field is on screen.
+    if (!same && app.field_error.vehicle >= 0) app.selected_vehicle = app.field_error.vehicle;
+    app.validation_error = app.field_error.where + ": " + e.reason();
+    if (app.field_error.where != e.pointer() && !e.pointer().empty())
+      app.validation_error += " (" + e.pointer() + ")";
   }
   const int n = static_cast<int>(app.doc.scenario.vehicles.size());
   if (app.selected_vehicle >= n) app.selected_vehicle = n - 1;
@@ -46,15 +55,20 @@ void begin_frame(AppState& app) {
 }
 
 void commit_edits(AppState& app, bool gesture_active) {
+  // A committed typed field is one undo step, even when the next field is already active.
+  const bool own_step = app.own_undo_step;
+  app.own_undo_step = false;
   if (!(app.draft == app.doc.scenario)) {
-    if (!app.gesture_open) {
+    if (!app.gesture_open || own_step) {
       push_undo(app, app.doc.scenario);
       app.gesture_open = true;
     }
     app.doc.scenario = app.draft;
+    app.status = app.edit_note;  // never the last action's ("Undo") after a new edit
     after_change(app);
   }
-  if (!gesture_active) app.gesture_open = false;
+  app.edit_note.clear();
+  if (!gesture_active || own_step) app.gesture_open = false;
 }
 
 void apply_edit(AppState& app, const std::function<void(scenario::Scenario&)>& fn) {

@@ -16,6 +16,7 @@
 
 #include "app_state.hpp"
 #include "merge/scenario/scenario_io.hpp"
+#include "merge/scenario/scenario_layout.hpp"
 
 namespace fs = std::filesystem;
 
@@ -126,6 +127,24 @@ bool open_file(AppState& app, const std::string& path) {
   return false;
 }
 
+namespace {
+// The text whose layout a save keeps: the file being replaced, else the open document's file;
+// "" when neither is a readable scenario-sized file.
+std::string layout_source(const AppState& app, const std::string& target) {
+  for (const std::string& p : {target, app.doc.path}) {
+    std::error_code ec;
+    if (p.empty() || !fs::is_regular_file(p, ec) ||
+        fs::file_size(p, ec) > scenario::kMaxScenarioFileBytes)
+      continue;
+    std::ifstream in(p);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+  }
+  return "";
+}
+}  // namespace
+
 bool save_file(AppState& app, const std::string& path_in) {
   const std::string path = path_in.empty() ? app.doc.path : path_in;
   if (path.empty()) {
@@ -138,7 +157,8 @@ bool save_file(AppState& app, const std::string& path_in) {
     return false;
   }
   std::string err;
-  const std::string text = scenario::scenario_to_json(app.doc.scenario).dump(2) + "\n";
+  // In the layout of the file it replaces (or of the open file): the smallest diff.
+  const std::string text = scenario::scenario_text_like(app.doc.scenario, layout_source(app, path));
   if (!write_atomic(path, text, &err)) {
     show_error(app, "Cannot save the scenario", err);
     return false;

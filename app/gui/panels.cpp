@@ -13,91 +13,10 @@
 namespace merge::gui::ui {
 
 namespace {
-std::string visible(const char* label) {
-  std::string s(label);
-  const auto p = s.find("##");
-  return p == std::string::npos ? s : s.substr(0, p);
-}
 constexpr double kKmh = 3.6;
+constexpr float kDragSlopPx = 5.0f;  // a press that moves less than this is a click
+constexpr int kMaxHorizonUi = 1000;  // [steps] the horizon field's range
 }  // namespace
-
-std::string fmt(const char* f, double v) {
-  char b[64];
-  std::snprintf(b, sizeof b, f, v);
-  return b;
-}
-
-bool num(AppState& app, const char* label, double* v, double lo, double hi, const char* f,
-         double factor) {
-  ImGui::PushID(label);
-  double shown = *v * factor;
-  const double slo = lo * factor, shi = hi * factor;
-  const float w = ImGui::GetContentRegionAvail().x;
-  const float sp = ImGui::GetStyle().ItemInnerSpacing.x;
-  const float lw = w * 0.40f;
-  const float sw = (w - lw) * 0.58f, iw = w - lw - sw - 2 * sp;
-  ImGui::SetNextItemWidth(sw);
-  bool ch = ImGui::SliderScalar("##s", ImGuiDataType_Double, &shown, &slo, &shi, f);
-  track(app, label);
-  ImGui::SameLine(0, sp);
-  ImGui::SetNextItemWidth(iw);
-  ch |= ImGui::InputScalar("##i", ImGuiDataType_Double, &shown, nullptr, nullptr, f);
-  track(app, std::string(label) + "/input");
-  ImGui::SameLine(0, sp);
-  ImGui::TextUnformatted(visible(label).c_str());
-  ImGui::PopID();
-  if (ch && std::isfinite(shown)) *v = shown / factor;
-  return ch;
-}
-
-bool speed(AppState& app, const char* label, double* v_mps, double hi_mps) {
-  ImGui::PushID(label);
-  double kmh = *v_mps * kKmh, mps = *v_mps;
-  const double lo = 0, hi = hi_mps * kKmh;
-  const float w = ImGui::GetContentRegionAvail().x;
-  const float sp = ImGui::GetStyle().ItemInnerSpacing.x;
-  const float lw = w * 0.40f;
-  const float sw = (w - lw) * 0.58f, iw = w - lw - sw - 2 * sp;
-  ImGui::SetNextItemWidth(sw);
-  bool a = ImGui::SliderScalar("##kmh", ImGuiDataType_Double, &kmh, &lo, &hi, "%.1f km/h");
-  track(app, label);
-  ImGui::SameLine(0, sp);
-  ImGui::SetNextItemWidth(iw);
-  bool b = ImGui::InputScalar("##mps", ImGuiDataType_Double, &mps, nullptr, nullptr, "%.2f m/s");
-  track(app, std::string(label) + "/input");
-  ImGui::SameLine(0, sp);
-  ImGui::TextUnformatted(visible(label).c_str());
-  ImGui::PopID();
-  if (a && std::isfinite(kmh)) *v_mps = std::max(0.0, kmh / kKmh);
-  if (b && std::isfinite(mps)) *v_mps = std::max(0.0, mps);
-  return a || b;
-}
-
-bool int_field(AppState& app, const char* label, int* v, int lo, int hi) {
-  ImGui::PushID(label);
-  const float w = ImGui::GetContentRegionAvail().x;
-  const float sp = ImGui::GetStyle().ItemInnerSpacing.x;
-  const float lw = w * 0.40f;
-  const float sw = (w - lw) * 0.58f, iw = w - lw - sw - 2 * sp;
-  ImGui::SetNextItemWidth(sw);
-  bool ch = ImGui::SliderInt("##s", v, lo, hi);
-  track(app, label);
-  ImGui::SameLine(0, sp);
-  ImGui::SetNextItemWidth(iw);
-  ch |= ImGui::InputInt("##i", v, 0, 0);
-  track(app, std::string(label) + "/input");
-  ImGui::SameLine(0, sp);
-  ImGui::TextUnformatted(visible(label).c_str());
-  ImGui::PopID();
-  *v = std::clamp(*v, lo, hi);
-  return ch;
-}
-
-bool button(AppState& app, const char* label, ImVec2 size) {
-  const bool r = ImGui::Button(label, size);
-  track(app, label);
-  return r;
-}
 
 // ---- Scenario ----------------------------------------------------------------------------------
 
@@ -113,10 +32,18 @@ void vehicle_list(AppState& app) {
     const std::string text = v.id + (v.label.empty() ? "" : "  (" + v.label + ")") + "   " +
                              fmt("%.1f m", v.l_m) + ", " + fmt("%.1f km/h", v.v_mps * kKmh) +
                              "##veh" + std::to_string(i);
+    const bool at_fault = app.field_error.vehicle == i;
+    if (at_fault) ImGui::PushStyleColor(ImGuiCol_Text, IM_COL32(200, 30, 30, 255));
     if (ImGui::Selectable(text.c_str(), app.selected_vehicle == i)) app.selected_vehicle = i;
+    if (at_fault) ImGui::PopStyleColor();
     track(app, "vehicle:" + v.id);
+    if (app.selected_vehicle == i && app.scroll_to_selected) {
+      ImGui::SetScrollHereY(0.5f);  // a new or duplicated vehicle is shown where it was added
+      app.scroll_to_selected = false;
+    }
   }
   ImGui::EndChild();
+  track(app, "vehicle_list");
 }
 
 // A new vehicle behind the rearmost one (a copy of the selected vehicle's settings, if any).
@@ -143,6 +70,8 @@ void vehicle_buttons(AppState& app) {
   if (button(app, "Add vehicle")) {
     s.vehicles.push_back(new_vehicle(s, sel));
     sel = n;
+    app.scroll_to_selected = true;
+    app.edit_note = "Added vehicle " + s.vehicles.back().id;
   }
   ImGui::SameLine();
   ImGui::BeginDisabled(sel < 0 || sel >= n);
@@ -151,10 +80,13 @@ void vehicle_buttons(AppState& app) {
     v.id = fresh_vehicle_id(s);
     v.l_m -= 40;
     s.vehicles.insert(s.vehicles.begin() + sel + 1, v);
+    app.edit_note = "Duplicated " + s.vehicles[static_cast<std::size_t>(sel)].id + " as " + v.id;
     sel = sel + 1;
+    app.scroll_to_selected = true;
   }
   ImGui::SameLine();
   if (button(app, "Remove") && sel >= 0 && sel < n) {
+    app.edit_note = "Removed vehicle " + s.vehicles[static_cast<std::size_t>(sel)].id;
     s.vehicles.erase(s.vehicles.begin() + sel);
     sel = std::min(sel, static_cast<int>(s.vehicles.size()) - 1);
   }
@@ -197,12 +129,14 @@ void behaviour_editor(AppState& app, scenario::Vehicle& v) {
   int remove = -1;
   for (std::size_t i = 0; i < ch.size(); ++i) {
     ImGui::PushID(static_cast<int>(i));
+    app.field_scope.change = static_cast<int>(i);
     ImGui::Text("Change %zu", i + 1);
     ImGui::SameLine();
     if (ImGui::SmallButton("remove")) remove = static_cast<int>(i);
     num(app, "from t [s]", &ch[i].t_s, 0, 60, "%.1f");
     speed(app, "to speed", &ch[i].v_mps, 50);
     num(app, "with |a| [m/s\xc2\xb2]", &ch[i].a_mps2, 0.05, 5, "%.2f");
+    app.field_scope.change = -1;
     ImGui::PopID();
   }
   if (remove >= 0) ch.erase(ch.begin() + remove);
@@ -217,12 +151,10 @@ void vehicle_editor(AppState& app, scenario::Vehicle& v) {
   ImGui::Separator();
   const float half = ImGui::GetContentRegionAvail().x * 0.5f - 4;
   ImGui::SetNextItemWidth(half * 0.6f);
-  ImGui::InputText("ID", &v.id);
-  track(app, "Vehicle ID");
+  text_field(app, "Vehicle ID", "ID", &v.id);
   ImGui::SameLine();
   ImGui::SetNextItemWidth(half * 0.9f);
-  ImGui::InputText("Label", &v.label);
-  track(app, "Vehicle label");
+  text_field(app, "Vehicle label", "Label", &v.label);
   num(app, "Position [m]", &v.l_m, -500, 1000, "%.1f");
   speed(app, "Speed", &v.v_mps, 50);
   num(app, "Length [m]", &v.length_m, 1, 30, "%.1f");
@@ -235,11 +167,9 @@ void vehicle_editor(AppState& app, scenario::Vehicle& v) {
 void panel_scenario(AppState& app) {
   scenario::Scenario& s = app.draft;
   ImGui::SetNextItemWidth(-1);
-  ImGui::InputTextWithHint("##name", "name", &s.name);
-  track(app, "Name");
+  text_field(app, "Name", "##name", &s.name, "name");
   ImGui::SetNextItemWidth(-1);
-  ImGui::InputTextWithHint("##description", "description", &s.description);
-  track(app, "Description");
+  text_field(app, "Description", "##description", &s.description, "description");
 
   if (ImGui::CollapsingHeader("Road", ImGuiTreeNodeFlags_DefaultOpen)) {
     num(app, "Merge start [m]", &s.road.merge_start_m, 0, 2000, "%.1f");
@@ -259,7 +189,9 @@ void panel_scenario(AppState& app) {
     const int sel = app.selected_vehicle;
     if (sel >= 0 && sel < static_cast<int>(s.vehicles.size())) {
       ImGui::PushID(sel);
+      app.field_scope.vehicle = sel;
       vehicle_editor(app, s.vehicles[static_cast<std::size_t>(sel)]);
+      app.field_scope = {};
       ImGui::PopID();
     }
   }
@@ -287,8 +219,7 @@ render::AxisMap draw_speed_limit_canvas(AppState& app, ImVec2 p0, ImVec2 size) {
   const double xhi = std::max(s.road.lane_end_m, pts.empty() ? 0.0 : pts.back().l_m) + 50;
   double yhi = 40;
   for (const auto& p : pts) yhi = std::max(yhi, p.v_mps * 1.15);
-  c.add_legend_fill("prohibited", st.prohibited_fill);
-  c.set_legend_width(1);  // no legend column: the hint text above explains it
+  // No legend (the hint text above explains the shading): no legend column either.
   c.begin(render::Range{xlo, xhi}, render::Range{0, yhi * kKmh});
   const render::AxisMap map = c.map();
   if (!pts.empty()) {
@@ -346,12 +277,15 @@ void add_point_at(AppState& app, const render::AxisMap& map, ImVec2 m) {
   }
 }
 
-// Moves the dragged point to the pixel m: l in 0.5 m steps between its neighbours, v in
-// 0.5 km/h steps within [0, v_cap].
+// Moves the dragged point by the mouse's motion since the press (so that a point grabbed off its
+// centre does not jump to the cursor): l in 0.5 m steps between its neighbours, v in 0.5 km/h
+// steps within [0, v_cap].
 void drag_point_to(AppState& app, const render::AxisMap& map, ImVec2 m) {
   auto& pts = app.draft.speed_limit.points;
   const std::size_t k = static_cast<std::size_t>(app.drag_point);
-  const double l = map.x_of(m.x), v = map.y_of(m.y) / kKmh;
+  const SpeedLimitDrag& d = app.limit_drag;
+  const double l = d.l0_m + map.x_of(m.x) - map.x_of(d.press.x);
+  const double v = d.v0_mps + (map.y_of(m.y) - map.y_of(d.press.y)) / kKmh;
   const double lo = k > 0 ? pts[k - 1].l_m + 0.5 : -1e9;
   const double hi = k + 1 < pts.size() ? pts[k + 1].l_m - 0.5 : 1e9;
   pts[k].l_m = std::clamp(std::round(l * 2) / 2, lo, hi);
@@ -370,7 +304,11 @@ void edit_speed_limit_canvas(AppState& app, const render::AxisMap& map, bool hov
     app.drag_point = -1;
   } else if (ImGui::IsItemClicked(ImGuiMouseButton_Left)) {
     app.drag_point = nearest_point(pts, map, m, 12);
-    if (app.drag_point >= 0) app.selected_point = app.drag_point;
+    if (app.drag_point >= 0) {  // a click selects; only a drag beyond a few pixels moves it
+      app.selected_point = app.drag_point;
+      const auto& p = pts[static_cast<std::size_t>(app.drag_point)];
+      app.limit_drag = {m, p.l_m, p.v_mps, false};
+    }
   } else if (ImGui::IsItemClicked(ImGuiMouseButton_Right)) {
     const int k = nearest_point(pts, map, m, 12);
     if (k >= 0 && pts.size() > 1) {
@@ -379,8 +317,12 @@ void edit_speed_limit_canvas(AppState& app, const render::AxisMap& map, bool hov
     }
   }
   if (active && app.drag_point >= 0 && app.drag_point < static_cast<int>(pts.size()) &&
-      ImGui::IsMouseDown(ImGuiMouseButton_Left))
-    drag_point_to(app, map, m);
+      ImGui::IsMouseDown(ImGuiMouseButton_Left)) {
+    const float dx = m.x - app.limit_drag.press.x, dy = m.y - app.limit_drag.press.y;
+    const float slop = kDragSlopPx * app.ui_scale;
+    if (dx * dx + dy * dy > slop * slop) app.limit_drag.moving = true;
+    if (app.limit_drag.moving) drag_point_to(app, map, m);
+  }
   if (!active) app.drag_point = -1;
   if (hovered && map.inside(m)) {
     const double l = map.x_of(m.x);
@@ -404,13 +346,13 @@ bool speed_limit_row(AppState& app, std::size_t i) {
   ImGui::TableNextColumn();
   ImGui::SetNextItemWidth(-1);
   double l = pts[i].l_m;
-  if (ImGui::InputDouble("##l", &l, 0, 0, "%.1f")) pts[i].l_m = l;
+  if (typed_number(app, "##l", &l, "%.1f")) pts[i].l_m = l;
   track(app, name + " l");
   if (ImGui::IsItemActivated()) app.selected_point = static_cast<int>(i);
   ImGui::TableNextColumn();
   ImGui::SetNextItemWidth(-1);
   double kmh = pts[i].v_mps * kKmh;
-  if (ImGui::InputDouble("##v", &kmh, 0, 0, "%.1f")) pts[i].v_mps = std::max(0.0, kmh / kKmh);
+  if (typed_number(app, "##v", &kmh, "%.1f")) pts[i].v_mps = std::max(0.0, kmh / kKmh);
   track(app, name + " v");
   ImGui::TableNextColumn();
   ImGui::Text("%.2f", pts[i].v_mps);
@@ -478,12 +420,15 @@ void panel_planner(AppState& app) {
   scenario::Scenario& s = app.draft;
   auto& p = s.planner.lattice;
   if (ImGui::CollapsingHeader("DMDP lattice", ImGuiTreeNodeFlags_DefaultOpen)) {
-    num(app, "Time step dt [s]", &p.dt_s, 0.05, 2, "%.3f");
+    // A new dt keeps the horizon in seconds (to the nearest whole number of steps).
+    const double horizon_s = p.horizon_steps * p.dt_s;
+    if (num(app, "Time step dt [s]", &p.dt_s, 0.05, 2, "%.3f") && p.dt_s > 0)
+      p.horizon_steps = std::clamp(static_cast<int>(std::lround(horizon_s / p.dt_s)), 1, kMaxHorizonUi);
     num(app, "Jerk step dj [m/s\xc2\xb3]", &p.dj_mps3, 0.05, 2, "%.3f");
     num(app, "Max |jerk| [m/s\xc2\xb3]", &p.j_max_mps3, 0.1, 10, "%.2f");
     num(app, "Max |accel| [m/s\xc2\xb2]", &p.a_max_mps2, 0.1, 10, "%.2f");
     speed(app, "Speed cap", &p.v_cap_mps, 60);
-    int_field(app, "Horizon [steps]", &p.horizon_steps, 1, 200);
+    int_field(app, "Horizon [steps]", &p.horizon_steps, 1, kMaxHorizonUi);
     ImGui::TextDisabled("   horizon = %.1f s", p.horizon_steps * p.dt_s);
     num(app, "Decay gamma", &p.gamma, 0.5, 0.999, "%.3f");
     int mode = p.thinning.cell_m > 0 ? 1 : 0;

@@ -102,6 +102,9 @@ nlohmann::json state_value(const AppState& app, const std::string& key) {
   if (key == "stale_dropped") return app.stale_dropped;
   if (key == "invalid") return !app.validation_error.empty();
   if (key == "validation_error") return app.validation_error;
+  if (key == "error_field") return app.field_error.label;
+  if (key == "path_input") return app.path_input;
+  if (key == "hover") return app.hover_text;
   if (key == "plan_ok") return app.result && app.result->ok;
   if (key == "plan_error") return app.result ? app.result->error : std::string();
   if (key == "idle") return plan_idle(app);
@@ -286,6 +289,10 @@ struct ScriptCommands {
                           t.size() > 3 ? arg_f(t, 3) : 0.5f));
     r.frames_.push_back(Frame{});
   }
+  static void hover_data(ScriptRunner& r, AppState& app, const Tokens& t) {
+    hover(r, r.data_point(app, t[1], to_num(t[2]), to_num(t[3])));
+    r.frames_.push_back(Frame{});
+  }
   static void click_data(ScriptRunner& r, AppState& app, const Tokens& t) {
     r.click_at(r.data_point(app, t[1], to_num(t[2]), to_num(t[3])), button_of(t[0]),
                clicks_of(t[0]));
@@ -459,7 +466,8 @@ const std::vector<ScriptCommands::Entry>& ScriptCommands::table() {
       {"click_item", 1, click_item}, {"dblclick_item", 1, click_item},
       {"rclick_item", 1, click_item}, {"hover_item", 1, hover_item},
       {"click_data", 3, click_data}, {"dblclick_data", 3, click_data},
-      {"rclick_data", 3, click_data}, {"drag", 4, drag},       {"drag_item", 3, drag_item},
+      {"rclick_data", 3, click_data}, {"hover_data", 3, hover_data},
+      {"drag", 4, drag},           {"drag_item", 3, drag_item},
       {"drag_data", 5, drag_data}, {"scroll", 3, scroll},        {"scroll_item", 2, scroll_item},
       {"key", 1, key},             {"type", 1, type},            {"wait", 0, wait},
       {"sleep", 1, sleep},         {"wait_idle", 0, wait_until}, {"wait_export", 0, wait_until},

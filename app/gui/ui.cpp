@@ -47,10 +47,24 @@ void start_open(AppState& app) {
   app.path_input = app.doc.path.empty() ? (fs::current_path() / "").string() : app.doc.path;
   app.modal = Modal::kOpen;
 }
+// Save as proposes a file that does not exist yet, next to the open one ("<name>-copy.json"),
+// never the open file itself: Enter alone cannot overwrite anything.
+std::string proposed_save_path(const AppState& app) {
+  const bool untitled = app.doc.path.empty();
+  const fs::path dir = untitled ? fs::current_path() : fs::path(app.doc.path).parent_path();
+  const std::string& name = app.doc.scenario.name;
+  const std::string stem = untitled ? (name.empty() ? "scenario" : name)
+                                    : fs::path(app.doc.path).stem().string() + "-copy";
+  std::error_code ec;
+  for (int i = 1;; ++i) {
+    const fs::path p = dir / (stem + (i > 1 ? "-" + std::to_string(i) : "") + ".json");
+    if (!fs::exists(p, ec)) return p.string();
+  }
+}
+
 void start_save_as(AppState& app) {
-  app.path_input = app.doc.path.empty()
-                       ? (fs::current_path() / (app.doc.scenario.name.empty() ? "scenario.json" : app.doc.scenario.name + ".json")).string()
-                       : app.doc.path;
+  app.path_input = proposed_save_path(app);
+  app.replace_armed.clear();
   app.modal = Modal::kSaveAs;
 }
 
@@ -185,7 +199,9 @@ void status_bar(AppState& app, float y, float h) {
 
 void path_dialog(AppState& app, const char* title, bool save) {
   ImGui::SetNextWindowSize(ImVec2(640 * app.ui_scale, 0), ImGuiCond_Appearing);
-  if (!ImGui::BeginPopupModal(title, nullptr, ImGuiWindowFlags_NoSavedSettings)) return;
+  if (!ImGui::BeginPopupModal(title, nullptr,
+                              ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_AlwaysAutoResize))
+    return;
   app.active_modal = title;
   ImGui::TextUnformatted("File (JSON scenario):");
   ImGui::SetNextItemWidth(-1);
@@ -197,7 +213,10 @@ void path_dialog(AppState& app, const char* title, bool save) {
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) dir = dir.parent_path();
   if (dir.empty()) dir = fs::current_path();
+  // The list is opaque: the figures behind the dialog must not show through it.
+  ImGui::PushStyleColor(ImGuiCol_ChildBg, ImGui::GetStyleColorVec4(ImGuiCol_FrameBg));
   ImGui::BeginChild("##files", ImVec2(0, 200 * app.ui_scale), true);
+  ImGui::PopStyleColor();
   ImGui::TextDisabled("%s", dir.string().c_str());
   if (fs::is_directory(dir, ec)) {
     std::vector<fs::path> entries;
@@ -226,9 +245,27 @@ void path_dialog(AppState& app, const char* title, bool save) {
   }
   ImGui::EndChild();
   bool go = enter;
-  if (ui::button(app, save ? "Save##dlg" : "Open##dlg", ImVec2(120 * app.ui_scale, 0))) go = true;
+  // Saving over an existing file takes a second, deliberate Save.
+  const bool replaces = save && fs::is_regular_file(app.path_input, ec);
+  if (replaces) {
+    ImGui::PushStyleColor(ImGuiCol_Text, IM_COL32(170, 20, 20, 255));
+    ImGui::TextWrapped("%s exists. %s", fs::path(app.path_input).filename().string().c_str(),
+                       app.replace_armed == app.path_input
+                           ? "Press Replace (or Enter) again to overwrite it."
+                           : "Replace overwrites it after a second press.");
+    ImGui::PopStyleColor();
+  }
+  if (ui::button(app, save ? (replaces ? "Replace##dlg" : "Save##dlg") : "Open##dlg",
+                 ImVec2(120 * app.ui_scale, 0)))
+    go = true;
+  if (go && replaces && app.replace_armed != app.path_input) {
+    app.replace_armed = app.path_input;
+    go = false;
+  }
   ImGui::SameLine();
-  if (ui::button(app, "Cancel##dlg", ImVec2(120 * app.ui_scale, 0))) ImGui::CloseCurrentPopup();
+  if (ui::button(app, "Cancel##dlg", ImVec2(120 * app.ui_scale, 0)) ||
+      ImGui::IsKeyPressed(keys::kEscape, false))
+    ImGui::CloseCurrentPopup();
   if (go) {
     ImGui::CloseCurrentPopup();
     const std::string p = app.path_input;
@@ -262,7 +299,8 @@ void modals(AppState& app) {
     ImGui::PushStyleColor(ImGuiCol_Text, IM_COL32(170, 20, 20, 255));
     ImGui::TextWrapped("%s", app.error_text.c_str());
     ImGui::PopStyleColor();
-    if (ui::button(app, "OK", ImVec2(bw, 0)) || ImGui::IsKeyPressed(keys::kEnter))
+    if (ui::button(app, "OK", ImVec2(bw, 0)) || ImGui::IsKeyPressed(keys::kEnter) ||
+        ImGui::IsKeyPressed(keys::kEscape, false))
       ImGui::CloseCurrentPopup();
     ImGui::EndPopup();
   }
@@ -345,6 +383,7 @@ void main_layout(AppState& app) {
   const float bar_h = ImGui::GetFrameHeightWithSpacing() + 4;
   const float bird_h = std::max(140.0f * app.ui_scale, avail_h * 0.30f);
   ImGui::BeginChild("##figs", ImVec2(0, avail_h - bird_h - bar_h - 8), false);
+  ui::outcome_banner(app);
   ui::view_figures(app);
   ImGui::EndChild();
   ui::view_birdseye(app, ImVec2(ImGui::GetContentRegionAvail().x, bird_h), false);

@@ -13,6 +13,13 @@ bool num(AppState& app, const char* label, double* v, double lo, double hi, cons
 /// A speed: slider in km/h and a typed field in m/s.
 bool speed(AppState& app, const char* label, double* v_mps, double hi_mps);
 bool int_field(AppState& app, const char* label, int* v, int lo, int hi);
+/// A typed number alone (tables): applies on Enter or focus loss.
+bool typed_number(AppState& app, const char* id, double* v, const char* fmt);
+/// A text field that applies on Enter or focus loss; `name` is its name for scripts and errors.
+bool text_field(AppState& app, const char* name, const char* label, std::string* text,
+                const char* hint = nullptr);
+/// The widget named `name`, drawn in the current field scope, is the one the error is about.
+bool is_error_field(const AppState& app, const std::string& name);
 /// Button + track.
 bool button(AppState& app, const char* label, ImVec2 size = ImVec2(0, 0));
 
@@ -21,6 +28,8 @@ void panel_speed_limit(AppState& app);
 void panel_planner(AppState& app);
 
 void view_figures(AppState& app);
+/// Above the figures: each planner's outcome in one line, errors in full.
+void outcome_banner(AppState& app);
 void view_metrics(AppState& app);
 void view_birdseye(AppState& app, ImVec2 size, bool large);
 void draw_birdseye(AppState& app, ImDrawList* dl, ImVec2 a, ImVec2 b, bool large);

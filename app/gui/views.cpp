@@ -111,6 +111,17 @@ void draw_time_and_badge(AppState& app, FigureKind k, ImDrawList* dl, ImVec2 p0,
   dl->AddText(ImVec2(a.x + 5, a.y + 3), IM_COL32(120, 60, 0, 255), msg);
 }
 
+// The value map's V at (t since the plan, l): the best over acceleration and speed in that cell.
+std::string value_under(const render::ValueMap& m, double t_s, double l_m) {
+  const render::HeatGrid g = render::value_grid(m, 1 << 24);  // one row a cell: exact values
+  const int i = static_cast<int>(std::floor((t_s - g.x0) / g.dx));
+  const int j = static_cast<int>(std::floor((l_m - g.y0) / g.dy));
+  if (i < 0 || j < 0 || i >= g.nx || j >= g.ny) return "outside the plan";
+  const double v = g.value[static_cast<std::size_t>(j) * static_cast<std::size_t>(g.nx) +
+                           static_cast<std::size_t>(i)];
+  return std::isfinite(v) ? fmt("V = %.4g (best over a, v)", v) : "not reachable";
+}
+
 // The values under the cursor (x, y of the panel; each ego at that time, or the limit there).
 std::string hover_text(FigureKind k, std::size_t panel, const render::FigureData& d, double x,
                        double y) {
@@ -126,16 +137,20 @@ std::string hover_text(FigureKind k, std::size_t panel, const render::FigureData
     }
   } else if (k == FigureKind::kVelocityPosition) {
     tip += fmt("\nv_max(l) = %.1f km/h", render::speed_limit_at(d.speed_limit, x) * kKmh);
+  } else if (k == FigureKind::kValueMap && d.has_value_map) {
+    tip += "\n" + value_under(d.value_map, x, y);
   }
   return tip + "\nwheel: zoom, drag: pan, double-click: reset";
 }
 
 // Hover readout, wheel zoom around the cursor (shift: x only, ctrl: y only), double-click reset.
-void hover_and_zoom(FigureKind k, const render::FigureData& d, const render::AxisMap& m,
-                    std::size_t panel, render::FigureView& view) {
+// Returns the readout shown.
+std::string hover_and_zoom(FigureKind k, const render::FigureData& d, const render::AxisMap& m,
+                           std::size_t panel, render::FigureView& view) {
   const ImGuiIO& io = ImGui::GetIO();
   const double x = m.x_of(io.MousePos.x), y = m.y_of(io.MousePos.y);
-  ImGui::SetTooltip("%s", hover_text(k, panel, d, x, y).c_str());
+  const std::string tip = hover_text(k, panel, d, x, y);
+  ImGui::SetTooltip("%s", tip.c_str());
   if (io.MouseWheel != 0) {
     const double f = std::pow(0.85, static_cast<double>(io.MouseWheel));
     render::ViewLimits& v = view.panels[panel];
@@ -143,6 +158,7 @@ void hover_and_zoom(FigureKind k, const render::FigureData& d, const render::Axi
     if (!io.KeyShift) v.y = render::Range{y - (y - m.y.lo) * f, y + (m.y.hi - y) * f};
   }
   if (ImGui::IsMouseDoubleClicked(ImGuiMouseButton_Left)) view.panels.assign(view.panels.size(), {});
+  return tip;
 }
 
 // Drag to pan; stacked panels share the time axis.
@@ -187,7 +203,7 @@ void interactive_figure(AppState& app, FigureKind k, const std::string& id, ImVe
     if (layout.panels[i].inside(ImGui::GetIO().MousePos)) pi = i;
   if (view.panels.size() < layout.panels.size()) view.panels.resize(layout.panels.size());
   if (pi >= layout.panels.size()) return;
-  if (hovered) hover_and_zoom(k, *d, layout.panels[pi], pi, view);
+  if (hovered) app.hover_text = hover_and_zoom(k, *d, layout.panels[pi], pi, view);
   if (active) pan(layout.panels[pi], pi, view);
 }
 

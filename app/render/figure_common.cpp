@@ -36,8 +36,10 @@ SeriesStyle PlotStyle::vehicle_line(int index) const {
                                          LineStyle::kDashDot};
   static constexpr Marker kMarkers[] = {Marker::kNone, Marker::kDiamond, Marker::kCross,
                                         Marker::kTriangle};
+  // Line and marker both cycle, the marker one step further every round of four lines: the
+  // first 16 vehicles all look different.
   v.line = kLines[index % 4];
-  v.marker = kMarkers[index % 4];
+  v.marker = kMarkers[(index + index / 4) % 4];
   v.marker_px = 5.5f;
   v.marker_spacing_px = 140.0f;
   return v;

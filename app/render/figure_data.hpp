@@ -25,6 +25,7 @@ struct EgoTrack {
   std::vector<double> unsafe_t_s, unsafe_l_m;           // the unsafe steps (a prohibited zone
                                                         // before the merge, the lane end, a collision)
   std::string safety_note;                              // "" when safe, else what went wrong
+  std::string outcome;  // at a glance: "merged at 7.2 s, 231 m; gap ahead ..." or "no merge: ..."
 };
 
 /// A target-lane vehicle: its path and its zone bounds (absolute ego positions) over time.

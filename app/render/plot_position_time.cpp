@@ -49,15 +49,17 @@ FigureLayout plot_position_time(ImDrawList* dl, ImVec2 min, ImVec2 max, const Fi
   for (const EgoTrack& e : d.egos)
     for (std::size_t k = 0; k < e.unsafe_t_s.size(); ++k)
       c.marker(e.unsafe_t_s[k], e.unsafe_l_m[k], st.unsafe.marker, st.unsafe.colour, st.unsafe.marker_px);
+  // The merge points are marked on the lines; their times and positions go in the top-left
+  // corner (early and far ahead: no line passes there), where they cover nothing.
+  std::vector<std::string> merges;
   for (std::size_t i = 0; i < d.egos.size(); ++i) {
     const EgoTrack& e = d.egos[i];
     if (!e.merged) continue;
     detail::merge_marker(c, st, d, i, e.merge_t_s, e.merge_l_m);
-    c.annotate(e.merge_t_s, e.merge_l_m,
-               e.planner + " merges: " + detail::fmt(e.merge_t_s, 1) + " s, " +
-                   detail::fmt(e.merge_l_m, 0) + " m",
-               i % 2 == 0 ? ImVec2(14, -14) : ImVec2(14, 14), ego_style(st, d, i).colour);
+    merges.push_back(e.planner + " merges: " + detail::fmt(e.merge_t_s, 1) + " s, " +
+                     detail::fmt(e.merge_l_m, 0) + " m");
   }
+  c.corner_text(merges);
   c.end();
   return {{c.map()}};
 }

@@ -18,45 +18,22 @@
 #include "gui.hpp"
 #include "merge/scenario/scenario_io.hpp"
 #include "render/image.hpp"
+#include "script_fixture.hpp"
 
 namespace fs = std::filesystem;
 using namespace merge;
 
 namespace {
 
-const std::string kSource = MERGE_SOURCE_DIR;
+using merge_test::kSource;
+using merge_test::light_scenario;
+using merge_test::read_text;
+using merge_test::run_script;
+using merge_test::temp_dir;
+using merge_test::write_light;
+using merge_test::write_text;
+
 const std::string kBinary = std::string(MERGE_BINARY_DIR) + "/merge-studio";
-
-std::string temp_dir(const std::string& name) {
-  std::string t = "/tmp/merge_gui_" + name + "_XXXXXX";
-  std::vector<char> b(t.begin(), t.end());
-  b.push_back('\0');
-  const char* d = mkdtemp(b.data());
-  return d != nullptr ? std::string(d) : std::string("/tmp");
-}
-
-std::string read_text(const std::string& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-void write_text(const std::string& p, const std::string& t) { std::ofstream(p) << t; }
-
-/// The paper's scenario 2 with a shorter horizon and run, so that a re-plan takes ~1 s.
-scenario::Scenario light_scenario() {
-  scenario::Scenario s = scenario::load_scenario(kSource + "/scenarios/paper_scenario2.json");
-  s.planner.lattice.horizon_steps = 10;
-  s.sim.duration_s = 20;
-  return s;
-}
-
-std::string write_light(const std::string& dir) {
-  const std::string p = dir + "/light.json";
-  scenario::save_scenario(light_scenario(), p);
-  return p;
-}
 
 bool wait_until(const std::function<bool()>& f, double seconds) {
   const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
@@ -90,18 +67,6 @@ int wait_exit(pid_t pid, double timeout_s) {
     return -1;
   }
   return WIFEXITED(status) ? WEXITSTATUS(status) : -2;
-}
-
-int run_script(const std::string& script, const std::string& state,
-               const std::function<void(gui::AppState&)>& on_exit = {}) {
-  gui::GuiOptions o;
-  o.offscreen = true;
-  o.script = script;
-  o.width = 1280;
-  o.height = 760;
-  o.state_dir = state;
-  o.autosave_interval_s = 1000;
-  return gui::run_offscreen(o, on_exit);
 }
 
 }  // namespace

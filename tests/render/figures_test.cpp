@@ -212,3 +212,14 @@ TEST(RenderUnits, ValueGridTakesTheBestValuePerBin) {
   EXPECT_DOUBLE_EQ(g.at(0, 0), 3.0);
   EXPECT_TRUE(std::isnan(g.at(1, 0)));
 }
+
+// Every vehicle of a figure is told apart by its line and marker: no two of the first 16 share
+// both (a duplicated vehicle must not look like the one it was copied from).
+TEST(RenderUnits, FirstSixteenVehicleStylesAreDistinct) {
+  const mr::PlotStyle st;
+  for (int i = 0; i < 16; ++i)
+    for (int j = i + 1; j < 16; ++j) {
+      const mr::SeriesStyle a = st.vehicle_line(i), b = st.vehicle_line(j);
+      EXPECT_FALSE(a.line == b.line && a.marker == b.marker) << i << " and " << j;
+    }
+}

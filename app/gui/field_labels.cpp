@@ -1,0 +1,143 @@
+// The table of the scenario's JSON pointers and the labels of their widgets.
+#include "field_labels.hpp"
+
+#include <cstdlib>
+#include <vector>
+
+namespace merge::gui {
+
+namespace {
+
+struct FieldRow {
+  const char* pattern;  // a pointer, '#' standing for any index
+  const char* label;    // the widget's label as drawn
+  const char* tab;
+};
+
+// Every widget of the editor that edits a field of the format.
+constexpr FieldRow kFields[] = {
+    {"/name", "Name", "Scenario"},
+    {"/description", "Description", "Scenario"},
+    {"/road/merge_start_m", "Merge start [m]", "Scenario"},
+    {"/road/merge_by_m", "Merge-by [m]", "Scenario"},
+    {"/road/lane_end_m", "Lane end [m]", "Scenario"},
+    {"/road/target_lane_speed_limit_mps", "Target-lane limit", "Scenario"},
+    {"/ego/l_m", "Ego position [m]", "Scenario"},
+    {"/ego/v_mps", "Ego speed", "Scenario"},
+    {"/ego/a_mps2", "Ego accel. [m/s\xc2\xb2]", "Scenario"},
+    {"/ego/length_m", "Ego length [m]", "Scenario"},
+    {"/vehicles/#/id", "Vehicle ID", "Scenario"},
+    {"/vehicles/#/label", "Vehicle label", "Scenario"},
+    {"/vehicles/#/l_m", "Position [m]", "Scenario"},
+    {"/vehicles/#/v_mps", "Speed", "Scenario"},
+    {"/vehicles/#/length_m", "Length [m]", "Scenario"},
+    {"/vehicles/#/zones/cr_m", "Caution rear [m]", "Scenario"},
+    {"/vehicles/#/zones/pr_m", "Prohibited rear [m]", "Scenario"},
+    {"/vehicles/#/zones/pf_m", "Prohibited front [m]", "Scenario"},
+    {"/vehicles/#/zones/cf_m", "Caution front [m]", "Scenario"},
+    {"/vehicles/#/zones/prohibited/standstill_m", "Prohib. gap [m]", "Scenario"},
+    {"/vehicles/#/zones/prohibited/time_gap_s", "Prohib. time gap [s]", "Scenario"},
+    {"/vehicles/#/zones/caution/standstill_m", "Caution gap [m]", "Scenario"},
+    {"/vehicles/#/zones/caution/time_gap_s", "Caution time gap [s]", "Scenario"},
+    {"/vehicles/#/behaviour/changes/#/t_s", "from t [s]", "Scenario"},
+    {"/vehicles/#/behaviour/changes/#/v_mps", "to speed", "Scenario"},
+    {"/vehicles/#/behaviour/changes/#/a_mps2", "with |a| [m/s\xc2\xb2]", "Scenario"},
+    {"/sim/duration_s", "Duration [s]", "Scenario"},
+    {"/sim/after_merge_s", "After merge [s]", "Scenario"},
+    {"/sim/standstill_stop_s", "Standstill stop [s]", "Scenario"},
+    {"/speed_limit/#/l_m", "point # l", "Speed limit"},
+    {"/speed_limit/#/v_mps", "point # v", "Speed limit"},
+    {"/planner/lattice/dt_s", "Time step dt [s]", "Planner"},
+    {"/planner/lattice/dj_mps3", "Jerk step dj [m/s\xc2\xb3]", "Planner"},
+    {"/planner/lattice/j_max_mps3", "Max |jerk| [m/s\xc2\xb3]", "Planner"},
+    {"/planner/lattice/a_max_mps2", "Max |accel| [m/s\xc2\xb2]", "Planner"},
+    {"/planner/lattice/v_cap_mps", "Speed cap", "Planner"},
+    {"/planner/lattice/horizon_steps", "Horizon [steps]", "Planner"},
+    {"/planner/lattice/horizon_s", "Horizon [steps]", "Planner"},
+    {"/planner/lattice/gamma", "Decay gamma", "Planner"},
+    {"/planner/lattice/thinning", "Thinning factor", "Planner"},
+    {"/planner/lattice/thinning/factor", "Thinning factor", "Planner"},
+    {"/planner/lattice/thinning/cell_m", "Cell size [m]", "Planner"},
+    {"/planner/lattice/threads", "Threads", "Planner"},
+    {"/planner/lattice/memory_budget_mib", "Memory budget [MiB]", "Planner"},
+    {"/planner/control_period_s", "Control period [s]", "Planner"},
+    {"/idm/time_gap_s", "Time gap T [s]", "Planner"},
+    {"/idm/max_accel_mps2", "Max accel a [m/s\xc2\xb2]", "Planner"},
+    {"/idm/comfort_decel_mps2", "Comfort decel b [m/s\xc2\xb2]", "Planner"},
+    {"/idm/delta", "Exponent delta", "Planner"},
+    {"/idm/min_gap_m", "Jam distance s0 [m]", "Planner"},
+    {"/idm/max_decel_mps2", "Max decel [m/s\xc2\xb2]", "Planner"},
+};
+
+bool is_index(const std::string& seg) {
+  return !seg.empty() && seg.find_first_not_of("0123456789") == std::string::npos;
+}
+
+std::vector<std::string> segments(const std::string& pointer) {
+  std::vector<std::string> out;
+  std::size_t i = 0;
+  while (i < pointer.size()) {
+    const std::size_t j = pointer.find('/', i + 1);
+    out.push_back(pointer.substr(i + 1, j == std::string::npos ? std::string::npos : j - i - 1));
+    i = j == std::string::npos ? pointer.size() : j;
+  }
+  return out;
+}
+
+// The indices of `pointer` matched by the row's '#', or false when it does not match.
+bool match(const FieldRow& row, const std::vector<std::string>& seg, std::vector<int>* idx) {
+  const std::vector<std::string> pat = segments(row.pattern);
+  if (pat.size() != seg.size()) return false;
+  idx->clear();
+  for (std::size_t k = 0; k < pat.size(); ++k) {
+    if (pat[k] == "#" && is_index(seg[k])) idx->push_back(std::atoi(seg[k].c_str()));
+    else if (pat[k] != seg[k]) return false;
+  }
+  return true;
+}
+
+std::string with_index(std::string label, const std::vector<int>& idx) {
+  const auto p = label.find('#');
+  if (p != std::string::npos && !idx.empty()) label.replace(p, 1, std::to_string(idx[0]));
+  return label;
+}
+
+// "Vehicle v2 > Change 1 > " for the list entries of the pointer.
+std::string place(const scenario::Scenario& s, const FieldError& f) {
+  std::string p;
+  if (f.vehicle >= 0) {
+    const bool known = f.vehicle < static_cast<int>(s.vehicles.size());
+    p = "Vehicle " + (known ? s.vehicles[static_cast<std::size_t>(f.vehicle)].id
+                            : std::to_string(f.vehicle + 1)) + " > ";
+  }
+  if (f.change >= 0) p += "Change " + std::to_string(f.change + 1) + " > ";
+  return p;
+}
+
+}  // namespace
+
+FieldError field_of_pointer(const scenario::Scenario& s, const std::string& pointer,
+                            const std::string& reason) {
+  FieldError f;
+  f.pointer = pointer;
+  f.reason = reason;
+  f.where = pointer;
+  const std::vector<std::string> seg = segments(pointer);
+  std::vector<int> idx;
+  for (const FieldRow& row : kFields) {
+    if (!match(row, seg, &idx)) continue;
+    const bool vehicle = seg.size() > 1 && seg[0] == "vehicles";
+    f.vehicle = vehicle ? idx[0] : -1;
+    f.change = vehicle && idx.size() > 1 ? idx[1] : -1;
+    f.label = vehicle ? row.label : with_index(row.label, idx);
+    f.tab = row.tab;
+    f.where = place(s, f) + (std::string(row.tab) == "Speed limit"
+                                 ? "Speed limit table, " + f.label
+                                 : f.label);
+    f.scroll_to = true;
+    break;
+  }
+  return f;
+}
+
+}  // namespace merge::gui

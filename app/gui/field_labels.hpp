@@ -1,0 +1,32 @@
+#pragma once
+// The on-screen names of the scenario's fields: a validation error names a JSON pointer of the
+// file format ("/vehicles/1/v_mps"); the editor shows it as the label the user sees ("Vehicle
+// v2 > Speed"), outlines that field and scrolls it into view.
+#include <string>
+
+#include "merge/scenario/scenario.hpp"
+
+namespace merge::gui {
+
+/// The field a validation error is about.
+struct FieldError {
+  std::string pointer;       // JSON pointer of the format ("" none)
+  std::string reason;        // "must be >= 0, got -3"
+  std::string label;         // the widget's label on screen ("Speed"); "" when no widget shows it
+  std::string where;         // the label with its place: "Vehicle v2 > Speed"
+  std::string tab;           // the editor tab that shows it ("Scenario", "Speed limit", "Planner")
+  int vehicle = -1;          // the vehicle it belongs to (index), -1 none
+  int change = -1;           // the scripted speed change it belongs to (index), -1 none
+  bool scroll_to = false;    // scroll the field into view once
+};
+
+/// The field of `pointer` in s; a pointer with no widget keeps its pointer as `where`.
+FieldError field_of_pointer(const scenario::Scenario& s, const std::string& pointer,
+                            const std::string& reason);
+
+/// The list entries the widgets being drawn belong to (set by the editors around their fields).
+struct FieldScope {
+  int vehicle = -1, change = -1;
+};
+
+}  // namespace merge::gui

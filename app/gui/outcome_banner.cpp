@@ -1,0 +1,54 @@
+// The outcome at a glance, above the figures: one line per planner (merged where and when with
+// its gaps, or why not; fallbacks; safety flags), and the reason in full when nothing could be
+// planned (an invalid field, a refused lattice, a failed run).
+#include <imgui.h>
+
+#include "ui_internal.hpp"
+
+namespace merge::gui::ui {
+
+namespace {
+
+constexpr ImU32 kError = IM_COL32(190, 30, 30, 255);
+constexpr ImU32 kWarn = IM_COL32(150, 80, 0, 255);
+
+// A small square in the planner's colour, then its line of text.
+void planner_line(AppState& app, const render::EgoTrack& e, std::uint32_t colour) {
+  const float h = ImGui::GetTextLineHeight();
+  const ImVec2 p = ImGui::GetCursorScreenPos();
+  ImGui::GetWindowDrawList()->AddRectFilled(ImVec2(p.x, p.y + h * 0.2f),
+                                            ImVec2(p.x + h * 0.6f, p.y + h * 0.8f), colour);
+  ImGui::Dummy(ImVec2(h * 0.8f, h));
+  ImGui::SameLine(0, 0);
+  const bool unsafe = !e.safety_note.empty();
+  const bool merged = e.merged;
+  if (unsafe || !merged) ImGui::PushStyleColor(ImGuiCol_Text, unsafe ? kError : kWarn);
+  std::string text = e.planner + ": " + e.outcome;
+  if (unsafe) text += "; UNSAFE: " + e.safety_note;
+  ImGui::TextWrapped("%s", text.c_str());
+  if (unsafe || !merged) ImGui::PopStyleColor();
+  track(app, "outcome:" + e.planner);
+}
+
+}  // namespace
+
+void outcome_banner(AppState& app) {
+  const std::string& why = !app.validation_error.empty()
+                               ? app.validation_error
+                               : (app.result && !app.result->error.empty() ? app.result->error : "");
+  if (!why.empty()) {
+    ImGui::PushStyleColor(ImGuiCol_Text, kError);
+    ImGui::TextWrapped("%s%s", app.validation_error.empty() ? "" : "Not planned: ", why.c_str());
+    ImGui::PopStyleColor();
+    track(app, "outcome:error");
+  }
+  const render::FigureData* d = figures(app);
+  if (d == nullptr) return;
+  const bool current = app.result->generation == app.generation;
+  if (!current) ImGui::TextDisabled("Outcome of the previous edit:");
+  const render::PlotStyle& st = app.theme();
+  for (std::size_t i = 0; i < d->egos.size(); ++i)
+    planner_line(app, d->egos[i], st.ego(static_cast<int>(i), d->egos[i].planner.c_str()).colour);
+}
+
+}  // namespace merge::gui::ui

@@ -1,0 +1,73 @@
+#pragma once
+// What the GUI tests share: temporary folders, small files, the light scenario and a script run
+// by the real UI offscreen (OSMesa, no DISPLAY).
+#include <stdlib.h>
+
+#include <fstream>
+#include <functional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "app_state.hpp"
+#include "gui.hpp"
+#include "merge/scenario/scenario_io.hpp"
+
+namespace merge_test {
+
+inline const std::string kSource = MERGE_SOURCE_DIR;
+
+inline std::string temp_dir(const std::string& name) {
+  std::string t = "/tmp/merge_gui_" + name + "_XXXXXX";
+  std::vector<char> b(t.begin(), t.end());
+  b.push_back('\0');
+  const char* d = mkdtemp(b.data());
+  return d != nullptr ? std::string(d) : std::string("/tmp");
+}
+
+inline std::string read_text(const std::string& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+inline void write_text(const std::string& p, const std::string& t) { std::ofstream(p) << t; }
+
+/// The paper's scenario 2 with a shorter horizon and run, so that a re-plan takes ~1 s.
+inline merge::scenario::Scenario light_scenario() {
+  merge::scenario::Scenario s =
+      merge::scenario::load_scenario(kSource + "/scenarios/paper_scenario2.json");
+  s.planner.lattice.horizon_steps = 10;
+  s.sim.duration_s = 20;
+  return s;
+}
+
+inline std::string write_light(const std::string& dir) {
+  const std::string p = dir + "/light.json";
+  merge::scenario::save_scenario(light_scenario(), p);
+  return p;
+}
+
+/// Runs a script file in the offscreen UI (1280x760); on_exit sees the final state.
+inline int run_script(const std::string& script, const std::string& state,
+                      const std::function<void(merge::gui::AppState&)>& on_exit = {}) {
+  merge::gui::GuiOptions o;
+  o.offscreen = true;
+  o.script = script;
+  o.width = 1280;
+  o.height = 760;
+  o.state_dir = state;
+  o.autosave_interval_s = 1000;
+  return merge::gui::run_offscreen(o, on_exit);
+}
+
+/// Writes `body` as a script in dir and runs it.
+inline int run_script_text(const std::string& dir, const std::string& body,
+                           const std::function<void(merge::gui::AppState&)>& on_exit = {}) {
+  const std::string script = dir + "/test.script";
+  write_text(script, body);
+  return run_script(script, dir + "/state", on_exit);
+}
+
+}  // namespace merge_test
