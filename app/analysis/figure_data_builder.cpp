@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <iterator>
 
 #include "merge/dmdp/planner.hpp"
 #include "merge/sim/metrics.hpp"
@@ -141,26 +142,21 @@ EgoTrack ego_track(const scenario::Scenario& s, const sim::Run& run) {
   return e;
 }
 
-// The vehicles of one run. In the internal world they do not depend on the ego: the longest
-// run's. Reactive traffic (SUMO) differs from run to run: the first run's (the scenario's own
-// planner), every vehicle it showed, NaN while one is not on the road.
-std::vector<VehicleTrack> vehicle_tracks(const scenario::Scenario& s,
-                                         const std::vector<sim::Run>& runs) {
-  if (runs.empty()) return {};
-  const sim::Run* shown = &runs.front();
-  if (s.traffic.engine == scenario::TrafficEngine::kInternal)
-    for (const auto& r : runs)
-      if (r.steps.size() > shown->steps.size()) shown = &r;
+// The vehicles of one run, every vehicle it showed (NaN while one is not on the road), tied to
+// the run `run_index` (-1: shared by every run).
+std::vector<VehicleTrack> vehicle_tracks_of(const scenario::Scenario& s, const sim::Run& run,
+                                            int run_index) {
   scenario::Scenario with_run_vehicles = s;  // real_zones reads the vehicles' zone settings
-  with_run_vehicles.vehicles = sim::run_vehicles(*shown, s);
+  with_run_vehicles.vehicles = sim::run_vehicles(run, s);
   const auto& vehicles = with_run_vehicles.vehicles;
   std::vector<VehicleTrack> out(vehicles.size());
   for (std::size_t i = 0; i < vehicles.size(); ++i) {
     out[i].id = vehicles[i].id;
     out[i].name = vehicles[i].id + (vehicles[i].label.empty() ? "" : ": " + vehicles[i].label);
     out[i].length_m = vehicles[i].length_m;
+    out[i].run = run_index;
   }
-  for (const auto& st : shown->steps) {
+  for (const auto& st : run.steps) {
     const auto z = sim::real_zones(with_run_vehicles, st.vehicles);
     for (std::size_t i = 0; i < vehicles.size() && i < st.vehicles.size(); ++i) {
       VehicleTrack& v = out[i];
@@ -172,6 +168,52 @@ std::vector<VehicleTrack> vehicle_tracks(const scenario::Scenario& s,
       v.pf_m.push_back(z[i].pf_m);
       v.cf_m.push_back(z[i].cf_m);
     }
+  }
+  return out;
+}
+
+bool same_value(double a, double b) {
+  return (std::isnan(a) && std::isnan(b)) || std::abs(a - b) <= 1e-9;
+}
+
+// Every run saw the same vehicles (ids and states) at every step they share: traffic that does
+// not react to the ego, as in the internal world.
+bool same_traffic(const scenario::Scenario& s, const std::vector<sim::Run>& runs) {
+  const sim::Run& a = runs.front();
+  const auto& ids_a = sim::run_vehicles(a, s);
+  for (std::size_t r = 1; r < runs.size(); ++r) {
+    const sim::Run& b = runs[r];
+    const auto& ids_b = sim::run_vehicles(b, s);
+    if (ids_a.size() != ids_b.size()) return false;
+    for (std::size_t i = 0; i < ids_a.size(); ++i)
+      if (ids_a[i].id != ids_b[i].id) return false;
+    for (std::size_t k = 0; k < a.steps.size() && k < b.steps.size(); ++k) {
+      const auto& va = a.steps[k].vehicles;
+      const auto& vb = b.steps[k].vehicles;
+      if (va.size() != vb.size() || !same_value(a.steps[k].t_s, b.steps[k].t_s)) return false;
+      for (std::size_t i = 0; i < va.size(); ++i)
+        if (!same_value(va[i].l_m, vb[i].l_m) || !same_value(va[i].v_mps, vb[i].v_mps))
+          return false;
+    }
+  }
+  return true;
+}
+
+// The other vehicles. When every run saw the same ones, once (the longest run's, run -1); else
+// (reactive traffic) each run's own, tied to its run, the first run's first.
+std::vector<VehicleTrack> vehicle_tracks(const scenario::Scenario& s,
+                                         const std::vector<sim::Run>& runs) {
+  if (runs.empty()) return {};
+  if (same_traffic(s, runs)) {
+    const sim::Run* longest = &runs.front();
+    for (const auto& r : runs)
+      if (r.steps.size() > longest->steps.size()) longest = &r;
+    return vehicle_tracks_of(s, *longest, -1);
+  }
+  std::vector<VehicleTrack> out;
+  for (std::size_t r = 0; r < runs.size(); ++r) {
+    std::vector<VehicleTrack> v = vehicle_tracks_of(s, runs[r], static_cast<int>(r));
+    out.insert(out.end(), std::make_move_iterator(v.begin()), std::make_move_iterator(v.end()));
   }
   return out;
 }
@@ -225,7 +267,8 @@ bool fill_value_map(const scenario::Scenario& s, const sim::StepRecord& step, Fi
   m.cells = r.values->best_over_time_position();
   m.plan = r.trajectory;
   m.value = r.value;
-  for (std::size_t i = 0; i < problem.obstacles.size() && i < d->vehicles.size(); ++i)
+  for (std::size_t i = 0;
+       i < problem.obstacles.size() && i < d->vehicles.size() && d->vehicles[i].run <= 0; ++i)
     m.zones.push_back(zone_track(d->vehicles[i].name, problem.obstacles[i], m.dt_s));
   return !m.cells.empty();
 }

@@ -34,6 +34,10 @@ struct VehicleTrack {
   double length_m = 5;   // [m]
   std::vector<double> t_s, l_m, v_mps;  // NaN while the vehicle is not on the road (other engines)
   std::vector<double> cr_m, pr_m, pf_m, cf_m;  // same length as t_s
+  /// The run that drove it: an index into FigureData::egos, or -1 when every run saw the same
+  /// vehicles (the internal world, where they do not react to the ego). Reactive traffic (SUMO)
+  /// differs from run to run: each run's vehicles are listed, the first run's first.
+  int run = -1;
 };
 
 /// One plan's value function, for the "intermediate result" figure.
