@@ -358,6 +358,13 @@ void draw_vehicles(AppState& app, const RoadFrame& f, const render::FigureData& 
     const auto& v = d.vehicles[i];
     if (v.t_s.empty()) continue;
     const double l = interp(v.t_s, v.l_m, t);
+    if (v.run > 0) {  // another run's reactive traffic: outlined in that ego's colour, no zones
+      if (!std::isfinite(l)) continue;
+      f.dl->AddRect(ImVec2(f.X(l - v.length_m), f.y_top + f.lane * 0.30f),
+                    ImVec2(f.X(l), f.y_top + f.lane * 0.60f),
+                    render::with_alpha(app.theme().palette.vermillion, 150), 1, 0, 1.2f * f.sc);
+      continue;
+    }
     const double cr = interp(v.t_s, v.cr_m, t), pr = interp(v.t_s, v.pr_m, t);
     const double pf = interp(v.t_s, v.pf_m, t), cf = interp(v.t_s, v.cf_m, t);
     const float zy0 = f.y_top + f.lane * 0.84f, zy1 = f.y_top + f.lane * 1.0f;

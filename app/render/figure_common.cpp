@@ -147,9 +147,45 @@ void set_up_figure(PlotCanvas& c, FigureKind kind, const FigureData& d, const Pl
     c.add_legend_line("ego (" + d.egos[i].planner + ")", ego_style(st, d, i));
 }
 
+bool later_run(const VehicleTrack& v) { return v.run > 0; }
+
+bool traffic_per_run(const FigureData& d) {
+  return std::any_of(d.vehicles.begin(), d.vehicles.end(), later_run);
+}
+
+SeriesStyle vehicle_style(const PlotStyle& st, const FigureData& d, std::size_t i) {
+  const VehicleTrack& v = d.vehicles[i];
+  if (!later_run(v) || static_cast<std::size_t>(v.run) >= d.egos.size())
+    return st.vehicle_line(static_cast<int>(i));
+  SeriesStyle o = ego_style(st, d, static_cast<std::size_t>(v.run));
+  o.colour = with_alpha(o.colour, 150);
+  o.width_px = st.vehicle.width_px;
+  o.line = LineStyle::kDashed;
+  o.marker = Marker::kNone;
+  return o;
+}
+
 void add_vehicle_legend(PlotCanvas& c, const PlotStyle& st, const FigureData& d) {
-  for (std::size_t i = 0; i < d.vehicles.size(); ++i)
-    c.add_legend_line(d.vehicles[i].name, st.vehicle_line(static_cast<int>(i)));
+  const bool per_run = traffic_per_run(d);
+  bool first_run_heading = false;
+  std::vector<bool> run_listed(d.egos.size(), false);
+  for (std::size_t i = 0; i < d.vehicles.size(); ++i) {
+    const VehicleTrack& v = d.vehicles[i];
+    if (!later_run(v)) {
+      if (per_run && !first_run_heading && !d.egos.empty()) {
+        SeriesStyle heading = st.vehicle;
+        heading.marker = Marker::kNone;
+        c.add_legend_line("vehicles of the " + d.egos.front().planner + " run:", heading);
+        first_run_heading = true;
+      }
+      c.add_legend_line(v.name, vehicle_style(st, d, i));
+      continue;
+    }
+    const auto r = static_cast<std::size_t>(v.run);
+    if (r >= d.egos.size() || run_listed[r]) continue;
+    run_listed[r] = true;
+    c.add_legend_line("vehicles of the " + d.egos[r].planner + " run", vehicle_style(st, d, i));
+  }
 }
 
 void add_merge_legend(PlotCanvas& c, const PlotStyle& st, const FigureData& d) {

@@ -39,7 +39,16 @@ void set_title_and_labels(PlotCanvas& c, FigureKind kind, const FigureData& d,
 /// labels and one legend line per ego, in track order.
 void set_up_figure(PlotCanvas& c, FigureKind kind, const FigureData& d, const PlotStyle& st,
                    const std::string& x_label, const std::string& y_label);
-/// One legend line per other vehicle, in their line styles.
+/// A vehicle of a later run than the first (VehicleTrack::run > 0): reactive traffic that only
+/// that run's ego saw.
+bool later_run(const VehicleTrack& v);
+/// Some vehicles are tied to a later run: each run has its own traffic.
+bool traffic_per_run(const FigureData& d);
+/// Vehicle i's line: the grey styles of the first run's (or shared) vehicles; a later run's
+/// vehicles thin, dashed and lighter in that run's ego colour.
+SeriesStyle vehicle_style(const PlotStyle& st, const FigureData& d, std::size_t i);
+/// One legend line per shared or first-run vehicle, in their line styles (headed by "vehicles of
+/// the DMDP run:" when the runs' traffic differs), and one per later run for its vehicles.
 void add_vehicle_legend(PlotCanvas& c, const PlotStyle& st, const FigureData& d);
 /// The legend entry of the merge markers (merge_marker), when any ego merged.
 void add_merge_legend(PlotCanvas& c, const PlotStyle& st, const FigureData& d);

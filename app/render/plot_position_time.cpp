@@ -35,13 +35,16 @@ FigureLayout plot_position_time(ImDrawList* dl, ImVec2 min, ImVec2 max, const Fi
   const ViewLimits& vl = detail::view_of(view, 0);
   c.begin(b.fit(vl.x, vl.y));
 
+  // Zones of the shared (or the first run's) vehicles; a later run's traffic as lines only.
   for (const auto& v : d.vehicles) {
+    if (detail::later_run(v)) continue;
     c.band(v.t_s, v.cr_m, v.pr_m, st.caution_fill);
     c.band(v.t_s, v.pf_m, v.cf_m, st.caution_fill);
   }
-  for (const auto& v : d.vehicles) c.band(v.t_s, v.pr_m, v.pf_m, st.prohibited_fill);
+  for (const auto& v : d.vehicles)
+    if (!detail::later_run(v)) c.band(v.t_s, v.pr_m, v.pf_m, st.prohibited_fill);
   for (std::size_t i = 0; i < d.vehicles.size(); ++i)
-    c.line(d.vehicles[i].t_s, d.vehicles[i].l_m, st.vehicle_line(static_cast<int>(i)));
+    c.line(d.vehicles[i].t_s, d.vehicles[i].l_m, detail::vehicle_style(st, d, i));
   if (std::isfinite(d.merge_start_m)) c.hline(d.merge_start_m, st.merge_point);
   if (std::isfinite(d.lane_end_m)) c.hline(d.lane_end_m, st.limit);
   for (std::size_t i = d.egos.size(); i-- > 0;)

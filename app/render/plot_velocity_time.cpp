@@ -24,7 +24,7 @@ FigureLayout plot_velocity_time(ImDrawList* dl, ImVec2 min, ImVec2 max, const Fi
 
   if (has_vmax) c.line(d.egos.front().t_s, d.egos.front().v_max_mps, vmax);
   for (std::size_t i = 0; i < d.vehicles.size(); ++i)
-    c.line(d.vehicles[i].t_s, d.vehicles[i].v_mps, st.vehicle_line(static_cast<int>(i)));
+    c.line(d.vehicles[i].t_s, d.vehicles[i].v_mps, detail::vehicle_style(st, d, i));
   detail::ego_speeds(c, st, d, detail::SpeedOver::kTime);
   c.end();
   return {{c.map()}};

@@ -107,6 +107,37 @@ TEST_F(RenderTest, PositionFigurePixelsFollowTheAxisMapping) {
   EXPECT_EQ(pixel_at(img, empty), to_rgba(st.plot_background));
 }
 
+TEST_F(RenderTest, AnotherRunsTrafficIsDrawnInItsEgosColourWithoutZones) {
+  // A vehicle that only the IDM run saw (reactive traffic): l = 300 + 5 t, zones +-13 / +-27 m.
+  mr::FigureData d = mr::testing::synthetic_figure_data();
+  mr::VehicleTrack v;
+  v.id = v.name = "flow0.1";
+  v.run = 1;
+  for (int k = 0; k <= 200; ++k) {
+    const double t = 0.1 * k, l = 300 + 5 * t;
+    v.t_s.push_back(t);
+    v.l_m.push_back(l);
+    v.v_mps.push_back(5);
+    v.cr_m.push_back(l - 27);
+    v.pr_m.push_back(l - 13);
+    v.pf_m.push_back(l + 13);
+    v.cf_m.push_back(l + 27);
+  }
+  d.vehicles.push_back(v);
+  mr::FigureLayout layout;
+  const mr::Image img = mr::render_figure(*ctx_, mr::FigureKind::kPositionTime, d, &layout);
+  const mr::AxisMap& m = layout.panels.at(0);
+  const mr::PlotStyle st = mr::make_style(*ctx_);
+  const mr::Rgba idm_light = over_white(mr::with_alpha(st.ego_idm.colour, 150));
+  int on_line = 0, samples = 0;
+  for (double t = 2.0; t <= 6.01; t += 0.5, ++samples)
+    if (nearest_distance(img, m.to_pixel(t, 300 + 5 * t), idm_light, 2) <= 20) ++on_line;
+  EXPECT_GE(on_line, samples * 6 / 10) << on_line << " of " << samples << " samples";
+  // No zone bands around it: the background 6 m and 20 m ahead of it.
+  EXPECT_EQ(pixel_at(img, m.to_pixel(4.3, 300 + 5 * 4.3 + 6)), to_rgba(st.plot_background));
+  EXPECT_EQ(pixel_at(img, m.to_pixel(4.3, 300 + 5 * 4.3 + 20)), to_rgba(st.plot_background));
+}
+
 TEST_F(RenderTest, ValueMapPixelsShowTheHeatMapAndTrajectory) {
   const mr::FigureData d = mr::testing::synthetic_figure_data();
   mr::FigureLayout layout;
