@@ -5,11 +5,19 @@ include(GoogleTest)
 # Test programs that render find the source tree's assets/ next to them, as merge-studio does.
 file(CREATE_LINK ${PROJECT_SOURCE_DIR}/assets ${CMAKE_CURRENT_BINARY_DIR}/assets SYMBOLIC)
 
-# merge_add_test_suite(NAME DIR [LABEL label] [TIMEOUT s] [ONE_PROCESS] LIBS libs...)
+# merge_add_test_suite(NAME DIR [LABEL label] [TIMEOUT s] [ONE_PROCESS] [FILES pattern]
+#                      [EXCLUDE regex] LIBS libs...)
 # ONE_PROCESS: one ctest test runs the whole program, so its tests share a costly fixture.
+# FILES: the sources of DIR matching the pattern (default *.cpp); EXCLUDE: leaves those out.
 function(merge_add_test_suite name dir)
-  cmake_parse_arguments(PARSE_ARGV 2 ARG "ONE_PROCESS" "LABEL;TIMEOUT" "LIBS")
-  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)
+  cmake_parse_arguments(PARSE_ARGV 2 ARG "ONE_PROCESS" "LABEL;TIMEOUT;FILES;EXCLUDE" "LIBS")
+  if(NOT ARG_FILES)
+    set(ARG_FILES "*.cpp")
+  endif()
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/${ARG_FILES})
+  if(ARG_EXCLUDE)
+    list(FILTER sources EXCLUDE REGEX "${ARG_EXCLUDE}")
+  endif()
   if(NOT sources)
     return()
   endif()
@@ -53,7 +61,15 @@ if(TARGET merge_analysis)
   merge_add_test_suite(test_analysis analysis LIBS merge_analysis)
 endif()
 if(TARGET merge_gui)
-  merge_add_test_suite(test_gui gui LIBS merge_gui)
+  merge_add_test_suite(test_gui gui EXCLUDE "traffic_panel_test\\.cpp$" LIBS merge_gui)
+  # The Traffic panel's scripted test runs SUMO: its own program, labelled sumo (it skips,
+  # saying so, when built without SUMO).
+  merge_add_test_suite(test_gui_traffic gui FILES traffic_panel_test.cpp LABEL sumo
+                       LIBS merge_gui)
+  if(TARGET merge-studio-sumo-worker)
+    add_dependencies(test_gui_traffic merge-studio-sumo-worker)
+    target_compile_definitions(test_gui_traffic PRIVATE MERGE_TEST_WITH_SUMO=1)
+  endif()
 endif()
 if(TARGET merge-studio)
   # The command line, run as a user runs it: the merge-studio program in the build tree.

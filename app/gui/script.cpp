@@ -112,6 +112,12 @@ nlohmann::json state_value(const AppState& app, const std::string& key) {
   if (key == "exporting") return app.exp.active;
   if (key == "export_frames") return app.exp.frames;
   if (key == "mp4") return app.mp4_state.load();
+  if (key == "vehicles_seen") {  // the other vehicles of the DMDP run (SUMO: its flows too)
+    const auto* d = app.result ? &app.result->figures : nullptr;
+    if (d == nullptr) return 0;
+    return std::count_if(d->vehicles.begin(), d->vehicles.end(),
+                         [](const render::VehicleTrack& v) { return v.run <= 0; });
+  }
   if (key == "dmdp_merged") {
     const auto* d = app.result ? &app.result->figures : nullptr;
     return d != nullptr && !d->egos.empty() && d->egos[0].merged;

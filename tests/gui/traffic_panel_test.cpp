@@ -1,0 +1,118 @@
+// The Traffic panel, driven by a script offscreen: the paper's scenario 1 switched to SUMO by
+// clicking, its flow and seed typed, undo, a refused value, the SUMO run and the saved block.
+#include <gtest/gtest.h>
+#include <stdlib.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "app_state.hpp"
+#include "gui.hpp"
+#include "merge/scenario/scenario_io.hpp"
+
+namespace fs = std::filesystem;
+using namespace merge;
+
+namespace {
+
+const std::string kSource = MERGE_SOURCE_DIR;
+
+std::string temp_dir() {
+  std::string t = "/tmp/merge_gui_traffic_XXXXXX";
+  std::vector<char> b(t.begin(), t.end());
+  b.push_back('\0');
+  const char* d = mkdtemp(b.data());
+  return d != nullptr ? std::string(d) : std::string("/tmp");
+}
+
+/// The paper's scenario 1 with a shorter horizon and run, so that a SUMO run takes seconds.
+std::string write_light_scenario1(const std::string& dir) {
+  scenario::Scenario s = scenario::load_scenario(kSource + "/scenarios/paper_scenario1.json");
+  s.planner.lattice.horizon_steps = 10;
+  s.sim.duration_s = 20;
+  const std::string p = dir + "/scenario1.json";
+  scenario::save_scenario(s, p);
+  return p;
+}
+
+int run_script(const std::string& script, const std::string& state,
+               const std::function<void(gui::AppState&)>& on_exit) {
+  gui::GuiOptions o;
+  o.offscreen = true;
+  o.script = script;
+  o.width = 1280;
+  o.height = 900;
+  o.state_dir = state;
+  o.autosave_interval_s = 1000;
+  return gui::run_offscreen(o, on_exit);
+}
+
+}  // namespace
+
+TEST(GuiTraffic, SwitchToSumoEditFlowAndSeedUndoRunAndSave) {
+#ifndef MERGE_TEST_WITH_SUMO
+  GTEST_SKIP() << "built without SUMO (install sumo and sumo-tools, then configure again)";
+#endif
+  const std::string dir = temp_dir();
+  const std::string scn = write_light_scenario1(dir), out = dir + "/saved.json";
+  const std::string script = dir + "/traffic.script";
+  std::ofstream(script)
+      << "open " << scn << "\n"
+      << "wait_idle 300\n"
+         "assert_state plan_ok == true\n"
+         "assert_state vehicles_seen == 2\n"  // the internal world: the listed vehicles only
+         "click_item \"tab:Traffic\"\n"
+         "wait 2\n"
+         "click_item \"Engine: SUMO\"\n"
+         "assert_model /traffic/engine == sumo\n"
+         "assert_state undo == 1\n"
+         "click_item \"Total flow [veh/h]/input\"\n"
+         "type 1800\n"
+         "key enter\n"
+         "wait 2\n"
+         "assert_model /traffic/lane_flows_vph/0 == 900 1e-9\n"
+         "assert_model /traffic/lane_flows_vph/1 == 900 1e-9\n"
+         "assert_state undo == 2\n"  // four typed characters: one step
+         "click_item \"Seed\"\n"
+         "type 7\n"
+         "key enter\n"
+         "wait 2\n"
+         "assert_model /traffic/seed == 7\n"
+         "assert_state undo == 3\n"
+         "key ctrl+z\n"
+         "assert_model /traffic/seed == 1\n"
+         "assert_model /traffic/lane_flows_vph/0 == 900 1e-9\n"
+         "click_item \"Next seed\"\n"
+         "wait 2\n"
+         "assert_model /traffic/seed == 2\n"
+         // A refused value: the validation names the field, the status bar shows it; undo.
+         "click_item \"Lane 1 (target) [veh/h]/input\"\n"
+         "type -5\n"
+         "key enter\n"
+         "wait 2\n"
+         "assert_state invalid == true\n"
+         "assert_state validation_error contains lane_flows_vph\n"
+         "key ctrl+z\n"
+         "assert_state invalid == false\n"
+         "assert_model /traffic/lane_flows_vph/0 == 900 1e-9\n"
+         "wait_idle 300\n"
+         "assert_state plan_ok == true\n"
+         "assert_state vehicles_seen > 2\n"  // SUMO's flow vehicles besides the listed two
+         "save " << out << "\n"
+      << "assert_file " << out << " /traffic/engine == sumo\n"
+      << "assert_file " << out << " /traffic/lane_flows_vph/1 == 900 1e-9\n"
+      << "assert_file " << out << " /traffic/seed == 2\n";
+  std::size_t seen = 0;
+  const int rc = run_script(script, dir + "/state", [&](gui::AppState& app) {
+    if (app.result) seen = app.result->figures.vehicles.size();
+  });
+  ASSERT_EQ(rc, 0);
+  EXPECT_GT(seen, 2u);
+  const scenario::Scenario saved = scenario::load_scenario(out);
+  EXPECT_EQ(saved.traffic.engine, scenario::TrafficEngine::kSumo);
+  EXPECT_EQ(saved.traffic.seed, 2);
+  EXPECT_DOUBLE_EQ(saved.traffic.total_flow_vph(), 1800.0);
+  fs::remove_all(dir);
+}
