@@ -17,6 +17,13 @@ namespace {
 constexpr std::int64_t kMaxSeed = 2147483647;  // 2^31 - 1, SUMO's largest seed
 constexpr double kMaxLaneFlowVph = 3600;
 
+/// A greyed, wrapped explanation.
+void note(const char* text) {
+  ImGui::PushStyleColor(ImGuiCol_Text, ImGui::GetStyleColorVec4(ImGuiCol_TextDisabled));
+  ImGui::TextWrapped("%s", text);
+  ImGui::PopStyleColor();
+}
+
 /// A pair of radio buttons for a two-valued setting; each is tracked as "<name>: <label>".
 template <class E>
 bool radio_pair(AppState& app, const char* name, E* v, E a, const char* la, E b, const char* lb) {
@@ -43,9 +50,9 @@ void engine_choice(AppState& app, scenario::TrafficSpec& t) {
   radio_pair(app, "Engine", &t.engine, scenario::TrafficEngine::kInternal, "internal",
              scenario::TrafficEngine::kSumo, "SUMO");
   if (t.engine == scenario::TrafficEngine::kInternal)
-    ImGui::TextDisabled("The listed vehicles only, at their behaviours' speeds.");
+    note("The listed vehicles only, at their behaviours' speeds.");
   else
-    ImGui::TextDisabled("SUMO drives reactive flows on every main lane.");
+    note("SUMO drives reactive flows on every main lane.");
   if (!sumo::built_with_sumo()) {
     ImGui::PushStyleColor(ImGuiCol_Text, IM_COL32(190, 30, 30, 255));
     ImGui::TextWrapped(
@@ -123,7 +130,7 @@ void cooperation(AppState& app, scenario::TrafficSpec& t) {
   auto& c = t.cooperation;
   ImGui::Checkbox("Cooperative yielding", &c.enabled);
   track(app, "Cooperative yielding");
-  ImGui::TextDisabled("   the ego's follower opens a gap while it is on the ramp");
+  note("The ego's follower opens a gap while the ego is on the ramp.");
   ImGui::BeginDisabled(!c.enabled);
   num(app, "Yield time gap [s]", &c.time_gap_s, 0.1, 5, "%.2f");
   num(app, "Yield space gap [m]", &c.space_gap_m, 0, 30, "%.1f");
@@ -138,7 +145,7 @@ void panel_traffic(AppState& app) {
   engine_choice(app, t);
   ImGui::Separator();
   if (t.engine == scenario::TrafficEngine::kInternal)
-    ImGui::TextDisabled("The settings below are used with engine SUMO (and validated always).");
+    note("The settings below are used with engine SUMO (and validated always).");
   if (ImGui::CollapsingHeader("Flows", ImGuiTreeNodeFlags_DefaultOpen)) {
     flows(app, t);
     seed_and_time(app, t);

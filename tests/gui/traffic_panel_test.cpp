@@ -1,5 +1,6 @@
 // The Traffic panel, driven by a script offscreen: the paper's scenario 1 switched to SUMO by
-// clicking, its flow and seed typed, undo, a refused value, the SUMO run and the saved block.
+// clicking, its flow and seed typed, undo, the Krauss model and cooperative yielding clicked, a
+// refused value, the SUMO run and the saved block.
 #include <gtest/gtest.h>
 #include <stdlib.h>
 
@@ -87,6 +88,11 @@ TEST(GuiTraffic, SwitchToSumoEditFlowAndSeedUndoRunAndSave) {
          "click_item \"Next seed\"\n"
          "wait 2\n"
          "assert_model /traffic/seed == 2\n"
+         "click_item \"Model: Krauss\"\n"
+         "assert_model /traffic/car_following/model == krauss\n"
+         "click_item \"Cooperative yielding\"\n"
+         "assert_model /traffic/cooperative/enabled == true\n"
+         "assert_state undo == 5\n"
          // A refused value: the validation names the field, the status bar shows it; undo.
          "click_item \"Lane 1 (target) [veh/h]/input\"\n"
          "type -5\n"
@@ -103,7 +109,8 @@ TEST(GuiTraffic, SwitchToSumoEditFlowAndSeedUndoRunAndSave) {
          "save " << out << "\n"
       << "assert_file " << out << " /traffic/engine == sumo\n"
       << "assert_file " << out << " /traffic/lane_flows_vph/1 == 900 1e-9\n"
-      << "assert_file " << out << " /traffic/seed == 2\n";
+      << "assert_file " << out << " /traffic/seed == 2\n"
+      << "assert_file " << out << " /traffic/car_following/sigma == 0.5\n";
   std::size_t seen = 0;
   const int rc = run_script(script, dir + "/state", [&](gui::AppState& app) {
     if (app.result) seen = app.result->figures.vehicles.size();
@@ -114,5 +121,7 @@ TEST(GuiTraffic, SwitchToSumoEditFlowAndSeedUndoRunAndSave) {
   EXPECT_EQ(saved.traffic.engine, scenario::TrafficEngine::kSumo);
   EXPECT_EQ(saved.traffic.seed, 2);
   EXPECT_DOUBLE_EQ(saved.traffic.total_flow_vph(), 1800.0);
+  EXPECT_EQ(saved.traffic.car_following.model, scenario::CarFollowModel::kKrauss);
+  EXPECT_TRUE(saved.traffic.cooperation.enabled);
   fs::remove_all(dir);
 }
