@@ -88,7 +88,7 @@ void flows(AppState& app, scenario::TrafficSpec& t) {
 void seed_and_time(AppState& app, scenario::TrafficSpec& t) {
   const float w = ImGui::GetContentRegionAvail().x;
   ImGui::SetNextItemWidth(w * 0.40f);
-  ImGui::InputScalar("##seed", ImGuiDataType_S64, &t.seed);
+  typed_integer(app, "##seed", &t.seed);
   track(app, "Seed");
   ImGui::SameLine();
   if (button(app, "Next seed")) t.seed = t.seed >= kMaxSeed || t.seed < 0 ? 0 : t.seed + 1;

@@ -57,7 +57,9 @@ std::string proposed_save_path(const AppState& app) {
                                     : fs::path(app.doc.path).stem().string() + "-copy";
   std::error_code ec;
   for (int i = 1;; ++i) {
-    const fs::path p = dir / (stem + (i > 1 ? "-" + std::to_string(i) : "") + ".json");
+    std::string file = stem;
+    if (i > 1) file += '-' + std::to_string(i);
+    const fs::path p = dir / (file + ".json");
     if (!fs::exists(p, ec)) return p.string();
   }
 }

@@ -15,6 +15,7 @@ bool speed(AppState& app, const char* label, double* v_mps, double hi_mps);
 bool int_field(AppState& app, const char* label, int* v, int lo, int hi);
 /// A typed number alone (tables): applies on Enter or focus loss.
 bool typed_number(AppState& app, const char* id, double* v, const char* fmt);
+bool typed_integer(AppState& app, const char* id, std::int64_t* v);
 /// A text field that applies on Enter or focus loss; `name` is its name for scripts and errors.
 bool text_field(AppState& app, const char* name, const char* label, std::string* text,
                 const char* hint = nullptr);

@@ -162,6 +162,10 @@ bool typed_number(AppState& app, const char* id, double* v, const char* f) {
   return typed(app, id, ImGuiDataType_Double, v, f);
 }
 
+bool typed_integer(AppState& app, const char* id, std::int64_t* v) {
+  return typed(app, id, ImGuiDataType_S64, v, "%lld");
+}
+
 bool text_field(AppState& app, const char* name, const char* label, std::string* text,
                 const char* hint) {
   const ImGuiID iid = ImGui::GetID(label);
