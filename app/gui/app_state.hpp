@@ -118,6 +118,13 @@ struct SpeedLimitDrag {
   bool moving = false;          // the mouse has moved beyond the click slop
 };
 
+/// A figure's PNG to write from the next rendered frame (figure_export.cpp).
+struct FigurePng {
+  std::string path;
+  ImVec2 min{0, 0}, max{0, 0};  // [px] its rectangle in the window
+  bool pending = false;
+};
+
 struct AppState {
   AppState();
   ~AppState();
@@ -188,6 +195,7 @@ struct AppState {
 
   // Export and screenshots (filled by the platform after rendering a frame).
   ExportJob exp;
+  FigurePng figure_png;
   std::function<render::Image()> capture;  // reads the current framebuffer (top row first)
   std::atomic<int> mp4_state{0};  // 0 none, 1 encoding, 2 done, 3 failed
   std::thread ffmpeg;
@@ -251,5 +259,12 @@ void apply_style(float scale);
 
 /// Records the last ImGui item's rectangle under `name` (for scripts).
 void track(AppState& app, const std::string& name);
+
+// ---- Figure export (figure_export.cpp) ---------------------------------------------------------
+
+/// Writes the figure's data as <folder>/<scenario>_<figure>.csv and asks for its PNG (the item
+/// `item` as on screen), written by write_figure_png after the frame is rendered.
+void export_figure(AppState& app, render::FigureKind k, const std::string& item);
+void write_figure_png(AppState& app);
 
 }  // namespace merge::gui

@@ -415,6 +415,7 @@ void draw_ui(AppState& app) {
 }
 
 void after_render(AppState& app) {
+  write_figure_png(app);
   ExportJob& e = app.exp;
   if (!e.active) return;
   if (e.frames == 0) {

@@ -223,6 +223,8 @@ void view_figures(AppState& app) {
         const std::string id = std::string("figure:") + render::figure_name(render::kAllFigures[i]);
         if (button(app, "Reset view")) app.views[id] = {};
         ImGui::SameLine();
+        if (button(app, "Export PNG + CSV")) export_figure(app, render::kAllFigures[i], id);
+        ImGui::SameLine();
         ImGui::TextDisabled("hover: values   wheel: zoom (shift: x, ctrl: y)   drag: pan");
         const ImVec2 avail = ImGui::GetContentRegionAvail();
         interactive_figure(app, render::kAllFigures[i], id, avail, false);

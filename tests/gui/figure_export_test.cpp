@@ -1,0 +1,49 @@
+// Export from a figure in the GUI: the PNG is the figure as on screen (its size), the CSV holds
+// the data the figure shows (the DMDP ego's every sample).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <sstream>
+
+#include "render/image.hpp"
+#include "script_fixture.hpp"
+
+namespace fs = std::filesystem;
+using namespace merge;
+using namespace merge_test;
+
+TEST(GuiFigureExport, PngIsTheFigureOnScreenAndCsvItsData) {
+  const std::string dir = temp_dir("figexport");
+  const std::string body = "open " + write_light(dir) + "\nwait_idle 300\n"
+                           "click_item \"Export PNG + CSV\"\nwait 3\n"
+                           "assert_state status contains \"paper_scenario2_position.png\"\n";
+  gui::AppState::Rect fig{};
+  std::vector<double> t, l;
+  ASSERT_EQ(run_script_text(dir, body, [&](gui::AppState& app) {
+              fig = app.items["figure:position"];
+              t = app.result->figures.egos.at(0).t_s;
+              l = app.result->figures.egos.at(0).l_m;
+            }),
+            0);
+  render::Image png;
+  std::string err;
+  ASSERT_TRUE(render::read_png(dir + "/paper_scenario2_position.png", &png, &err)) << err;
+  EXPECT_NEAR(png.width, fig.max.x - fig.min.x, 1.0);
+  EXPECT_NEAR(png.height, fig.max.y - fig.min.y, 1.0);
+  std::stringstream csv(read_text(dir + "/paper_scenario2_position.csv"));
+  std::string line;
+  std::getline(csv, line);
+  EXPECT_EQ(line, "series,t_s,l_m");
+  std::size_t n = 0;
+  while (std::getline(csv, line)) {
+    if (line.rfind("ego (DMDP),", 0) != 0) continue;
+    double ts = 0, ls = 0;
+    ASSERT_EQ(std::sscanf(line.c_str() + 11, "%lf,%lf", &ts, &ls), 2);
+    ASSERT_LT(n, t.size());
+    EXPECT_NEAR(ts, t[n], 1e-9);
+    EXPECT_NEAR(ls, l[n], 1e-6 * (1 + std::abs(l[n])));
+    ++n;
+  }
+  EXPECT_EQ(n, t.size());
+  fs::remove_all(dir);
+}
