@@ -118,6 +118,20 @@ struct SpeedLimitDrag {
   bool moving = false;          // the mouse has moved beyond the click slop
 };
 
+/// The vehicles drawn in the bird's-eye view in the last frame, and a vehicle being dragged.
+struct BirdseyeState {
+  struct Car {
+    std::string id;
+    ImVec2 min, max;  // [px] its box
+  };
+  std::vector<Car> cars;
+  double px_per_m = 1;
+  std::string drag_id;        // the vehicle pressed ("" none)
+  ImVec2 press{0, 0};         // [px] where
+  double l0_m = 0;            // its scenario position then
+  bool moving = false;        // the mouse has left the click slop
+};
+
 /// A figure's PNG to write from the next rendered frame (figure_export.cpp).
 struct FigurePng {
   std::string path;
@@ -196,6 +210,7 @@ struct AppState {
   // Export and screenshots (filled by the platform after rendering a frame).
   ExportJob exp;
   FigurePng figure_png;
+  BirdseyeState birdseye;
   std::function<render::Image()> capture;  // reads the current framebuffer (top row first)
   std::atomic<int> mp4_state{0};  // 0 none, 1 encoding, 2 done, 3 failed
   std::thread ffmpeg;

@@ -35,6 +35,8 @@ void outcome_banner(AppState& app);
 void view_metrics(AppState& app);
 void view_birdseye(AppState& app, ImVec2 size, bool large);
 void draw_birdseye(AppState& app, ImDrawList* dl, ImVec2 a, ImVec2 b, bool large);
+/// The mouse on the bird's-eye view: select a vehicle, drag it (its position), Ctrl+wheel its speed.
+void edit_birdseye(AppState& app, bool hovered, bool active);
 void playback_bar(AppState& app);
 void interactive_figure(AppState& app, render::FigureKind k, const std::string& id, ImVec2 size,
                         bool large);

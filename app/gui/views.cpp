@@ -221,6 +221,12 @@ void view_figures(AppState& app) {
         view_metrics(app);
       } else {
         const std::string id = std::string("figure:") + render::figure_name(render::kAllFigures[i]);
+        if (app.result) {  // the editor's selected vehicle is emphasised in every figure
+          const auto& vs = app.doc.scenario.vehicles;
+          const int sel = app.selected_vehicle;
+          app.result->figures.highlight_vehicle_id =
+              sel >= 0 && sel < static_cast<int>(vs.size()) ? vs[static_cast<std::size_t>(sel)].id : "";
+        }
         if (button(app, "Reset view")) app.views[id] = {};
         ImGui::SameLine();
         if (button(app, "Export PNG + CSV")) export_figure(app, render::kAllFigures[i], id);
@@ -395,8 +401,11 @@ void draw_vehicles(AppState& app, const RoadFrame& f, const render::FigureData& 
     if (!std::isfinite(l)) continue;  // not on the road at t (another engine's vehicle)
     const ImVec2 p(f.X(l - v.length_m), f.y_top + f.lane * 0.15f);
     const ImVec2 q(f.X(l), f.y_top + f.lane * 0.75f);
+    const bool selected = v.id == d.highlight_vehicle_id;
     f.dl->AddRectFilled(p, q, IM_COL32(235, 235, 235, 255), 2);
-    f.dl->AddRect(p, q, IM_COL32(20, 20, 20, 255), 2, 0, 1.5f);
+    f.dl->AddRect(p, q, IM_COL32(20, 20, 20, 255), 2, 0, (selected ? 4.0f : 1.5f) * f.sc);
+    app.birdseye.cars.push_back({v.id, p, q});  // for selecting and dragging (birdseye_edit.cpp)
+    app.items["car:" + v.id] = {p, q, app.frame};
     f.dl->AddText(f.font, f.fpx, ImVec2(p.x, f.y_top - f.lane * 0.5f - f.fpx * 0.5f),
                   IM_COL32(255, 255, 255, 255), v.id.c_str());
   }
@@ -486,6 +495,8 @@ void draw_birdseye(AppState& app, ImDrawList* dl, ImVec2 a, ImVec2 b, bool large
   const double t = app.play.t_s;
   const auto& ego0 = d->egos.front();
   const RoadFrame f = road_frame(app, dl, a, b, large, interp(ego0.t_s, ego0.l_m, t));
+  app.birdseye.cars.clear();
+  app.birdseye.px_per_m = f.ppm;
   const scenario::Road& road = app.result->scenario.road;
   dl->PushClipRect(a, b, true);
   const ImDrawListFlags saved_flags = dl->Flags;
@@ -503,11 +514,13 @@ void view_birdseye(AppState& app, ImVec2 size, bool large) {
   const ImVec2 p0 = ImGui::GetCursorScreenPos();
   ImGui::InvisibleButton("birdseye", size);
   track(app, "birdseye");
-  if (ImGui::IsItemHovered() && ImGui::GetIO().MouseWheel != 0)
+  const bool hovered = ImGui::IsItemHovered(), active = ImGui::IsItemActive();
+  if (hovered && ImGui::GetIO().MouseWheel != 0 && !ImGui::GetIO().KeyCtrl)
     app.birdseye_span_m = std::clamp(
         app.birdseye_span_m * std::pow(0.85, static_cast<double>(ImGui::GetIO().MouseWheel)), 60.0,
         3000.0);
   draw_birdseye(app, ImGui::GetWindowDrawList(), p0, ImVec2(p0.x + size.x, p0.y + size.y), large);
+  if (!large) edit_birdseye(app, hovered, active);
 }
 
 // ---- Playback ----------------------------------------------------------------------------------

@@ -157,8 +157,14 @@ bool traffic_per_run(const FigureData& d) {
 
 SeriesStyle vehicle_style(const PlotStyle& st, const FigureData& d, std::size_t i) {
   const VehicleTrack& v = d.vehicles[i];
-  if (!later_run(v) || static_cast<std::size_t>(v.run) >= d.egos.size())
-    return st.vehicle_line(static_cast<int>(i));
+  if (!later_run(v) || static_cast<std::size_t>(v.run) >= d.egos.size()) {
+    SeriesStyle o = st.vehicle_line(static_cast<int>(i));
+    if (!d.highlight_vehicle_id.empty() && v.id == d.highlight_vehicle_id) {
+      o.colour = st.palette.black;  // the selected vehicle stands out everywhere
+      o.width_px *= 3.0f;
+    }
+    return o;
+  }
   SeriesStyle o = ego_style(st, d, static_cast<std::size_t>(v.run));
   o.colour = with_alpha(o.colour, 150);
   o.width_px = st.vehicle.width_px;

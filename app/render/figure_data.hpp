@@ -81,6 +81,7 @@ struct FigureData {
   double a_max_mps2 = 2.0, j_max_mps3 = 2.0;       // planner limits
   bool has_value_map = false;
   ValueMap value_map;
+  std::string highlight_vehicle_id;  // drawn emphasised in every figure ("" none): the selection
   MetricTable metrics;
 };
 

@@ -1,0 +1,36 @@
+// Direct manipulation in the bird's-eye view with the mouse: a click selects a vehicle without
+// moving it, a drag moves it by the mouse's motion (one undo step).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "script_fixture.hpp"
+
+namespace fs = std::filesystem;
+using namespace merge;
+using namespace merge_test;
+
+TEST(GuiBirdseyeEdit, ClickSelectsAndDragMovesOneUndoStep) {
+  const std::string dir = temp_dir("birdseye");
+  // light.json: v1 at 50 m, v2 at -30 m, v3 at -110 m, all 80 km/h.
+  const std::string body = "open " + write_light(dir) + "\nwait_idle 300\n"
+                           "click_item car:v3\nwait 2\n"
+                           "assert_state selected_vehicle == 2\n"
+                           "assert_model /vehicles/2/l_m == -110\n"
+                           "assert_state undo == 0\n"
+                           "drag_item car:v2 60 0 10\nwait 2\n"
+                           "assert_state selected_vehicle == 1\n"
+                           "assert_state undo == 1\n"
+                           "assert_model /vehicles/1/l_m > -30\n"
+                           "key ctrl+z\n"
+                           "assert_model /vehicles/1/l_m == -30\n"
+                           "key ctrl+y\n";
+  double l = 0, px_per_m = 0;
+  ASSERT_EQ(run_script_text(dir, body, [&](gui::AppState& app) {
+              l = app.doc.scenario.vehicles.at(1).l_m;
+              px_per_m = app.birdseye.px_per_m;
+            }),
+            0);
+  EXPECT_NEAR(l, -30 + 60 / px_per_m, 0.6);  // 60 px at the view's scale, in 0.5 m steps
+  fs::remove_all(dir);
+}
