@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <stdexcept>
 #include <string>
 
 #include "merge/scenario/scenario_io.hpp"
@@ -118,6 +119,50 @@ TEST(SumoClosedLoop, TheDmdpEgoCausesNoCollisionOver50SeedsAt1200VehPerHour) {
 TEST(SumoClosedLoop, TheDmdpEgoCausesNoCollisionOver50SeedsAt2400VehPerHour) {
   MERGE_REQUIRE_SUMO();
   expect_no_collision_caused_by_the_ego(2400, seeds_for(50, 10));
+}
+
+// A SUMO run's traffic replayed without SUMO (merge/sim/replay_world.hpp): the replayed run sees
+// exactly the recorded samples at every step. The IDM ego holds its acceleration over a period,
+// which SUMO's ballistic update executes exactly, so its replayed run is the SUMO run up to
+// SUMO's rounding of positions; the DMDP ego's constant-jerk periods differ from SUMO's by the
+// trapezoid rule (docs/sumo.md), so only its traffic is compared.
+TEST(SumoClosedLoop, ASumoRunReplayedWithoutSumoSeesTheRecordedTraffic) {
+  MERGE_REQUIRE_SUMO();
+  scenario::Scenario s = coarse(sumo_scenario(1200, 3));
+  s.sim.duration_s = 20;
+  for (const char* name : {"idm", "dmdp"}) {
+    SCOPED_TRACE(name);
+    const sim::Run recorded = study::run_planner(s, planner(name));
+    ASSERT_FALSE(recorded.failed()) << recorded.error;
+    ASSERT_GT(recorded.vehicles.size(), 2u);
+    const sim::Run replayed = study::run_replay(s, planner(name), recorded);
+    ASSERT_FALSE(replayed.failed()) << replayed.error;
+    ASSERT_EQ(replayed.vehicles.size(), recorded.vehicles.size());
+    for (std::size_t i = 0; i < recorded.vehicles.size(); ++i)
+      EXPECT_EQ(replayed.vehicles[i].id, recorded.vehicles[i].id);
+    ASSERT_LE(replayed.steps.size(), recorded.steps.size());
+    for (std::size_t k = 0; k < replayed.steps.size(); ++k)
+      for (std::size_t i = 0; i < recorded.vehicles.size(); ++i) {
+        const sim::VehicleSample& a = recorded.steps[k].vehicles[i];
+        const sim::VehicleSample& b = replayed.steps[k].vehicles[i];
+        ASSERT_EQ(sim::on_road(a), sim::on_road(b)) << "step " << k << ", vehicle " << i;
+        if (!sim::on_road(a)) continue;
+        ASSERT_EQ(a.l_m, b.l_m) << "step " << k << ", vehicle " << i;
+        ASSERT_EQ(a.v_mps, b.v_mps) << "step " << k << ", vehicle " << i;
+      }
+    if (std::string(name) != "idm") continue;
+    ASSERT_EQ(replayed.steps.size(), recorded.steps.size());
+    EXPECT_EQ(replayed.merge.step, recorded.merge.step);
+    for (std::size_t k = 0; k < recorded.steps.size(); ++k) {
+      EXPECT_NEAR(replayed.steps[k].l_m, recorded.steps[k].l_m, 1e-4) << "step " << k;
+      EXPECT_NEAR(replayed.steps[k].v_mps, recorded.steps[k].v_mps, 1e-4) << "step " << k;
+    }
+  }
+  // The recording of another scenario is refused, naming both.
+  scenario::Scenario other = s;
+  other.name = "not the recorded one";
+  const sim::Run recorded = study::run_planner(s, planner("idm"));
+  EXPECT_THROW(study::run_replay(other, planner("idm"), recorded), std::invalid_argument);
 }
 
 // Every scenario kept in tests/data/sumo (failures found once, each on its own grid) runs with

@@ -37,7 +37,8 @@ constexpr std::pair<EndReason, const char*> kEndReasonNames[] = {
     {EndReason::kDuration, "duration"},       {EndReason::kAfterMerge, "after_merge"},
     {EndReason::kStandstill, "standstill"},   {EndReason::kLaneEnd, "lane_end_violation"},
     {EndReason::kCollision, "collision"},     {EndReason::kPlannerError, "planner_error"},
-    {EndReason::kLeftWorld, "left_world"},    {EndReason::kWorldError, "world_error"}};
+    {EndReason::kLeftWorld, "left_world"},    {EndReason::kWorldError, "world_error"},
+    {EndReason::kRecordingEnd, "recording_end"}};
 
 }  // namespace
 
@@ -473,6 +474,14 @@ bool world_events(const Observation& o, Run& run, StepRecord& r, LoopState& st, 
   return false;
 }
 
+// The world has no later state (checked after the loop's own rules, which take precedence at
+// that step). True: the run ends.
+bool world_has_ended(const Observation& o, Run& run) {
+  if (!o.last) return false;
+  run.end = EndReason::kRecordingEnd;
+  return true;
+}
+
 // The ego's decision at step k; nullopt: the planner refused.
 std::optional<EgoKinematics> decide(const scenario::Scenario& s, long k, long max_steps,
                                     StepRecord& r, const LoopState& st, Run& run,
@@ -543,7 +552,8 @@ Run simulate(const scenario::Scenario& s, World& world, const SimOptions& option
     r.l_m = st.ego.l_m;
     r.vehicles = view.samples();
     const bool ends = world_events(obs, run, r, st, world_driver) ||
-                      observe(view.scenario(), run, r, st, k, max_steps, !world_driver);
+                      observe(view.scenario(), run, r, st, k, max_steps, !world_driver) ||
+                      world_has_ended(obs, run);
     if (r.collision_with >= 0 && obs.collision_with < 0)
       r.collision_with = view.world_index(r.collision_with);
     if (ends) {

@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <utility>
 
+#include "merge/sim/replay_world.hpp"
 #include "merge/sumo/sim_world.hpp"
 
 namespace merge::study {
@@ -90,6 +91,18 @@ sim::Run run_planner(const scenario::Scenario& s, const PlannerConfig& p,
   } catch (const std::exception& e) {
     return failed_run(c, p, sim::EndReason::kWorldError, std::string("SUMO: ") + e.what());
   }
+}
+
+sim::Run run_replay(const scenario::Scenario& s, const PlannerConfig& p, const sim::Run& recorded,
+                    const sim::SimOptions& hooks) {
+  sim::SimOptions o = hooks;
+  o.planner = p.kind;
+  const scenario::Scenario c = configured(s, p);
+  if (p.kind == sim::PlannerKind::kWorldDriver)
+    return failed_run(c, p, sim::EndReason::kPlannerError,
+                      "the sumo planner is SUMO's own driver: a replayed run has no SUMO");
+  const std::unique_ptr<sim::World> world = sim::replay_world(c, recorded);
+  return sim::simulate(c, *world, o);
 }
 
 }  // namespace merge::study

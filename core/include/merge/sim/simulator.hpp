@@ -86,6 +86,7 @@ enum class EndReason {
   kPlannerError,  // the DMDP planner refused a request (status not ok): see Run::error
   kLeftWorld,     // the ego left the world's road (its downstream end)
   kWorldError,    // the world failed (another engine's error): see Run::error
+  kRecordingEnd,  // a replayed recording ended (replay_world.hpp) before any other reason
 };
 const char* to_string(EndReason r);
 

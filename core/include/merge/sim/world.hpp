@@ -29,6 +29,8 @@ struct Observation {
   int collision_with = -1;               // index of a vehicle the world saw the ego collide with
   bool stopped_at_lane_end = false;      // the world stopped the unmerged ego at the lane end
   bool ego_left = false;                 // the ego has left the world's road (the run ends)
+  bool last = false;                     // the world has no later state (a replay at the end of
+                                         // its recording): the run ends here at the latest
 };
 
 /// The sample of a vehicle that is not on the road (or out of the ego's range) at a step.

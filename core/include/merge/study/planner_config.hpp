@@ -2,7 +2,8 @@
 // Which planner drives the ego in a run: the DMDP planner (safe model with constant-speed or
 // bounded prediction, or the paper's model), the IDM baseline, or SUMO's own driver. One run
 // function for every front end (simulate, compare, batch, safety campaigns): run_planner, which
-// also chooses the world from the scenario's traffic block (internal, or SUMO).
+// also chooses the world from the scenario's traffic block (internal, or SUMO); run_replay runs
+// in the traffic of a recorded run instead.
 #include <string>
 #include <vector>
 
@@ -36,5 +37,13 @@ scenario::Scenario configured(scenario::Scenario s, const PlannerConfig& p);
 /// once with kPlannerError, saying so.
 sim::Run run_planner(const scenario::Scenario& s, const PlannerConfig& p,
                      const sim::SimOptions& hooks = {});
+
+/// One closed-loop run of the scenario with the configuration in the traffic of a recorded run
+/// (merge/sim/replay_world.hpp), whatever the scenario's traffic block says: no SUMO is started.
+/// The run ends at the recording's last step at the latest (EndReason::kRecordingEnd). Throws
+/// std::invalid_argument when the recording does not fit the scenario; the sumo planner (SUMO's
+/// own driver) ends at once with kPlannerError, saying so.
+sim::Run run_replay(const scenario::Scenario& s, const PlannerConfig& p, const sim::Run& recorded,
+                    const sim::SimOptions& hooks = {});
 
 }  // namespace merge::study
