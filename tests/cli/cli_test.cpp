@@ -6,6 +6,8 @@
 #include <fstream>
 #include <sys/wait.h>
 
+#include <nlohmann/json.hpp>
+
 namespace {
 const std::string kBin = std::string(MERGE_BINARY_DIR) + "/merge-studio";
 const std::string kScn = std::string(MERGE_SOURCE_DIR) + "/scenarios/";
@@ -84,6 +86,43 @@ TEST(Cli, ComparePlannersAndASafetyCampaign) {
   EXPECT_EQ(run("safety --grid R7"), 2);
   std::filesystem::remove(out);
   std::filesystem::remove(md);
+}
+
+// simulate --replay: the run file of an internal run (whose vehicles never react to the ego)
+// replayed with the same planner gives the same steps; a run file that does not fit the
+// scenario is bad input naming the file and the reason, and nothing is written.
+TEST(Cli, SimulateReplaysTheTrafficOfARunFile) {
+  if (!std::filesystem::exists(kBin)) GTEST_SKIP();
+  const auto dir = std::filesystem::temp_directory_path();
+  const std::string recorded = dir / "merge_cli_recorded.json";
+  const std::string replayed = dir / "merge_cli_replayed.json";
+  const std::string scn2 = kScn + "paper_scenario2.json" + kCoarse;
+  ASSERT_EQ(run("simulate " + scn2 + " --out " + recorded), 0);
+  ASSERT_EQ(run("simulate " + scn2 + " --replay " + recorded + " --out " + replayed), 0);
+  nlohmann::json a = nlohmann::json::parse(slurp(recorded));
+  nlohmann::json b = nlohmann::json::parse(slurp(replayed));
+  for (nlohmann::json* j : {&a, &b})
+    for (nlohmann::json& step : (*j)["steps"]) step.erase("plan_ms");  // measured
+  ASSERT_GT(a["steps"].size(), 100u);
+  EXPECT_EQ(a["steps"], b["steps"]);
+  EXPECT_EQ(a["vehicles"], b["vehicles"]);
+  EXPECT_EQ(a["end_reason"], b["end_reason"]);
+
+  const std::string err = dir / "merge_cli_replay_err.txt";
+  std::filesystem::remove(replayed);
+  EXPECT_EQ(run("simulate " + kScn + "paper_scenario1.json --replay " + recorded + " --out " +
+                    replayed, "/dev/null", err), 2);
+  EXPECT_NE(slurp(err).find(recorded + ": /: the recorded run is of scenario 'paper_scenario2', "
+                            "not of 'paper_scenario1'"), std::string::npos) << slurp(err);
+  EXPECT_EQ(run("simulate " + scn2 + " --set planner.control_period_s=0.2 --replay " + recorded,
+                "/dev/null", err), 2);
+  EXPECT_NE(slurp(err).find("planner.control_period_s = 0.2 s"), std::string::npos) << slurp(err);
+  EXPECT_EQ(run("simulate " + scn2 + " --replay " + dir.string() + "/merge_cli_no_such_run.json",
+                "/dev/null", err), 2);
+  EXPECT_NE(slurp(err).find("merge_cli_no_such_run.json: /: cannot open"), std::string::npos)
+      << slurp(err);
+  EXPECT_FALSE(std::filesystem::exists(replayed));
+  for (const std::string& f : {recorded, err}) std::filesystem::remove(f);
 }
 
 TEST(Cli, SimulateWritesRunAndBatchSweeps) {

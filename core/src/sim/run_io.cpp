@@ -1,7 +1,10 @@
 #include "merge/sim/run_io.hpp"
 
 #include <cmath>
+#include <limits>
 #include <sstream>
+
+#include "merge/scenario/scenario_io.hpp"
 
 namespace merge::sim {
 
@@ -115,6 +118,71 @@ std::string run_to_csv(const Run& run, const scenario::Scenario& s) {
     os << '\n';
   }
   return os.str();
+}
+
+namespace {
+
+// The member `key` of the object at `at`, of the kind `is` checks; else a ScenarioError.
+const json& member(const json& j, const std::string& at, const char* key, bool (json::*is)() const,
+                   const char* kind, const std::string& file) {
+  if (!j.is_object()) throw scenario::ScenarioError(file, at, "must be an object");
+  const auto it = j.find(key);
+  if (it == j.end()) throw scenario::ScenarioError(file, at, std::string("missing \"") + key + "\"");
+  if (!((*it).*is)())
+    throw scenario::ScenarioError(file, at + "/" + key, std::string("must be ") + kind);
+  return *it;
+}
+
+// A recorded sample value: a number, or null for an absent vehicle.
+double sample_value(const json& v, const std::string& at, const char* key, const std::string& file) {
+  const auto it = v.is_object() ? v.find(key) : v.end();
+  if (it == v.end()) throw scenario::ScenarioError(file, at, std::string("missing \"") + key + "\"");
+  if (it->is_null()) return std::numeric_limits<double>::quiet_NaN();
+  if (!it->is_number()) throw scenario::ScenarioError(file, at + "/" + key, "must be a number or null");
+  return it->get<double>();
+}
+
+scenario::Vehicle recorded_vehicle(const json& v, const std::string& at, const scenario::Scenario& s,
+                                   const std::string& file) {
+  const std::string id = member(v, at, "id", &json::is_string, "a string", file).get<std::string>();
+  for (const scenario::Vehicle& listed : s.vehicles)
+    if (listed.id == id) return listed;
+  scenario::Vehicle d;
+  if (!s.vehicles.empty()) d.zones = s.vehicles.front().zones;
+  d.id = id;
+  d.label = member(v, at, "label", &json::is_string, "a string", file).get<std::string>();
+  d.length_m = member(v, at, "length_m", &json::is_number, "a number", file).get<double>();
+  return d;
+}
+
+}  // namespace
+
+Run recorded_traffic_from_json(const json& j, const scenario::Scenario& s, const std::string& file) {
+  Run run;
+  run.scenario_name = member(j, "", "scenario", &json::is_string, "a string", file).get<std::string>();
+  const json& vehicles = member(j, "", "vehicles", &json::is_array, "an array", file);
+  for (std::size_t i = 0; i < vehicles.size(); ++i)
+    run.vehicles.push_back(recorded_vehicle(vehicles[i], "/vehicles/" + std::to_string(i), s, file));
+  const json& steps = member(j, "", "steps", &json::is_array, "an array", file);
+  for (std::size_t k = 0; k < steps.size(); ++k) {
+    const std::string at = "/steps/" + std::to_string(k);
+    StepRecord r;
+    r.t_s = member(steps[k], at, "t_s", &json::is_number, "a number", file).get<double>();
+    const json& vs = member(steps[k], at, "vehicles", &json::is_array, "an array", file);
+    if (vs.size() != run.vehicles.size())
+      throw scenario::ScenarioError(file, at + "/vehicles",
+                                    "has " + std::to_string(vs.size()) + " samples, the file has " +
+                                        std::to_string(run.vehicles.size()) + " vehicles");
+    for (std::size_t i = 0; i < vs.size(); ++i) {
+      const std::string vat = at + "/vehicles/" + std::to_string(i);
+      const double l = sample_value(vs[i], vat, "l_m", file);
+      const double v = sample_value(vs[i], vat, "v_mps", file);
+      r.vehicles.push_back(std::isfinite(l) && std::isfinite(v) ? VehicleSample{l, v, 0.0}
+                                                                : absent_sample());
+    }
+    run.steps.push_back(std::move(r));
+  }
+  return run;
 }
 
 }  // namespace merge::sim
