@@ -1,6 +1,7 @@
 # Install rules, the CMake package (find_package(MergeStudio)) and the Debian packages (CPack).
 # Two components:
-#   app  bin/merge-studio, share/merge-studio/{assets,scenarios}, share/doc/merge-studio
+#   app  bin/merge-studio, libexec/merge-studio/merge-studio-sumo-worker (with SUMO),
+#        share/merge-studio/{assets,scenarios}, share/doc/merge-studio
 #   dev  the core libraries (static), their public headers, lib/cmake/MergeStudio
 # The same names work inside this build: MergeStudio::dmdp, ::scenario, ::sim are ALIAS targets.
 include(GNUInstallDirs)
@@ -48,6 +49,12 @@ if(TARGET merge-studio)
   install(FILES ${PROJECT_SOURCE_DIR}/README.md DESTINATION ${CMAKE_INSTALL_DATADIR}/doc/merge-studio COMPONENT app)
   install(DIRECTORY ${PROJECT_SOURCE_DIR}/docs/ DESTINATION ${CMAKE_INSTALL_DATADIR}/doc/merge-studio COMPONENT app)
 endif()
+if(TARGET merge-studio-sumo-worker)
+  # The SUMO worker (docs/sumo.md): run by merge-studio, found from its bin/ folder
+  # (core/src/sumo/world.cpp), so in libexec/ rather than on the user's PATH.
+  install(TARGETS merge-studio-sumo-worker
+          RUNTIME DESTINATION ${MERGE_SUMO_WORKER_INSTALL_DIR} COMPONENT app)
+endif()
 
 # ---- Debian packages: cpack -G DEB (scripts/package.sh) ----------------------------------------
 set(MERGE_STUDIO_MAINTAINER "Merge Studio maintainers <merge-studio@localhost>"
@@ -66,6 +73,20 @@ set(CPACK_DEBIAN_PACKAGE_SECTION science)
 set(CPACK_DEBIAN_APP_PACKAGE_NAME merge-studio)
 set(CPACK_DEBIAN_APP_PACKAGE_SHLIBDEPS ON)  # libglfw3, libosmesa6, libfontconfig1, libstb0, ...
 set(CPACK_DEBIAN_APP_PACKAGE_DEPENDS "fonts-dejavu-core")  # assets/fonts.json's font
+if(TARGET merge-studio-sumo-worker)
+  # The worker links libsumocpp.so and runs netconvert, both of the package sumo. That library
+  # has no versioned soname and the package no shlibs file (dpkg-shlibdeps finds nothing), so
+  # the dependency is explicit, on the SUMO release the worker was built against.
+  execute_process(COMMAND dpkg-query -W "-f=\${Version}" sumo OUTPUT_VARIABLE merge_sumo_deb_version
+                  RESULT_VARIABLE merge_sumo_query ERROR_QUIET)
+  if(merge_sumo_query EQUAL 0 AND merge_sumo_deb_version MATCHES "^([0-9]+)\\.([0-9]+)")
+    math(EXPR merge_sumo_next_minor "${CMAKE_MATCH_2} + 1")
+    string(APPEND CPACK_DEBIAN_APP_PACKAGE_DEPENDS ", sumo (>= ${CMAKE_MATCH_1}.${CMAKE_MATCH_2}~),"
+           " sumo (<< ${CMAKE_MATCH_1}.${merge_sumo_next_minor}~)")
+  else()
+    string(APPEND CPACK_DEBIAN_APP_PACKAGE_DEPENDS ", sumo")
+  endif()
+endif()
 set(CPACK_DEBIAN_APP_PACKAGE_SUGGESTS "ffmpeg")  # MP4 export of the presentation mode
 set(CPACK_DEBIAN_APP_DESCRIPTION
     "Automated highway merging: the merge-studio program\n The DMDP speed planner of Goto, Toda and Kumano (SICE 2023), an IDM baseline, a\n closed-loop simulator, headless figures and a Dear ImGui editor, with the paper's\n scenarios.")

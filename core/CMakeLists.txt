@@ -61,6 +61,13 @@ if(MERGE_SUMO_ENABLED)
   add_executable(merge-studio-sumo-worker ${MERGE_SUMO_WORKER_SOURCES})
   target_link_libraries(merge-studio-sumo-worker PRIVATE merge_sumo_protocol SUMO::libsumocpp merge_warnings)
   set_target_properties(merge-studio-sumo-worker PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+  # Installed, the worker is <prefix>/libexec/merge-studio/ (a program run by merge-studio, not
+  # by users: cmake/MergeStudioInstall.cmake); a program finds it from its own bin/ folder.
+  set(MERGE_SUMO_WORKER_INSTALL_DIR ${CMAKE_INSTALL_LIBEXECDIR}/merge-studio
+      CACHE INTERNAL "where the SUMO worker is installed")
+  file(RELATIVE_PATH merge_worker_from_bin ${CMAKE_INSTALL_FULL_BINDIR}
+       ${CMAKE_INSTALL_FULL_LIBEXECDIR}/merge-studio)
   target_compile_definitions(merge_sumo PRIVATE MERGE_STUDIO_WITH_SUMO=1
-    MERGE_SUMO_WORKER_BUILD_PATH="$<TARGET_FILE:merge-studio-sumo-worker>")
+    MERGE_SUMO_WORKER_BUILD_PATH="$<TARGET_FILE:merge-studio-sumo-worker>"
+    MERGE_SUMO_WORKER_FROM_BIN="${merge_worker_from_bin}")
 endif()

@@ -91,6 +91,14 @@ if(TARGET merge-studio)
   set_tests_properties(Install.InstalledProgramRendersAndOpensTheGui
                        Install.ExamplesBuildAgainstTheInstalledPackage PROPERTIES TIMEOUT 900)
 endif()
+if(TARGET merge-studio AND TARGET merge-studio-sumo-worker)
+  # The installed program runs SUMO with its installed worker, no environment variable set.
+  add_test(NAME Install.InstalledProgramRunsSumoWithItsInstalledWorker
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/installed_sumo_worker.sh
+                   ${PROJECT_BINARY_DIR})
+  set_tests_properties(Install.InstalledProgramRunsSumoWithItsInstalledWorker
+                       PROPERTIES TIMEOUT 300 LABELS sumo)
+endif()
 
 
 # The README's library snippet is examples/01_one_plan.cpp verbatim; the second test runs the

@@ -33,19 +33,30 @@ constexpr double kYieldSearchM = 100.0;
 /// openGap is renewed every step; each request lasts this long [s].
 constexpr double kYieldDurationS = 1.0;
 
+// The worker: $MERGE_STUDIO_SUMO_WORKER, else next to the running program (the build tree), else
+// where an install puts it beside the program's bin/ (<prefix>/libexec/merge-studio), else the
+// build tree's.
 std::vector<std::string> default_worker_command() {
   if (const char* env = std::getenv("MERGE_STUDIO_SUMO_WORKER"); env && *env) return {env};
   std::error_code ec;
   const fs::path self = fs::read_symlink("/proc/self/exe", ec);
-  if (!ec && fs::exists(self.parent_path() / kWorkerName)) return {(self.parent_path() / kWorkerName).string()};
-#ifdef MERGE_SUMO_WORKER_BUILD_PATH
-  if (fs::exists(MERGE_SUMO_WORKER_BUILD_PATH)) return {MERGE_SUMO_WORKER_BUILD_PATH};
+  std::vector<fs::path> places;
+  if (!ec) places.push_back(self.parent_path() / kWorkerName);
+#ifdef MERGE_SUMO_WORKER_FROM_BIN
+  if (!ec) places.push_back(self.parent_path() / MERGE_SUMO_WORKER_FROM_BIN / kWorkerName);
 #endif
+#ifdef MERGE_SUMO_WORKER_BUILD_PATH
+  places.emplace_back(MERGE_SUMO_WORKER_BUILD_PATH);
+#endif
+  for (const fs::path& p : places)
+    if (fs::exists(p, ec)) return {p.lexically_normal().string()};
   if (!built_with_sumo())
     throw WorldError("built without SUMO: install the Debian packages sumo and sumo-tools "
                      "(scripts/setup.sh) and configure the build again");
-  throw WorldError(std::string("the SUMO worker ") + kWorkerName + " was not found next to this "
-                   "program; set MERGE_STUDIO_SUMO_WORKER to its path");
+  std::string looked;
+  for (const fs::path& p : places) looked += (looked.empty() ? "" : ", ") + p.lexically_normal().string();
+  throw WorldError(std::string("the SUMO worker ") + kWorkerName + " was not found (looked at " +
+                   looked + "); set MERGE_STUDIO_SUMO_WORKER to its path");
 }
 
 fs::path make_temp_dir() {
