@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Builds the Debian packages with CPack into build/package/ (or $1):
-#   merge-studio      /usr/bin/merge-studio, /usr/share/merge-studio/{assets,scenarios}, docs
+#   merge-studio      /usr/bin/merge-studio, /usr/libexec/merge-studio/merge-studio-sumo-worker
+#                     (a build with SUMO; depends on sumo), /usr/share/merge-studio/{assets,scenarios}, docs
 #   merge-studio-dev  the static libraries, public headers and CMake package (MergeStudio::*)
 # The code is built portable (-DMERGE_STUDIO_NATIVE=OFF): a package must run on any amd64
 # machine, not only on CPUs like the build machine's. Prints each package's control fields.
