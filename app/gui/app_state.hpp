@@ -132,6 +132,15 @@ struct BirdseyeState {
   bool moving = false;        // the mouse has left the click slop
 };
 
+/// A result pinned as "A" for comparison (pin.cpp).
+struct PinnedResult {
+  std::uint64_t serial = 0;     // bumped on every pin
+  bool active = false;
+  render::FigureData a;         // the pinned figure data (no value map)
+  render::FigureData shown;     // the current result with A's egos appended as ghosts (cached)
+  std::uint64_t shown_key = 0;  // what `shown` was built from
+};
+
 /// A figure's PNG to write from the next rendered frame (figure_export.cpp).
 struct FigurePng {
   std::string path;
@@ -211,6 +220,7 @@ struct AppState {
   ExportJob exp;
   FigurePng figure_png;
   BirdseyeState birdseye;
+  PinnedResult pin;
   std::function<render::Image()> capture;  // reads the current framebuffer (top row first)
   std::atomic<int> mp4_state{0};  // 0 none, 1 encoding, 2 done, 3 failed
   std::thread ffmpeg;
@@ -274,6 +284,15 @@ void apply_style(float scale);
 
 /// Records the last ImGui item's rectangle under `name` (for scripts).
 void track(AppState& app, const std::string& name);
+
+// ---- A/B comparison (pin.cpp) ------------------------------------------------------------------
+
+void pin_result(AppState& app);  // the current result becomes A
+void unpin(AppState& app);
+/// The figure data the figures draw: the current result, plus A's egos as ghosts when pinned.
+const render::FigureData* display_figures(AppState& app);
+/// The metric table with A's columns and the differences (current minus A) after it.
+render::MetricTable compared_metrics(const render::MetricTable& now, const render::MetricTable& a);
 
 // ---- Figure export (figure_export.cpp) ---------------------------------------------------------
 

@@ -105,6 +105,7 @@ nlohmann::json state_value(const AppState& app, const std::string& key) {
   if (key == "error_field") return app.field_error.label;
   if (key == "path_input") return app.path_input;
   if (key == "hover") return app.hover_text;
+  if (key == "pinned") return app.pin.active;
   if (key == "plan_ok") return app.result && app.result->ok;
   if (key == "plan_error") return app.result ? app.result->error : std::string();
   if (key == "idle") return plan_idle(app);

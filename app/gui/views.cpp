@@ -177,7 +177,7 @@ void pan(const render::AxisMap& m, std::size_t panel, render::FigureView& view) 
 
 void interactive_figure(AppState& app, FigureKind k, const std::string& id, ImVec2 size,
                         bool large) {
-  const render::FigureData* d = figures(app);
+  const render::FigureData* d = display_figures(app);
   const ImVec2 p0 = ImGui::GetCursorScreenPos();
   ImGui::InvisibleButton(id.c_str(), size);
   track(app, id);
@@ -231,6 +231,9 @@ void view_figures(AppState& app) {
         ImGui::SameLine();
         if (button(app, "Export PNG + CSV")) export_figure(app, render::kAllFigures[i], id);
         ImGui::SameLine();
+        if (app.pin.active ? button(app, "Unpin A") : button(app, "Pin as A"))
+          app.pin.active ? unpin(app) : pin_result(app);
+        ImGui::SameLine();
         ImGui::TextDisabled("hover: values   wheel: zoom (shift: x, ctrl: y)   drag: pan");
         const ImVec2 avail = ImGui::GetContentRegionAvail();
         interactive_figure(app, render::kAllFigures[i], id, avail, false);
@@ -247,7 +250,8 @@ void view_metrics(AppState& app) {
     ImGui::TextUnformatted("No plan yet.");
     return;
   }
-  const auto& t = d->metrics;
+  const render::MetricTable t =
+      app.pin.active ? compared_metrics(d->metrics, app.pin.a.metrics) : d->metrics;
   ImGui::Text("%s", d->description.c_str());
   if (ImGui::BeginTable("##metrics", 1 + static_cast<int>(t.columns.size()),
                         ImGuiTableFlags_Borders | ImGuiTableFlags_RowBg)) {

@@ -109,7 +109,13 @@ bool figure_available(FigureKind k, const FigureData& d) {
 namespace detail {
 
 SeriesStyle ego_style(const PlotStyle& st, const FigureData& d, std::size_t i) {
-  return st.ego(static_cast<int>(i), d.egos[i].planner.c_str());
+  SeriesStyle o = st.ego(static_cast<int>(i), d.egos[i].planner.c_str());
+  if (d.egos[i].ghost) {  // a pinned result: the same colour, faint, dashed, no markers
+    o.colour = with_alpha(o.colour, 120);
+    o.line = LineStyle::kDashed;
+    o.marker = Marker::kNone;
+  }
+  return o;
 }
 
 float marker_phase(std::size_t i) { return 20.0f + 30.0f * static_cast<float>(i); }

@@ -26,6 +26,7 @@ struct EgoTrack {
                                                         // before the merge, the lane end, a collision)
   std::string safety_note;                              // "" when safe, else what went wrong
   std::string outcome;  // at a glance: "merged at 7.2 s, 231 m; gap ahead ..." or "no merge: ..."
+  bool ghost = false;   // a pinned earlier result, drawn faint and dashed for comparison
 };
 
 /// A target-lane vehicle: its path and its zone bounds (absolute ego positions) over time.

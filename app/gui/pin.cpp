@@ -1,0 +1,87 @@
+// A/B comparison: a result pinned as "A" stays on screen while the scenario is edited; every
+// figure draws A's egos faint and dashed under the current ones, and the Metrics tab gives A's
+// values and the differences (current minus A).
+#include <cstdio>
+#include <cstdlib>
+
+#include "ui_internal.hpp"
+
+namespace merge::gui {
+
+namespace {
+
+// The number a metric's text starts with ("24.1 / 1.5" -> 24.1); false when it has none.
+bool leading_number(const std::string& text, double* v) {
+  const char* s = text.c_str();
+  char* end = nullptr;
+  *v = std::strtod(s, &end);
+  return end != s;
+}
+
+std::string delta_text(const std::string& now, const std::string& a) {
+  double x = 0, y = 0;
+  if (!leading_number(now, &x) || !leading_number(a, &y)) return now == a ? "" : "changed";
+  char b[32];
+  std::snprintf(b, sizeof b, "%+.2f", x - y);
+  return b;
+}
+
+}  // namespace
+
+void pin_result(AppState& app) {
+  const render::FigureData* d = ui::figures(app);
+  if (d == nullptr) return;
+  app.pin.a = *d;
+  app.pin.a.value_map = {};  // not drawn for A: a plan's map is not a comparison
+  app.pin.a.has_value_map = false;
+  app.pin.active = true;
+  ++app.pin.serial;
+  app.status = "Pinned the current result as A";
+}
+
+void unpin(AppState& app) {
+  app.pin = PinnedResult{0, false, {}, {}};
+  app.status = "Unpinned A";
+}
+
+const render::FigureData* display_figures(AppState& app) {
+  const render::FigureData* d = ui::figures(app);
+  if (d == nullptr || !app.pin.active) return d;
+  PinnedResult& p = app.pin;
+  const std::uint64_t key = (static_cast<std::uint64_t>(app.results_accepted) << 20) ^
+                            (d->egos.empty() ? 0 : d->egos[0].t_s.size()) ^ (p.serial << 40);
+  if (p.shown_key != key || p.shown.egos.empty()) {
+    p.shown = *d;
+    for (render::EgoTrack e : p.a.egos) {
+      e.planner = "A: " + e.planner;
+      e.ghost = true;
+      e.unsafe_t_s.clear();  // A's flags are in its own banner; here only its path
+      e.unsafe_l_m.clear();
+      p.shown.egos.push_back(std::move(e));
+    }
+    p.shown_key = key;
+  }
+  p.shown.highlight_vehicle_id = d->highlight_vehicle_id;
+  return &p.shown;
+}
+
+render::MetricTable compared_metrics(const render::MetricTable& now, const render::MetricTable& a) {
+  render::MetricTable t;
+  t.columns = now.columns;
+  for (const auto& c : a.columns) t.columns.push_back("A: " + c);
+  for (const auto& c : now.columns) t.columns.push_back("\xce\x94 " + c);  // Δ
+  for (const auto& r : now.rows) {
+    render::MetricTable::Row row = r;
+    const render::MetricTable::Row* ar = nullptr;
+    for (const auto& x : a.rows)
+      if (x.name == r.name) ar = &x;
+    for (std::size_t i = 0; i < a.columns.size(); ++i)
+      row.values.push_back(ar != nullptr && i < ar->values.size() ? ar->values[i] : "");
+    for (std::size_t i = 0; i < r.values.size(); ++i)
+      row.values.push_back(ar != nullptr && i < ar->values.size() ? delta_text(r.values[i], ar->values[i]) : "");
+    t.rows.push_back(std::move(row));
+  }
+  return t;
+}
+
+}  // namespace merge::gui
