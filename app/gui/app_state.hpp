@@ -26,6 +26,7 @@
 
 #include "merge/dmdp/planner.hpp"
 #include "field_labels.hpp"
+#include "sweep.hpp"
 #include "merge/scenario/scenario.hpp"
 #include "render/figure_data.hpp"
 #include "render/figures.hpp"
@@ -221,6 +222,9 @@ struct AppState {
   FigurePng figure_png;
   BirdseyeState birdseye;
   PinnedResult pin;
+  SweepSpec sweep_spec;               // the Sweep tab's field and range
+  std::unique_ptr<SweepJob> sweep;    // the running or last sweep
+  int sweep_metric = 0;               // the metric plotted
   std::function<render::Image()> capture;  // reads the current framebuffer (top row first)
   std::atomic<int> mp4_state{0};  // 0 none, 1 encoding, 2 done, 3 failed
   std::thread ffmpeg;

@@ -4,6 +4,10 @@
 #include <cstdlib>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
+#include "merge/scenario/scenario_io.hpp"
+
 namespace merge::gui {
 
 namespace {
@@ -138,6 +142,40 @@ FieldError field_of_pointer(const scenario::Scenario& s, const std::string& poin
     break;
   }
   return f;
+}
+
+namespace {
+
+// The row's pointer with each '#' replaced by every index the scenario has there.
+void expand(const nlohmann::json& j, const std::string& done, const std::string& rest,
+            std::vector<std::string>* out) {
+  const auto hash = rest.find('#');
+  if (hash == std::string::npos) {
+    out->push_back(done + rest);
+    return;
+  }
+  const std::string head = done + rest.substr(0, hash);  // ".../vehicles/"
+  const nlohmann::json::json_pointer array(head.substr(0, head.size() - 1));
+  if (!j.contains(array) || !j[array].is_array()) return;
+  for (std::size_t i = 0; i < j[array].size(); ++i)
+    expand(j, head + std::to_string(i), rest.substr(hash + 1), out);
+}
+
+}  // namespace
+
+std::vector<FieldChoice> numeric_fields(const scenario::Scenario& s) {
+  const nlohmann::json j = scenario::scenario_to_json(s);
+  std::vector<FieldChoice> out;
+  for (const FieldRow& row : kFields) {
+    std::vector<std::string> pointers;
+    expand(j, "", row.pattern, &pointers);
+    for (const std::string& p : pointers) {
+      const nlohmann::json::json_pointer jp(p);
+      if (!j.contains(jp) || !j[jp].is_number()) continue;  // text, or not this kind of zones
+      out.push_back({p, field_of_pointer(s, p, "").where});
+    }
+  }
+  return out;
 }
 
 }  // namespace merge::gui

@@ -3,6 +3,7 @@
 // file format ("/vehicles/1/v_mps"); the editor shows it as the label the user sees ("Vehicle
 // v2 > Speed"), outlines that field and scrolls it into view.
 #include <string>
+#include <vector>
 
 #include "merge/scenario/scenario.hpp"
 
@@ -23,6 +24,15 @@ struct FieldError {
 /// The field of `pointer` in s; a pointer with no widget keeps its pointer as `where`.
 FieldError field_of_pointer(const scenario::Scenario& s, const std::string& pointer,
                             const std::string& reason);
+
+/// A numeric field of the scenario, for sweeps.
+struct FieldChoice {
+  std::string pointer;  // "/vehicles/1/v_mps"
+  std::string where;    // "Vehicle v2 > Speed"
+};
+/// Every numeric field of s that the editor shows, list entries expanded (each vehicle, each
+/// speed-limit point, each speed change), in the editor's order.
+std::vector<FieldChoice> numeric_fields(const scenario::Scenario& s);
 
 /// The list entries the widgets being drawn belong to (set by the editors around their fields).
 struct FieldScope {

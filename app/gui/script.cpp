@@ -106,6 +106,7 @@ nlohmann::json state_value(const AppState& app, const std::string& key) {
   if (key == "path_input") return app.path_input;
   if (key == "hover") return app.hover_text;
   if (key == "pinned") return app.pin.active;
+  if (key == "sweep_points") return app.sweep ? app.sweep->points().size() : 0;
   if (key == "plan_ok") return app.result && app.result->ok;
   if (key == "plan_error") return app.result ? app.result->error : std::string();
   if (key == "idle") return plan_idle(app);
@@ -355,8 +356,8 @@ struct ScriptCommands {
   }
   static void wait_until(ScriptRunner& r, AppState&, const Tokens& t) {
     Frame w;
-    if (t[0] == "wait_idle")
-      w.until = [](AppState& a) { return plan_idle(a); };
+    if (t[0] == "wait_idle")  // the plans and a sweep, if one runs
+      w.until = [](AppState& a) { return plan_idle(a) && (!a.sweep || a.sweep->done()); };
     else
       w.until = [](AppState& a) { return !a.exp.active && a.mp4_state.load() != 1; };
     w.timeout_s = t.size() > 1 ? to_num(t[1]) : 120;

@@ -367,7 +367,8 @@ void main_layout(AppState& app) {
     } kPanels[] = {{"Scenario", "##scn", ui::panel_scenario},
                    {"Speed limit", "##sl", ui::panel_speed_limit},
                    {"Planner", "##pl", ui::panel_planner},
-                   {"Traffic", "##tr", ui::panel_traffic}};
+                   {"Traffic", "##tr", ui::panel_traffic},
+                   {"Sweep", "##sw", ui::panel_sweep}};
     for (const auto& p : kPanels) {
       const bool open = ImGui::BeginTabItem(p.tab);
       track(app, std::string("tab:") + p.tab);

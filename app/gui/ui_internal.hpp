@@ -27,6 +27,7 @@ bool button(AppState& app, const char* label, ImVec2 size = ImVec2(0, 0));
 void panel_scenario(AppState& app);
 void panel_speed_limit(AppState& app);
 void panel_planner(AppState& app);
+void panel_sweep(AppState& app);
 void panel_traffic(AppState& app);  // panel_traffic.cpp
 
 void view_figures(AppState& app);

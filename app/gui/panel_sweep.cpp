@@ -1,0 +1,150 @@
+// The Sweep tab: one numeric field over a range, the DMDP closed loop on every value in the
+// background (sweep.hpp), a chosen metric plotted against the value as the points finish; a click
+// on a point opens that variant (the field set to its value, one undo step).
+#include <imgui.h>
+
+#include <cmath>
+
+#include "merge/scenario/scenario_io.hpp"
+#include "render/plot_canvas.hpp"
+#include "ui_internal.hpp"
+
+namespace merge::gui::ui {
+
+namespace {
+
+struct SweepMetric {
+  const char* name;
+  double (*of)(const SweepPoint&);
+};
+constexpr SweepMetric kMetrics[] = {
+    {"merge time [s]", [](const SweepPoint& p) { return p.merge_time_s; }},
+    {"min gap [m]", [](const SweepPoint& p) { return p.min_gap_m; }},
+    {"RMS jerk [m/s\xc2\xb3]", [](const SweepPoint& p) { return p.rms_jerk_mps3; }},
+    {"min TTC after the merge [s]", [](const SweepPoint& p) { return p.min_ttc_s; }},
+    {"merged (1) or not (0)", [](const SweepPoint& p) { return p.merged ? 1.0 : 0.0; }},
+};
+
+// The unit of a field of the format, from its name's suffix (the sweep runs in those units).
+std::string unit_of(const std::string& pointer) {
+  static constexpr std::pair<const char*, const char*> kUnits[] = {
+      {"_mps3", " [m/s\xc2\xb3]"}, {"_mps2", " [m/s\xc2\xb2]"}, {"_mps", " [m/s]"},
+      {"_mib", " [MiB]"},          {"_m", " [m]"},                {"_s", " [s]"}};
+  for (const auto& [suffix, unit] : kUnits) {
+    const std::string s(suffix);
+    if (pointer.size() > s.size() && pointer.compare(pointer.size() - s.size(), s.size(), s) == 0)
+      return unit;
+  }
+  return "";
+}
+
+// The field to sweep, from a list of every numeric field; choosing one proposes its value
+// -/+ 50 % as the range.
+void field_choice(AppState& app, const std::vector<FieldChoice>& fields) {
+  SweepSpec& sp = app.sweep_spec;
+  ImGui::TextUnformatted(sp.pointer.empty() ? "Field: choose one below" : ("Field: " + sp.label).c_str());
+  const ImVec2 size(-1, ImGui::GetTextLineHeightWithSpacing() * 6.5f);
+  if (!ImGui::BeginListBox("##sweep_fields", size)) return;
+  for (const FieldChoice& f : fields) {
+    const bool chosen = ImGui::Selectable(f.where.c_str(), f.pointer == sp.pointer);
+    track(app, "sweep field:" + f.pointer);
+    if (!chosen) continue;
+    sp.pointer = f.pointer;
+    sp.label = f.where;
+    const nlohmann::json j = scenario::scenario_to_json(app.doc.scenario);
+    const double v = j[nlohmann::json::json_pointer(sp.pointer)].get<double>();
+    sp.from = v == 0 ? -1.0 : v * 0.5;
+    sp.to = v == 0 ? 1.0 : v * 1.5;
+  }
+  ImGui::EndListBox();
+}
+
+void range_and_run(AppState& app) {
+  SweepSpec& sp = app.sweep_spec;
+  const float w = ImGui::GetContentRegionAvail().x * 0.28f;
+  ImGui::SetNextItemWidth(w);
+  typed_number(app, "from##sweep", &sp.from, "%.3f");
+  track(app, "Sweep from");
+  ImGui::SameLine();
+  ImGui::SetNextItemWidth(w);
+  typed_number(app, "to##sweep", &sp.to, "%.3f");
+  track(app, "Sweep to");
+  int_field(app, "Values", &sp.count, 2, kMaxSweepPoints);
+  const bool running = app.sweep && !app.sweep->done();
+  ImGui::BeginDisabled(sp.pointer.empty() && !running);
+  if (running ? button(app, "Cancel sweep") : button(app, "Run sweep")) {
+    if (running) app.sweep->cancel();
+    else app.sweep = std::make_unique<SweepJob>(app.doc.scenario, sp);
+  }
+  ImGui::EndDisabled();
+  if (!app.sweep) return;
+  ImGui::SameLine();
+  const std::size_t n = app.sweep->points().size();
+  ImGui::Text("%zu / %zu runs%s", n, sweep_values(app.sweep->spec()).size(),
+              app.sweep->cancelled() ? " (cancelled)" : running ? "..." : " done");
+}
+
+// The points as a line (DMDP; unsafe ones marked), and the click that opens a variant.
+void sweep_plot(AppState& app, const std::vector<SweepPoint>& pts, const SweepMetric& m) {
+  const float w = ImGui::GetContentRegionAvail().x;
+  const ImVec2 p0 = ImGui::GetCursorScreenPos(), size(w, std::max(200.0f, w * 0.7f));
+  ImGui::InvisibleButton("sweep_plot", size);
+  track(app, "sweep_plot");
+  const bool clicked = ImGui::IsItemClicked(ImGuiMouseButton_Left);
+  render::PlotStyle st = plot_style(app, false);
+  render::PlotCanvas c(ImGui::GetWindowDrawList(), p0, ImVec2(p0.x + size.x, p0.y + size.y), st);
+  const std::string& label = app.sweep->spec().label;  // labels with a unit keep theirs
+  c.set_x_label(label + (label.find('[') == std::string::npos ? unit_of(app.sweep->spec().pointer) : ""));
+  c.set_y_label(std::string("DMDP ") + m.name);
+  std::vector<double> xs, ys;
+  render::DataBounds b;
+  for (const auto& p : pts)
+    if (p.error.empty() && std::isfinite(m.of(p))) {
+      xs.push_back(p.value);
+      ys.push_back(m.of(p));
+      b.add(p.value, m.of(p));
+    }
+  c.begin(b.fit(std::nullopt, std::nullopt, 0.05, 0.1));
+  render::SeriesStyle line = st.ego_dmdp;
+  line.marker = render::Marker::kNone;  // the markers go on the data points themselves
+  c.line(xs, ys, line);
+  for (std::size_t i = 0; i < xs.size(); ++i)
+    c.marker(xs[i], ys[i], render::Marker::kCircle, st.ego_dmdp.colour, 5.0f);
+  for (const auto& p : pts)
+    if (p.unsafe && std::isfinite(m.of(p)))
+      c.marker(p.value, m.of(p), st.unsafe.marker, st.unsafe.colour, st.unsafe.marker_px);
+  const render::AxisMap map = c.map();
+  c.end();
+  app.plots["sweep"] = map;
+  if (!clicked) return;
+  for (const auto& p : pts) {  // the variant nearest the click, within 12 px
+    const ImVec2 q = map.to_pixel(p.value, m.of(p));
+    const ImVec2 mp = ImGui::GetIO().MousePos;
+    if (!std::isfinite(m.of(p)) || std::hypot(q.x - mp.x, q.y - mp.y) > 12 * app.ui_scale) continue;
+    const scenario::Scenario v = sweep_variant(app.doc.scenario, app.sweep->spec().pointer, p.value);
+    apply_edit(app, [&](scenario::Scenario& s) { s = v; });
+    app.status = "Opened the variant " + app.sweep->spec().label + " = " + fmt("%.4g", p.value);
+    break;
+  }
+}
+
+}  // namespace
+
+void panel_sweep(AppState& app) {
+  ImGui::TextWrapped("Sweep one field: the DMDP closed loop runs on every value in the background; "
+                     "click a point to open that variant.");
+  field_choice(app, numeric_fields(app.doc.scenario));
+  range_and_run(app);
+  ImGui::SetNextItemWidth(-1);
+  const char* names[std::size(kMetrics)];
+  for (std::size_t i = 0; i < std::size(kMetrics); ++i) names[i] = kMetrics[i].name;
+  ImGui::Combo("##sweep_metric", &app.sweep_metric, names, static_cast<int>(std::size(kMetrics)));
+  track(app, "Sweep metric");
+  if (!app.sweep) return;
+  const std::vector<SweepPoint> pts = app.sweep->points();
+  sweep_plot(app, pts, kMetrics[static_cast<std::size_t>(std::clamp(app.sweep_metric, 0, 4))]);
+  for (const auto& p : pts)
+    if (!p.error.empty()) ImGui::TextWrapped("%.4g: %s", p.value, p.error.c_str());
+}
+
+}  // namespace merge::gui::ui

@@ -1,0 +1,77 @@
+// The background sweep (sweep.hpp).
+#include "sweep.hpp"
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "merge/scenario/scenario_io.hpp"
+#include "merge/sim/metrics.hpp"
+#include "merge/study/planner_pair.hpp"
+
+namespace merge::gui {
+
+std::vector<double> sweep_values(const SweepSpec& spec) {
+  const int n = std::clamp(spec.count, 2, kMaxSweepPoints);
+  std::vector<double> v;
+  for (int i = 0; i < n; ++i) v.push_back(spec.from + (spec.to - spec.from) * i / (n - 1));
+  return v;
+}
+
+scenario::Scenario sweep_variant(const scenario::Scenario& base, const std::string& pointer,
+                                 double value) {
+  nlohmann::json j = scenario::scenario_to_json(base);
+  const nlohmann::json::json_pointer p(pointer);
+  const bool integer = j.contains(p) && j[p].is_number_integer();
+  if (integer) j[p] = static_cast<std::int64_t>(std::llround(value));
+  else j[p] = value;
+  return scenario::scenario_from_json(j, "sweep");
+}
+
+namespace {
+
+SweepPoint run_variant(const scenario::Scenario& base, const std::string& pointer, double value) {
+  SweepPoint pt;
+  pt.value = value;
+  try {
+    const scenario::Scenario s = sweep_variant(base, pointer, value);
+    const sim::Run run = study::run_planner(s, study::planner_of(s));
+    if (!run.error.empty()) pt.error = run.error;
+    const sim::Metrics m = sim::compute_metrics(run, s);
+    pt.merged = m.merged;
+    pt.unsafe = m.safety.unsafe;
+    pt.merge_time_s = m.merge_time_s;
+    pt.min_gap_m = m.min_gap_m;
+    pt.rms_jerk_mps3 = m.rms_jerk_mps3;
+    pt.min_ttc_s = m.safety.min_ttc_s;
+  } catch (const std::exception& e) {
+    pt.error = e.what();
+  }
+  return pt;
+}
+
+}  // namespace
+
+SweepJob::SweepJob(scenario::Scenario base, SweepSpec spec)
+    : base_(std::move(base)), spec_(std::move(spec)), thread_([this] { run(); }) {}
+
+SweepJob::~SweepJob() {
+  cancel();
+  if (thread_.joinable()) thread_.join();
+}
+
+std::vector<SweepPoint> SweepJob::points() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  return points_;
+}
+
+void SweepJob::run() {
+  for (double v : sweep_values(spec_)) {
+    if (cancel_.load()) break;
+    SweepPoint pt = run_variant(base_, spec_.pointer, v);
+    std::lock_guard<std::mutex> lock(mu_);
+    points_.push_back(std::move(pt));
+  }
+  done_.store(true);
+}
+
+}  // namespace merge::gui

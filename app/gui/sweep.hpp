@@ -1,0 +1,67 @@
+#pragma once
+// Tuning sweeps in the GUI: one numeric field of the scenario over a range, the scenario's DMDP
+// planner run on every value in a background thread (closed loop, metrics), the points listed
+// as they finish. Cancel stops it between runs.
+#include <atomic>
+#include <cstdint>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "merge/scenario/scenario.hpp"
+
+namespace merge::gui {
+
+/// What to sweep: the field (a JSON pointer of the format), its label, the values' range.
+struct SweepSpec {
+  std::string pointer;      // "/vehicles/1/v_mps"
+  std::string label;        // "Vehicle v2 > Speed"
+  double from = 0, to = 1;  // in the field's own unit (the format's: m, m/s, s, ...)
+  int count = 5;            // values, evenly spaced, ends included (2 .. kMaxSweepPoints)
+};
+inline constexpr int kMaxSweepPoints = 50;
+
+/// One finished variant.
+struct SweepPoint {
+  double value = 0;
+  std::string error;           // the variant was refused (validation) or the run failed
+  bool merged = false, unsafe = false;
+  double merge_time_s = 0;     // NaN when not merged
+  double min_gap_m = 0;        // [m] smallest bumper gap at or beyond the merge start
+  double rms_jerk_mps3 = 0;
+  double min_ttc_s = 0;        // [s] after the merge (NaN: no closing gap)
+};
+
+/// The values of a spec: `count` values from `from` to `to`.
+std::vector<double> sweep_values(const SweepSpec& spec);
+
+/// The base scenario with the field at `value`; throws scenario::ScenarioError when invalid.
+scenario::Scenario sweep_variant(const scenario::Scenario& base, const std::string& pointer,
+                                 double value);
+
+class SweepJob {
+ public:
+  SweepJob(scenario::Scenario base, SweepSpec spec);  // starts the thread
+  ~SweepJob();                                         // cancels and joins
+  SweepJob(const SweepJob&) = delete;
+  SweepJob& operator=(const SweepJob&) = delete;
+
+  void cancel() { cancel_.store(true); }
+  bool done() const { return done_.load(); }
+  bool cancelled() const { return cancel_.load(); }
+  const SweepSpec& spec() const { return spec_; }
+  /// The points finished so far, in the order of the values.
+  std::vector<SweepPoint> points() const;
+
+ private:
+  void run();
+  scenario::Scenario base_;
+  SweepSpec spec_;
+  std::atomic<bool> cancel_{false}, done_{false};
+  mutable std::mutex mu_;
+  std::vector<SweepPoint> points_;
+  std::thread thread_;
+};
+
+}  // namespace merge::gui

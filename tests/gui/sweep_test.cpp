@@ -1,0 +1,64 @@
+// Tuning sweeps in the GUI: the field chosen in the Sweep tab is swept in the background, each
+// point is the DMDP closed loop of that variant (the same as a run of the variant itself), and a
+// click on a point opens the variant.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "merge/sim/metrics.hpp"
+#include "merge/study/planner_pair.hpp"
+#include "script_fixture.hpp"
+#include "sweep.hpp"
+
+namespace fs = std::filesystem;
+using namespace merge;
+using namespace merge_test;
+
+TEST(GuiSweep, ValuesAreEvenlySpacedEndsIncluded) {
+  gui::SweepSpec sp;
+  sp.from = 10;
+  sp.to = 20;
+  sp.count = 5;
+  EXPECT_EQ(gui::sweep_values(sp), (std::vector<double>{10, 12.5, 15, 17.5, 20}));
+  sp.count = 1;  // at least the two ends
+  EXPECT_EQ(gui::sweep_values(sp).size(), 2u);
+}
+
+TEST(GuiSweep, SweepInTheGuiMatchesRunsOfTheVariantsAndOpensOne) {
+  const std::string dir = temp_dir("sweep");
+  auto typed = [](const std::string& item, const std::string& text) {
+    return "click_item \"" + item + "\"\nkey ctrl+a\ntype " + text + "\nkey enter\n";
+  };
+  const std::string body = "open " + write_light(dir) + "\nwait_idle 300\n"
+                           "click_item tab:Sweep\nwait 2\n"
+                           "click_item \"sweep field:/ego/v_mps\"\nwait 2\n" +
+                           typed("Sweep from", "16") + typed("Sweep to", "24") +
+                           typed("Values/input", "3") +
+                           "click_item \"Run sweep\"\nwait 2\n"
+                           "wait_idle 600\n"
+                           "assert_state sweep_points == 3\n"
+                           "assert_state undo == 0\n";  // a sweep edits nothing
+  std::vector<gui::SweepPoint> pts;
+  const std::string& script = body;
+  ASSERT_EQ(run_script_text(dir, script, [&](gui::AppState& app) { pts = app.sweep->points(); }),
+            0);
+  ASSERT_EQ(pts.size(), 3u);
+  const scenario::Scenario base = light_scenario();
+  for (const auto& p : pts) {  // each point is the closed loop of its variant
+    scenario::Scenario v = base;
+    v.ego.v_mps = p.value;
+    const sim::Run run = study::run_planner(v, study::planner_of(v));
+    const sim::Metrics m = sim::compute_metrics(run, v);
+    EXPECT_EQ(p.merged, m.merged) << p.value;
+    if (m.merged) EXPECT_DOUBLE_EQ(p.merge_time_s, m.merge_time_s) << p.value;
+    EXPECT_DOUBLE_EQ(p.rms_jerk_mps3, m.rms_jerk_mps3) << p.value;
+  }
+  EXPECT_DOUBLE_EQ(pts[1].value, 20.0);
+  // Clicking the last point (metric: merge time) opens that variant (the ego at 24 m/s).
+  ASSERT_TRUE(std::isfinite(pts[2].merge_time_s));
+  const std::string open_last = script + "click_data sweep 24 " + std::to_string(pts[2].merge_time_s) +
+                                "\nwait 2\nassert_model /ego/v_mps == 24\nassert_state undo == 1\n";
+  EXPECT_EQ(run_script_text(dir, open_last), 0);
+  fs::remove_all(dir);
+}
