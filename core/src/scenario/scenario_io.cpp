@@ -232,6 +232,17 @@ void check_ego(const Checker& c, const Ego& ego, const dmdp::LatticeParams& latt
                               ", got " + fmt(ego.a_mps2));
 }
 
+// A start above the ramp's limit is a prohibited initial state (docs/model.md, 2.4): no plan
+// exists, and the closed loop could only fall back step after step. Such a scenario is outside
+// the model and refused here, with the limit it breaks.
+void check_start_within_limit(const Checker& c, const Ego& ego, const dmdp::SpeedLimit& limit) {
+  const double v_max = limit.at(ego.l_m);
+  if (ego.v_mps > v_max * (1 + 1e-12))
+    c.fail("/ego/v_mps", "must be <= the speed limit at the ego's position, v_max(" + fmt(ego.l_m) +
+                             " m) = " + fmt(v_max) + ", got " + fmt(ego.v_mps) +
+                             " (a start above the limit is a prohibited state)");
+}
+
 // Inside the merge section the ego runs beside the target lane: a vehicle whose body overlaps the
 // ego's there is a collision at t = 0, not a situation to plan from. (Before the merge section
 // the lanes are apart and vehicles may start level with the ego.)
@@ -541,6 +552,7 @@ void validate_scenario(const Scenario& s, const std::string& file) {
   check_road(c, s.road);
   check_speed_limit(c, s.speed_limit);
   check_ego(c, s.ego, s.planner.lattice);
+  check_start_within_limit(c, s.ego, s.speed_limit);
   check_vehicles(c, s);
   check_planner(c, s.planner);
   check_idm(c, s.idm);
