@@ -187,6 +187,7 @@ struct AppState {
   bool presentation = false;
   bool want_fullscreen = false; // platform: full screen while presenting (GLFW)
   float ui_scale = 1.0f;
+  bool speeds_in_kmh = true;    // the unit of every speed shown or typed (the file keeps m/s)
   bool fonts_dirty = false;     // rebuild fonts (UI scale changed)
   GuiFonts fonts;
   render::PlotAssets assets;    // the assets folder, its theme and fonts (render::load_plot_assets)
@@ -266,7 +267,8 @@ bool write_atomic(const std::string& path, const std::string& text, std::string*
 bool open_file(AppState& app, const std::string& path);  // errors go to the error modal
 bool save_file(AppState& app, const std::string& path);  // "" = doc.path (Save As if none)
 void add_recent(AppState& app, const std::string& path);
-void load_state(AppState& app);        // recent files, autosave offer
+void load_state(AppState& app);        // recent files, the speed unit, autosave offer
+void save_preferences(AppState& app);  // the speed unit
 void maybe_autosave(AppState& app);    // periodic, when dirty
 void recover_autosave(AppState& app);
 void discard_autosave(AppState& app);

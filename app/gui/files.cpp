@@ -183,8 +183,19 @@ void add_recent(AppState& app, const std::string& path) {
   save_recent(app);
 }
 
+void save_preferences(AppState& app) {
+  ensure_state_dir(app);
+  std::string err;
+  write_atomic(app.state_dir + "/speed_unit.txt", app.speeds_in_kmh ? "km/h\n" : "m/s\n", &err);
+}
+
 void load_state(AppState& app) {
   if (app.state_dir.empty()) app.state_dir = default_state_dir();
+  {
+    std::ifstream unit(app.state_dir + "/speed_unit.txt");
+    std::string u;
+    if (std::getline(unit, u)) app.speeds_in_kmh = u != "m/s";
+  }
   app.recent.clear();
   std::ifstream in(recent_path(app));
   std::string line;

@@ -30,7 +30,7 @@ void vehicle_list(AppState& app) {
   for (int i = 0; i < static_cast<int>(s.vehicles.size()); ++i) {
     const auto& v = s.vehicles[static_cast<std::size_t>(i)];
     const std::string text = v.id + (v.label.empty() ? "" : "  (" + v.label + ")") + "   " +
-                             fmt("%.1f m", v.l_m) + ", " + fmt("%.1f km/h", v.v_mps * kKmh) +
+                             fmt("%.1f m", v.l_m) + ", " + fmt(speed_unit(app).slider_format, v.v_mps * speed_unit(app).factor) +
                              "##veh" + std::to_string(i);
     const bool at_fault = app.field_error.vehicle == i;
     if (at_fault) ImGui::PushStyleColor(ImGuiCol_Text, IM_COL32(200, 30, 30, 255));
@@ -207,30 +207,31 @@ void panel_scenario(AppState& app) {
 namespace {
 
 // The canvas: the limit as a line with its prohibited area above, the merge start and the lane
-// end, the points (the selected one larger). Returns the data -> pixel mapping (l [m], v [km/h]).
+// end, the points (the selected one larger). Returns the data -> pixel mapping (l [m], v in the UI's speed unit).
 render::AxisMap draw_speed_limit_canvas(AppState& app, ImVec2 p0, ImVec2 size) {
   const scenario::Scenario& s = app.draft;
   const auto& pts = s.speed_limit.points;
+  const double vu = speed_unit(app).factor;
   render::PlotStyle st = plot_style(app, false);
   render::PlotCanvas c(ImGui::GetWindowDrawList(), p0, ImVec2(p0.x + size.x, p0.y + size.y), st);
   c.set_x_label("position l [m]");
-  c.set_y_label("v_max [km/h]");
+  c.set_y_label(std::string("v_max [") + speed_unit(app).name + "]");
   const double xlo = std::min(s.ego.l_m, pts.empty() ? 0.0 : pts.front().l_m) - 20;
   const double xhi = std::max(s.road.lane_end_m, pts.empty() ? 0.0 : pts.back().l_m) + 50;
   double yhi = 40;
   for (const auto& p : pts) yhi = std::max(yhi, p.v_mps * 1.15);
   // No legend (the hint text above explains the shading): no legend column either.
-  c.begin(render::Range{xlo, xhi}, render::Range{0, yhi * kKmh});
+  c.begin(render::Range{xlo, xhi}, render::Range{0, yhi * vu});
   const render::AxisMap map = c.map();
   if (!pts.empty()) {
-    std::vector<double> xs{xlo}, ys{pts.front().v_mps * kKmh};
+    std::vector<double> xs{xlo}, ys{pts.front().v_mps * vu};
     for (const auto& p : pts) {
       xs.push_back(p.l_m);
-      ys.push_back(p.v_mps * kKmh);
+      ys.push_back(p.v_mps * vu);
     }
     xs.push_back(xhi);
-    ys.push_back(pts.back().v_mps * kKmh);
-    c.fill_above(xs, ys, yhi * kKmh, st.prohibited_fill);
+    ys.push_back(pts.back().v_mps * vu);
+    c.fill_above(xs, ys, yhi * vu, st.prohibited_fill);
     render::SeriesStyle line = st.ego_dmdp;
     line.marker = render::Marker::kNone;
     c.line(xs, ys, line);
@@ -241,7 +242,7 @@ render::AxisMap draw_speed_limit_canvas(AppState& app, ImVec2 p0, ImVec2 size) {
   c.vline(s.road.lane_end_m, road);
   for (std::size_t i = 0; i < pts.size(); ++i) {
     const bool sel = static_cast<int>(i) == app.selected_point;
-    c.marker(pts[i].l_m, pts[i].v_mps * kKmh, render::Marker::kCircle,
+    c.marker(pts[i].l_m, pts[i].v_mps * vu, render::Marker::kCircle,
              sel ? app.theme().palette.vermillion : app.theme().palette.blue, sel ? 8.0f : 6.0f);
   }
   c.end();
@@ -250,11 +251,11 @@ render::AxisMap draw_speed_limit_canvas(AppState& app, ImVec2 p0, ImVec2 size) {
 
 // The index of the point within max_px of the pixel m, nearest first; -1 none.
 int nearest_point(const std::vector<dmdp::SpeedLimitPoint>& pts, const render::AxisMap& map,
-                  ImVec2 m, float max_px) {
+                  double vu, ImVec2 m, float max_px) {
   int best = -1;
   float bd = max_px * max_px;
   for (std::size_t i = 0; i < pts.size(); ++i) {
-    const ImVec2 q = map.to_pixel(pts[i].l_m, pts[i].v_mps * kKmh);
+    const ImVec2 q = map.to_pixel(pts[i].l_m, pts[i].v_mps * vu);
     const float d = (q.x - m.x) * (q.x - m.x) + (q.y - m.y) * (q.y - m.y);
     if (d <= bd) {
       bd = d;
@@ -267,8 +268,9 @@ int nearest_point(const std::vector<dmdp::SpeedLimitPoint>& pts, const render::A
 // Adds a point at the pixel m (double-click on empty canvas), unless one is that close in l.
 void add_point_at(AppState& app, const render::AxisMap& map, ImVec2 m) {
   auto& pts = app.draft.speed_limit.points;
+  const double vu = speed_unit(app).factor;
   const double l = std::round(map.x_of(m.x));
-  const double v = std::clamp(map.y_of(m.y) / kKmh, 0.0, app.draft.planner.lattice.v_cap_mps);
+  const double v = std::clamp(map.y_of(m.y) / vu, 0.0, app.draft.planner.lattice.v_cap_mps);
   auto it = std::lower_bound(pts.begin(), pts.end(), l,
                              [](const dmdp::SpeedLimitPoint& p, double x) { return p.l_m < x; });
   if (it == pts.end() || std::abs(it->l_m - l) > 0.25) {
@@ -278,18 +280,20 @@ void add_point_at(AppState& app, const render::AxisMap& map, ImVec2 m) {
 }
 
 // Moves the dragged point by the mouse's motion since the press (so that a point grabbed off its
-// centre does not jump to the cursor): l in 0.5 m steps between its neighbours, v in 0.5 km/h
+// centre does not jump to the cursor): l in 0.5 m steps between its neighbours, v in 0.5 km/h (0.1 m/s)
 // steps within [0, v_cap].
 void drag_point_to(AppState& app, const render::AxisMap& map, ImVec2 m) {
   auto& pts = app.draft.speed_limit.points;
+  const double vu = speed_unit(app).factor;
+  const double snap = app.speeds_in_kmh ? 2.0 * kKmh : 10.0;  // steps a m/s: 0.5 km/h, 0.1 m/s
   const std::size_t k = static_cast<std::size_t>(app.drag_point);
   const SpeedLimitDrag& d = app.limit_drag;
   const double l = d.l0_m + map.x_of(m.x) - map.x_of(d.press.x);
-  const double v = d.v0_mps + (map.y_of(m.y) - map.y_of(d.press.y)) / kKmh;
+  const double v = d.v0_mps + (map.y_of(m.y) - map.y_of(d.press.y)) / vu;
   const double lo = k > 0 ? pts[k - 1].l_m + 0.5 : -1e9;
   const double hi = k + 1 < pts.size() ? pts[k + 1].l_m - 0.5 : 1e9;
   pts[k].l_m = std::clamp(std::round(l * 2) / 2, lo, hi);
-  pts[k].v_mps = std::clamp(std::round(v * kKmh * 2) / 2 / kKmh, 0.0,
+  pts[k].v_mps = std::clamp(std::round(v * snap) / snap, 0.0,
                             app.draft.planner.lattice.v_cap_mps);
 }
 
@@ -299,18 +303,18 @@ void edit_speed_limit_canvas(AppState& app, const render::AxisMap& map, bool hov
   auto& pts = app.draft.speed_limit.points;
   const ImVec2 m = ImGui::GetIO().MousePos;
   if (hovered && ImGui::IsMouseDoubleClicked(ImGuiMouseButton_Left) &&
-      nearest_point(pts, map, m, 10) < 0 && map.inside(m)) {
+      nearest_point(pts, map, speed_unit(app).factor, m, 10) < 0 && map.inside(m)) {
     add_point_at(app, map, m);
     app.drag_point = -1;
   } else if (ImGui::IsItemClicked(ImGuiMouseButton_Left)) {
-    app.drag_point = nearest_point(pts, map, m, 12);
+    app.drag_point = nearest_point(pts, map, speed_unit(app).factor, m, 12);
     if (app.drag_point >= 0) {  // a click selects; only a drag beyond a few pixels moves it
       app.selected_point = app.drag_point;
       const auto& p = pts[static_cast<std::size_t>(app.drag_point)];
       app.limit_drag = {m, p.l_m, p.v_mps, false};
     }
   } else if (ImGui::IsItemClicked(ImGuiMouseButton_Right)) {
-    const int k = nearest_point(pts, map, m, 12);
+    const int k = nearest_point(pts, map, speed_unit(app).factor, m, 12);
     if (k >= 0 && pts.size() > 1) {
       pts.erase(pts.begin() + k);
       app.selected_point = -1;
@@ -327,8 +331,8 @@ void edit_speed_limit_canvas(AppState& app, const render::AxisMap& map, bool hov
   if (hovered && map.inside(m)) {
     const double l = map.x_of(m.x);
     const double lim = pts.empty() ? 0 : app.draft.speed_limit.at(l);
-    ImGui::SetTooltip("l = %.1f m\nv_max(l) = %.1f km/h (%.2f m/s)\ncursor v = %.1f km/h", l,
-                      lim * kKmh, lim, map.y_of(m.y));
+    ImGui::SetTooltip("l = %.1f m\nv_max(l) = %.1f km/h (%.2f m/s)\ncursor v = %.2f %s", l,
+                      lim * kKmh, lim, map.y_of(m.y), speed_unit(app).name);
   }
   if (app.selected_point >= 0 && ImGui::IsKeyPressed(261 /* Delete */) &&
       !ImGui::IsAnyItemActive() && pts.size() > 1 &&
@@ -351,8 +355,8 @@ bool speed_limit_row(AppState& app, std::size_t i) {
   if (ImGui::IsItemActivated()) app.selected_point = static_cast<int>(i);
   ImGui::TableNextColumn();
   ImGui::SetNextItemWidth(-1);
-  double kmh = pts[i].v_mps * kKmh;
-  if (typed_number(app, "##v", &kmh, "%.1f")) pts[i].v_mps = std::max(0.0, kmh / kKmh);
+  double shown = pts[i].v_mps * speed_unit(app).factor;
+  if (typed_number(app, "##v", &shown, "%.2f")) pts[i].v_mps = std::max(0.0, shown / speed_unit(app).factor);
   track(app, name + " v");
   ImGui::TableNextColumn();
   ImGui::Text("%.2f", pts[i].v_mps);
@@ -369,7 +373,7 @@ void speed_limit_table(AppState& app) {
   auto& pts = app.draft.speed_limit.points;
   if (!ImGui::BeginTable("##points", 4, ImGuiTableFlags_Borders | ImGuiTableFlags_RowBg)) return;
   ImGui::TableSetupColumn("l [m]");
-  ImGui::TableSetupColumn("v_max [km/h]");
+  ImGui::TableSetupColumn((std::string("v_max [") + speed_unit(app).name + "]").c_str());
   ImGui::TableSetupColumn("[m/s]");
   ImGui::TableSetupColumn("", ImGuiTableColumnFlags_WidthFixed, 60 * app.ui_scale);
   ImGui::TableHeadersRow();
@@ -402,7 +406,7 @@ void panel_speed_limit(AppState& app) {
   track(app, "speed_limit_canvas");
   const bool hovered = ImGui::IsItemHovered(), active = ImGui::IsItemActive();
   const render::AxisMap map = draw_speed_limit_canvas(app, p0, size);
-  app.plots["speed_limit"] = map;  // data units (l [m], v [km/h]) for scripts
+  app.plots["speed_limit"] = map;  // data units (l [m], v in the speed unit) for scripts
   edit_speed_limit_canvas(app, map, hovered, active);
   speed_limit_table(app);
   if (button(app, "Add point")) {

@@ -144,6 +144,12 @@ void menu(AppState& app) {
       app.presentation = !app.presentation;
       app.want_fullscreen = app.presentation;
     }
+    const bool was_kmh = app.speeds_in_kmh;
+    if (ImGui::MenuItem("Speeds in km/h", nullptr, app.speeds_in_kmh)) app.speeds_in_kmh = true;
+    track(app, "Speeds in km/h");
+    if (ImGui::MenuItem("Speeds in m/s", nullptr, !app.speeds_in_kmh)) app.speeds_in_kmh = false;
+    track(app, "Speeds in m/s");
+    if (was_kmh != app.speeds_in_kmh) save_preferences(app);  // kept for the next start
     float s = app.ui_scale;
     ImGui::SetNextItemWidth(140);
     ImGui::SliderFloat("UI scale", &s, 0.75f, 2.5f, "%.2f");

@@ -10,8 +10,14 @@ namespace merge::gui::ui {
 /// A slider and a typed-number field for one quantity shown as value*factor (e.g. 3.6 for km/h).
 bool num(AppState& app, const char* label, double* v, double lo, double hi, const char* fmt,
          double factor = 1.0);
-/// A speed: slider in km/h and a typed field in m/s.
+/// A speed: slider and typed field in the UI's speed unit (km/h or m/s, the View menu).
 bool speed(AppState& app, const char* label, double* v_mps, double hi_mps);
+/// The unit speeds are shown and typed in: value shown = v [m/s] * factor.
+struct SpeedUnit {
+  double factor;
+  const char *name, *slider_format, *field_format;
+};
+SpeedUnit speed_unit(const AppState& app);
 bool int_field(AppState& app, const char* label, int* v, int lo, int hi);
 /// A typed number alone (tables): applies on Enter or focus loss.
 bool typed_number(AppState& app, const char* id, double* v, const char* fmt);

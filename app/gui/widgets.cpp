@@ -120,23 +120,29 @@ bool speed(AppState& app, const char* label, double* v_mps, double hi_mps) {
   ImGui::PushID(label);
   const RowWidths w = row_widths();
   const ImVec2 start = ImGui::GetCursorScreenPos();
-  double kmh = *v_mps * kKmh, mps = *v_mps;
-  const double lo = 0, hi = hi_mps * kKmh;
+  const SpeedUnit u = speed_unit(app);  // one unit for the whole UI (View menu)
+  double slider = *v_mps * u.factor, field = slider;
+  const double lo = 0, hi = hi_mps * u.factor;
   ImGui::SetNextItemWidth(w.slider);
-  const bool a = ImGui::SliderScalar("##kmh", ImGuiDataType_Double, &kmh, &lo, &hi, "%.1f km/h",
-                                     ImGuiSliderFlags_NoInput);
+  const bool a = ImGui::SliderScalar("##slider", ImGuiDataType_Double, &slider, &lo, &hi,
+                                     u.slider_format, ImGuiSliderFlags_NoInput);
   track(app, label);
   ImGui::SameLine(0, w.spacing);
   ImGui::SetNextItemWidth(w.input);
-  const bool b = typed(app, "##mps", ImGuiDataType_Double, &mps, "%.2f m/s");
+  const bool b = typed(app, "##field", ImGuiDataType_Double, &field, u.field_format);
   track(app, std::string(label) + "/input");
   ImGui::SameLine(0, w.spacing);
   ImGui::TextUnformatted(visible(label).c_str());
   mark_error(app, visible(label), start);
   ImGui::PopID();
-  if (a && std::isfinite(kmh)) *v_mps = std::max(0.0, kmh / kKmh);
-  if (b && std::isfinite(mps)) *v_mps = std::max(0.0, mps);
+  if (a && std::isfinite(slider)) *v_mps = std::max(0.0, slider / u.factor);
+  if (b && std::isfinite(field)) *v_mps = std::max(0.0, field / u.factor);
   return a || b;
+}
+
+SpeedUnit speed_unit(const AppState& app) {
+  if (app.speeds_in_kmh) return {kKmh, "km/h", "%.1f km/h", "%.1f km/h"};
+  return {1.0, "m/s", "%.2f m/s", "%.2f m/s"};
 }
 
 bool int_field(AppState& app, const char* label, int* v, int lo, int hi) {

@@ -26,11 +26,11 @@ std::string type_into(const std::string& item, const std::string& text) {
 TEST(GuiEditSemantics, TypedValueAppliesOnEnterAsOneUndoStep) {
   const std::string dir = temp_dir("typed");
   const std::string body = "open " + write_light(dir) + "\nwait 2\n" +
-                           type_into("Ego speed/input", "25") +
+                           type_into("Ego speed/input", "90") +  // km/h, the UI's unit
                            "assert_model /ego/v_mps == 20\n"  // still typing: not applied
                            "assert_state undo == 0\n"
                            "key enter\n"
-                           "assert_model /ego/v_mps == 25\n"
+                           "assert_model /ego/v_mps ~ 25 1e-9\n"
                            "assert_state undo == 1\n"
                            "key ctrl+z\n"  // after the commit, Ctrl+Z is the document's
                            "assert_model /ego/v_mps == 20\n";
@@ -56,15 +56,15 @@ TEST(GuiEditSemantics, CtrlZInAnActiveFieldIsTheFieldsOwn) {
 TEST(GuiEditSemantics, TwoFieldsTypedOneAfterTheOtherAreTwoUndoSteps) {
   const std::string dir = temp_dir("twofields");
   const std::string body = "open " + write_light(dir) + "\nwait 2\n" +
-                           type_into("Ego speed/input", "25") +
+                           type_into("Ego speed/input", "90") +
                            type_into("Ego length [m]/input", "6") +  // the click commits speed
                            "key enter\n"
-                           "assert_model /ego/v_mps == 25\n"
+                           "assert_model /ego/v_mps ~ 25 1e-9\n"
                            "assert_model /ego/length_m == 6\n"
                            "assert_state undo == 2\n"
                            "key ctrl+z\n"
                            "assert_model /ego/length_m == 5\n"
-                           "assert_model /ego/v_mps == 25\n"
+                           "assert_model /ego/v_mps ~ 25 1e-9\n"
                            "key ctrl+z\n"
                            "assert_model /ego/v_mps == 20\n";
   EXPECT_EQ(run_script_text(dir, body), 0);
@@ -183,5 +183,23 @@ TEST(GuiEditSemantics, SaveAsProposesANewFileNeverTheOpenOne) {
                            "click_item \"Cancel##dlg\"\nwait 1\n";
   ASSERT_EQ(run_script_text(dir, body), 0);
   EXPECT_EQ(read_text(scn), before);  // the opened file was never touched
+  fs::remove_all(dir);
+}
+
+TEST(GuiEditSemantics, OneSpeedUnitForTheWholeUi) {
+  const std::string dir = temp_dir("unit");
+  const std::string body = "open " + write_light(dir) + "\nwait 2\n" +
+                           type_into("Ego speed/input", "72") + "key enter\n"  // km/h
+                           "assert_model /ego/v_mps == 20\n"
+                           "click_item menu:View\nwait 2\n"
+                           "click_item \"Speeds in m/s\"\nwait 2\n" +
+                           type_into("Ego speed/input", "25") + "key enter\n"  // now m/s
+                           "assert_model /ego/v_mps == 25\n";
+  EXPECT_EQ(run_script_text(dir, body), 0);
+  // The choice is kept: the next start types in m/s too.
+  const std::string again = "open " + write_light(dir) + "\nwait 2\n" +
+                            type_into("Ego speed/input", "21") + "key enter\n"
+                            "assert_model /ego/v_mps == 21\n";
+  EXPECT_EQ(run_script_text(dir, again), 0);
   fs::remove_all(dir);
 }
