@@ -205,18 +205,8 @@ void status_bar(AppState& app, float y, float h) {
   ImGui::End();
 }
 
-void path_dialog(AppState& app, const char* title, bool save) {
-  ImGui::SetNextWindowSize(ImVec2(640 * app.ui_scale, 0), ImGuiCond_Appearing);
-  if (!ImGui::BeginPopupModal(title, nullptr,
-                              ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_AlwaysAutoResize))
-    return;
-  app.active_modal = title;
-  ImGui::TextUnformatted("File (JSON scenario):");
-  ImGui::SetNextItemWidth(-1);
-  if (ImGui::IsWindowAppearing()) ImGui::SetKeyboardFocusHere();
-  const bool enter = ImGui::InputText("##path", &app.path_input, ImGuiInputTextFlags_EnterReturnsTrue);
-  track(app, "Path");
-  // The JSON files next to the path, and the recent ones.
+// The JSON files next to the typed path (a double-click opens one), and the recent files.
+void file_list(AppState& app, bool save) {
   fs::path dir = fs::path(app.path_input);
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) dir = dir.parent_path();
@@ -252,8 +242,12 @@ void path_dialog(AppState& app, const char* title, bool save) {
       if (ImGui::Selectable(("recent: " + r).c_str())) app.path_input = r;
   }
   ImGui::EndChild();
+}
+
+// Open / Save / Replace and Cancel; saving over an existing file takes a second, deliberate press.
+void dialog_buttons(AppState& app, bool save, bool enter) {
+  std::error_code ec;
   bool go = enter;
-  // Saving over an existing file takes a second, deliberate Save.
   const bool replaces = save && fs::is_regular_file(app.path_input, ec);
   if (replaces) {
     ImGui::PushStyleColor(ImGuiCol_Text, IM_COL32(170, 20, 20, 255));
@@ -274,12 +268,26 @@ void path_dialog(AppState& app, const char* title, bool save) {
   if (ui::button(app, "Cancel##dlg", ImVec2(120 * app.ui_scale, 0)) ||
       ImGui::IsKeyPressed(keys::kEscape, false))
     ImGui::CloseCurrentPopup();
-  if (go) {
-    ImGui::CloseCurrentPopup();
-    const std::string p = app.path_input;
-    if (save) save_file(app, p);
-    else open_file(app, p);
-  }
+  if (!go) return;
+  ImGui::CloseCurrentPopup();
+  const std::string p = app.path_input;
+  if (save) save_file(app, p);
+  else open_file(app, p);
+}
+
+void path_dialog(AppState& app, const char* title, bool save) {
+  ImGui::SetNextWindowSize(ImVec2(640 * app.ui_scale, 0), ImGuiCond_Appearing);
+  if (!ImGui::BeginPopupModal(title, nullptr,
+                              ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_AlwaysAutoResize))
+    return;
+  app.active_modal = title;
+  ImGui::TextUnformatted("File (JSON scenario):");
+  ImGui::SetNextItemWidth(-1);
+  if (ImGui::IsWindowAppearing()) ImGui::SetKeyboardFocusHere();
+  const bool enter = ImGui::InputText("##path", &app.path_input, ImGuiInputTextFlags_EnterReturnsTrue);
+  track(app, "Path");
+  file_list(app, save);
+  dialog_buttons(app, save, enter);
   ImGui::EndPopup();
 }
 
