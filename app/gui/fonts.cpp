@@ -18,6 +18,7 @@ void apply_style(float scale) {
   st.FrameRounding = 3;
   st.GrabRounding = 3;
   st.FrameBorderSize = 1;
+  st.Colors[ImGuiCol_PopupBg].w = 1.0f;  // dialogs and menus are opaque: nothing shows through
   st.ScaleAllSizes(scale);
   ImGui::GetStyle() = st;
 }
