@@ -321,6 +321,14 @@ RoadFrame road_frame(AppState& app, ImDrawList* dl, ImVec2 a, ImVec2 b, bool lar
   return f;
 }
 
+// Half the drawn width of a vehicle [px]: to scale (a car is about 0.4 times as wide as long)
+// where the lane allows, never taller than 60 % of the lane nor thinner than a few pixels, so that
+// boxes stay landscape when the view is zoomed out.
+float car_half_px(const RoadFrame& f, double length_m) {
+  const float to_scale = static_cast<float>(length_m * f.ppm) * 0.2f;
+  return std::clamp(to_scale, 3.0f * f.sc, f.lane * 0.3f);
+}
+
 ImVec2 text_size(const RoadFrame& f, const char* text) {
   return f.font != nullptr ? f.font->CalcTextSizeA(f.fpx, 1e9f, 0, text) : ImVec2(0, 0);
 }
@@ -403,8 +411,9 @@ void draw_vehicles(AppState& app, const RoadFrame& f, const render::FigureData& 
                           render::with_alpha(app.theme().palette.reddish_purple, 210));
     }
     if (!std::isfinite(l)) continue;  // not on the road at t (another engine's vehicle)
-    const ImVec2 p(f.X(l - v.length_m), f.y_top + f.lane * 0.15f);
-    const ImVec2 q(f.X(l), f.y_top + f.lane * 0.75f);
+    const float cy = f.y_top + f.lane * 0.45f, half = car_half_px(f, v.length_m);
+    const ImVec2 p(f.X(l - v.length_m), cy - half);
+    const ImVec2 q(f.X(l), cy + half);
     const bool selected = v.id == d.highlight_vehicle_id;
     f.dl->AddRectFilled(p, q, IM_COL32(235, 235, 235, 255), 2);
     f.dl->AddRect(p, q, IM_COL32(20, 20, 20, 255), 2, 0, (selected ? 4.0f : 1.5f) * f.sc);
@@ -425,8 +434,9 @@ void draw_egos(AppState& app, const RoadFrame& f, const render::FigureData& d, d
     const bool merged = eg.merged && t >= eg.merge_t_s;
     const float y = merged ? f.y_top : f.y_ramp + f.ramp_gap(l);
     const std::uint32_t c = e == 0 ? app.theme().palette.blue : app.theme().palette.vermillion;
-    const float inset = e == 0 ? 0.15f : 0.22f;
-    const ImVec2 p(f.X(l - s.ego.length_m), y + f.lane * inset), q(f.X(l), y + f.lane * (1 - inset));
+    const float cy = y + f.lane * 0.5f;
+    const float half = car_half_px(f, s.ego.length_m) * (e == 0 ? 1.0f : 0.8f);
+    const ImVec2 p(f.X(l - s.ego.length_m), cy - half), q(f.X(l), cy + half);
     if (e == 0) f.dl->AddRectFilled(p, q, c, 2);
     f.dl->AddRect(p, q, c, 2, 0, e == 0 ? 1.0f : 3.0f * f.sc);
     // An unsafe step at this time (within half a control period): a red frame and a label.
@@ -543,9 +553,11 @@ void advance_playback(AppState& app) {
 }
 
 void playback_bar(AppState& app) {
+  // Widths follow the font (the presentation's is larger), not only the UI scale.
+  const float em = ImGui::GetFontSize() / 16.0f;
   const double end = play_end(app);
   const double T = app.result ? app.result->scenario.planner.control_period_s : 0.1;
-  if (button(app, app.play.playing ? "Pause" : "Play", ImVec2(70 * app.ui_scale, 0))) {
+  if (button(app, app.play.playing ? "Pause" : "Play", ImVec2(70 * em, 0))) {
     if (!app.play.playing && app.play.t_s >= end) app.play.t_s = 0;
     app.play.playing = !app.play.playing;
   }
@@ -560,14 +572,14 @@ void playback_bar(AppState& app) {
     app.play.t_s = std::min(end, app.play.t_s + T);
   }
   ImGui::SameLine();
-  ImGui::SetNextItemWidth(ImGui::GetContentRegionAvail().x - 330 * app.ui_scale);
+  ImGui::SetNextItemWidth(ImGui::GetContentRegionAvail().x - 340 * em);
   double t = app.play.t_s;
   const double lo = 0, hi = std::max(end, 0.1);
   if (ImGui::SliderScalar("##time", ImGuiDataType_Double, &t, &lo, &hi, "t = %.2f s"))
     app.play.t_s = t;
   track(app, "Time");
   ImGui::SameLine();
-  ImGui::SetNextItemWidth(90 * app.ui_scale);
+  ImGui::SetNextItemWidth(90 * em);
   static const double kSpeeds[] = {0.25, 0.5, 1, 2, 4, 8};
   static const char* kNames[] = {"0.25x", "0.5x", "1x", "2x", "4x", "8x"};
   int cur = 2;
@@ -576,7 +588,7 @@ void playback_bar(AppState& app) {
   if (ImGui::Combo("speed", &cur, kNames, 6)) app.play.speed = kSpeeds[cur];
   track(app, "Playback speed");
   ImGui::SameLine();
-  ImGui::SetNextItemWidth(110 * app.ui_scale);
+  ImGui::SetNextItemWidth(110 * em);
   double span = app.birdseye_span_m;
   const double slo = 60, shi = 3000;
   if (ImGui::SliderScalar("view", ImGuiDataType_Double, &span, &slo, &shi, "%.0f m",

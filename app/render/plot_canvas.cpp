@@ -243,12 +243,19 @@ void PlotCanvas::place_plot_area(const DataBounds::Fitted& limits) {
                            ? s(st.tick_len_px) + f.tick_px + f.label_px + 2.5f * pad
                            : s(st.tick_len_px) + pad;
   const float left = left_margin_ > 0 ? left_margin_ : needed_left_margin(limits.y);
-  const float legend_w = legend_width_ > 0 ? legend_width_ : needed_legend_width();
+  float legend_w = legend_width_ > 0 ? legend_width_ : needed_legend_width();
+  const float canvas_w = rect_max_.x - rect_min_.x;
+  legend_below_ = legend_width_ <= 0 && legend_w > kMaxLegendShare * canvas_w;
+  if (legend_below_) {
+    legend_columns_ = std::max(1, static_cast<int>((canvas_w - 2 * pad) / legend_w));
+    legend_w = 0;
+  }
   const float right = pad + reserve_right_ + (legend_w > 0 ? legend_w + pad : s(24.0f));
+  const float below = legend_below_height();
   map_.x = limits.x;
   map_.y = limits.y;
   map_.min = ImVec2(std::round(rect_min_.x + left), std::round(rect_min_.y + top));
-  map_.max = ImVec2(std::round(rect_max_.x - right), std::round(rect_max_.y - bottom));
+  map_.max = ImVec2(std::round(rect_max_.x - right), std::round(rect_max_.y - bottom - below));
   if (map_.max.x < map_.min.x + 10) map_.max.x = map_.min.x + 10;
   if (map_.max.y < map_.min.y + 10) map_.max.y = map_.min.y + 10;
   const float pw = map_.max.x - map_.min.x, ph = map_.max.y - map_.min.y;
@@ -356,8 +363,39 @@ void PlotCanvas::draw_legend_swatch(const LegendEntry& e, ImVec2 a, ImVec2 b) {
   }
 }
 
+float PlotCanvas::legend_row_px() const {
+  return std::max(style_.fonts.tick_px * 1.45f, s(22.0f));
+}
+
+float PlotCanvas::legend_below_height() const {
+  if (!legend_below_ || legend_.empty()) return 0.0f;
+  const int rows = (static_cast<int>(legend_.size()) + legend_columns_ - 1) / legend_columns_;
+  return legend_row_px() * static_cast<float>(rows) + s(style_.pad_px) * 1.2f;
+}
+
+// The legend under the x-axis label: entries in reading order, legend_columns_ a row.
+void PlotCanvas::draw_legend_below() {
+  const Fonts& f = style_.fonts;
+  const float pad = s(style_.pad_px), row = legend_row_px();
+  const float col_w = (rect_max_.x - rect_min_.x - 2 * pad) / static_cast<float>(legend_columns_);
+  const ImVec2 a(rect_min_.x + pad, rect_max_.y - legend_below_height());
+  for (std::size_t i = 0; i < legend_.size(); ++i) {
+    const float x = a.x + col_w * static_cast<float>(i % static_cast<std::size_t>(legend_columns_));
+    const float y = a.y + row * static_cast<float>(i / static_cast<std::size_t>(legend_columns_));
+    const ImVec2 sa(x, y + row * 0.15f), sb(x + s(44.0f), y + row * 0.85f);
+    draw_legend_swatch(legend_[i], sa, sb);
+    const ImVec2 sz = text_size(f.tick, f.tick_px, legend_[i].text);
+    draw_text(dl_, f.tick, f.tick_px, ImVec2(sb.x + s(10.0f), y + (row - sz.y) * 0.5f),
+              style_.text, legend_[i].text);
+  }
+}
+
 void PlotCanvas::draw_legend() {
   if (legend_.empty()) return;
+  if (legend_below_) {
+    draw_legend_below();
+    return;
+  }
   const Fonts& f = style_.fonts;
   const float pad = s(style_.pad_px);
   const float w = legend_width_ > 0 ? legend_width_ : needed_legend_width();

@@ -105,7 +105,8 @@ class PlotCanvas {
   void reserve_right(float px) { reserve_right_ = px; }
   /// Forces the left margin (so stacked panels align); 0 = computed.
   void set_left_margin(float px) { left_margin_ = px; }
-  /// Forces the legend column width (so stacked panels align); 0 = computed.
+  /// Forces the legend column width (so stacked panels align); 0 = computed. A computed legend
+  /// wider than 30 % of the canvas is drawn below the plot area instead, in columns.
   void set_legend_width(float px) { legend_width_ = px; }
 
   void add_legend_line(std::string text, const SeriesStyle& s);
@@ -177,6 +178,13 @@ class PlotCanvas {
   std::vector<double> xticks_, yticks_;
   double xstep_ = 1, ystep_ = 1;
   bool clipping_ = false;
+  // A legend wider than kMaxLegendShare of the canvas goes below the plot, in columns.
+  static constexpr float kMaxLegendShare = 0.3f;
+  bool legend_below_ = false;
+  int legend_columns_ = 1;
+  float legend_row_px() const;
+  float legend_below_height() const;  // [px] of the legend below the plot (0 beside it)
+  void draw_legend_below();
 };
 
 /// Draws text with a font of the style (null = current font) at `px` size.
