@@ -58,3 +58,24 @@ TEST(GuiGlitches, SavingKeepsTheFilesKeyOrderAndOmittedFields) {
   EXPECT_EQ(saved.find("\"idm\""), std::string::npos);  // left out, still left out
   fs::remove_all(dir);
 }
+
+// Presentation mode: the position figure's legend no longer takes ~40 % of the plot (it goes
+// below it), and the playback bar's last control ends inside the window.
+TEST(GuiGlitches, PresentationKeepsThePlotWideAndTheBarInside) {
+  const std::string dir = temp_dir("presentation");
+  const std::string body = "open " + write_light(dir) + "\nwait_idle 300\n"
+                           "presentation on\nwait 3\n";
+  merge::gui::AppState::Rect fig{}, view{};
+  merge::render::AxisMap plot;
+  float width = 0;
+  ASSERT_EQ(run_script_text(dir, body, [&](merge::gui::AppState& app) {
+              fig = app.items["presentation:position"];
+              view = app.items["View length"];
+              plot = app.plots["presentation:position"];
+              width = ImGui::GetIO().DisplaySize.x;
+            }),
+            0);
+  EXPECT_GT(plot.max.x - plot.min.x, 0.75f * (fig.max.x - fig.min.x));
+  EXPECT_LE(view.max.x, width);
+  fs::remove_all(dir);
+}
