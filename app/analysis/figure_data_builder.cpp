@@ -239,13 +239,19 @@ FigureData build_figure_data(const scenario::Scenario& s, const std::vector<sim:
   for (const auto& run : runs) d.egos.push_back(ego_track(s, run));
   d.vehicles = vehicle_tracks(s, runs);
   fill_metrics(s, runs, &d.metrics);
+  if (options.value_map) add_value_map(s, runs, options, &d);
+  return d;
+}
+
+bool add_value_map(const scenario::Scenario& s, const std::vector<sim::Run>& runs,
+                   const FigureOptions& options, FigureData* d) {
   const sim::Run* dmdp_run = nullptr;
   for (const auto& r : runs)
     if (r.planner == sim::PlannerKind::kDmdp) dmdp_run = &r;
-  if (options.value_map && dmdp_run != nullptr)
+  if (dmdp_run != nullptr)
     if (const sim::StepRecord* pick = value_map_step(s, *dmdp_run, options.value_map_t_s))
-      d.has_value_map = fill_value_map(s, *pick, &d);
-  return d;
+      d->has_value_map = fill_value_map(s, *pick, d);
+  return d->has_value_map;
 }
 
 FigureData simulate_figure_data(const scenario::Scenario& s, const FigureOptions& options,

@@ -23,6 +23,11 @@ struct FigureOptions {
 render::FigureData build_figure_data(const scenario::Scenario& s, const std::vector<sim::Run>& runs,
                                      const FigureOptions& options = {});
 
+/// Adds the value map of options.value_map_t_s to figure data built without one (the DMDP run
+/// of `runs`); false when there is no DMDP run or its plan keeps no values.
+bool add_value_map(const scenario::Scenario& s, const std::vector<sim::Run>& runs,
+                   const FigureOptions& options, render::FigureData* d);
+
 /// Runs the scenario's planner pair (study::scenario_planner_pair: its DMDP planner, then IDM)
 /// and builds the figure data. `runs` (optional) receives the runs.
 render::FigureData simulate_figure_data(const scenario::Scenario& s,

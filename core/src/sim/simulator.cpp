@@ -565,6 +565,7 @@ Run simulate(const scenario::Scenario& s, World& world, const SimOptions& option
     const bool merges_now =
         run.merge.merged && run.merge.step == static_cast<int>(run.steps.size());
     run.steps.push_back(std::move(r));
+    if (options.on_step) options.on_step(run);
     obs = world.advance({*next, merges_now});
     if (world_driver) run.steps.back().j_mps3 = (obs.ego.a_mps2 - st.ego.a_mps2) / T;
     st.ego = obs.ego;

@@ -118,6 +118,9 @@ struct SimOptions {
   PlannerKind planner = PlannerKind::kDmdp;
   /// Called after every DMDP plan with its problem (both valid only during the call).
   std::function<void(const StepRecord&, const dmdp::Problem&, const dmdp::PlanResult&)> on_plan;
+  /// Called after every recorded step with the run so far (valid only during the call; its
+  /// last step is the one just recorded). An exception it throws ends the call to simulate.
+  std::function<void(const Run&)> on_step;
 };
 
 /// Every vehicle's state at t = 0, from its behaviour (scenario order): what the planner is
