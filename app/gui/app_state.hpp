@@ -26,6 +26,7 @@
 
 #include "merge/dmdp/planner.hpp"
 #include "merge/scenario/scenario.hpp"
+#include "merge/sim/simulator.hpp"
 #include "render/figure_data.hpp"
 #include "render/figures.hpp"
 #include "render/image.hpp"
@@ -36,17 +37,48 @@ namespace merge::gui {
 
 // ---- Background planning ------------------------------------------------------------------------
 
-/// What the worker computed for one generation of the scenario.
+/// Where the time of one job went [ms] (0: the stage did not run).
+struct StageTimes {
+  double estimate_ms = 0;     // validation and Planner::estimate
+  double first_plan_ms = 0;   // the first DMDP plan (the preview)
+  double dmdp_loop_ms = 0;    // the DMDP closed loop (its plans and the partial outcomes included)
+  double dmdp_plans_ms = 0;   // the planner's time in it (StepRecord::plan_ms summed)
+  int dmdp_plans = 0;         // its planned steps
+  double partials_ms = 0;     // building the partial outcomes during the loop
+  double idm_loop_ms = 0;     // the IDM closed loop (in parallel with the DMDP one)
+  double figures_ms = 0;      // figure data without the value map
+  double value_map_ms = 0;    // the value map's plan and heat map
+};
+
+/// What the worker computed for one generation of the scenario: the complete result, or a
+/// partial one while the job runs (the first plan's trajectory, then the closed loops so far).
 struct PlanOutcome {
   std::uint64_t generation = 0;
   scenario::Scenario scenario;     // the scenario it was computed for
   bool ok = false;                 // simulations ran; `figures` is valid
+  bool partial = false;            // the job is still running: figures grow
+  bool preview = false;            // partial: only the first DMDP plan (its planned trajectory)
   std::string error;               // invalid scenario, refused lattice, ...
   bool has_estimate = false;
   dmdp::StateEstimate estimate;    // states and memory of the first plan
   render::FigureData figures;      // both planners' runs, metrics, value map
-  double compute_ms = 0;           // [ms] wall time of the whole job
+  bool value_map_pending = false;  // complete without the value map (its tab was not shown):
+                                   // PlanWorker::request_value_map adds it
+  double compute_ms = 0;           // [ms] wall time of the job until this outcome
+  StageTimes stages;
 };
+
+/// How far the running job is, for the status bar.
+struct PlanProgress {
+  bool running = false;
+  std::uint64_t generation = 0;
+  std::string stage;           // "estimate", "first plan", "closed loops", "figures", "value map"
+  double t_s = 0;              // [s] closed-loop time the DMDP run has reached
+  double duration_s = 0;       // [s] sim.duration_s
+  std::int64_t states = 0;     // states of the newest plan
+};
+
+struct JobRunner;
 
 class PlanWorker {
  public:
@@ -54,24 +86,47 @@ class PlanWorker {
   ~PlanWorker();  // cancels the running job and joins
 
   /// Replaces any pending request; a running job of an older generation is cancelled at its next
-  /// plan. Never blocks on a computation.
-  void submit(const scenario::Scenario& s, std::uint64_t generation);
+  /// step. Never blocks on a computation. Without `value_map` the complete result has none (it
+  /// costs a plan that keeps every value) until request_value_map.
+  void submit(const scenario::Scenario& s, std::uint64_t generation, bool value_map = true);
+  /// Adds the value map to the last complete result if it is of `generation` and has none: a
+  /// new complete outcome follows.
+  void request_value_map(std::uint64_t generation);
+  /// Stops the pending or running job at its next step; it publishes nothing more.
+  void cancel();
   /// The newest finished outcome, if one arrived since the last call (any generation).
   std::optional<PlanOutcome> take();
+  /// The newest partial outcome, if one arrived since the last call (any generation).
+  std::optional<PlanOutcome> take_partial();
   /// The estimate of the newest job once it is known (before its simulations finish).
   std::optional<PlanOutcome> take_estimate();
+  PlanProgress progress() const;
   /// A job is pending or running.
   bool busy() const;
 
+  /// [ms] the minimum time between two partial outcomes of the closed loops.
+  static constexpr double kPartialPeriodMs = 100;
+
  private:
+  friend struct JobRunner;  // one job's stages (worker.cpp)
   void loop();
+  bool stopped(std::uint64_t generation) const;
+  bool map_only(JobRunner& job);
+  void publish_partial(PlanOutcome o);
+  void set_progress(const std::string& stage, double t_s, std::int64_t states);
   mutable std::mutex mu_;
   std::condition_variable cv_;
   bool stop_ = false, has_job_ = false, running_ = false;
   scenario::Scenario job_;
   std::uint64_t job_gen_ = 0;
-  std::atomic<std::uint64_t> latest_gen_{0};
-  std::optional<PlanOutcome> done_, estimate_;
+  bool job_value_map_ = true;    // the job computes the value map
+  bool job_map_only_ = false;    // the job adds the value map to last_ (worker thread's own)
+  std::optional<PlanOutcome> last_;    // the last complete outcome and its runs (worker thread)
+  std::vector<sim::Run> last_runs_;
+  std::atomic<std::uint64_t> latest_gen_{0}, cancelled_gen_{0};
+  std::optional<PlanOutcome> done_, partial_, estimate_;
+  PlanProgress progress_;
+  dmdp::Planner planner_;  // the estimate and the first plan, reused across jobs
   std::thread thread_;
 };
 
@@ -120,6 +175,16 @@ struct AppState {
   std::uint64_t generation = 0; // of doc.scenario; bumped on every committed change
   std::unique_ptr<PlanWorker> worker;
   std::optional<PlanOutcome> result;    // newest accepted outcome (may be older than generation)
+  std::optional<PlanOutcome> live;      // partial outcome of planned_generation (drawn over result)
+  std::uint64_t planned_generation = 0; // the newest generation sent to the worker
+  bool plan_pending = false;            // a change waits for the drag throttle
+  bool planned_shown = false;           // an outcome of planned_generation was accepted
+  std::chrono::steady_clock::time_point last_submit;
+  bool cancelled = false;               // the user cancelled planned_generation's job
+  PlanProgress progress;                // of the running job (status bar)
+  int live_updates = 0;                 // partial outcomes accepted
+  std::uint64_t shown_updates = 0;      // outcomes (partial or complete) accepted for drawing
+  std::optional<PlanOutcome> snapshot;  // the document at t = 0, drawn while no result exists
   std::optional<PlanOutcome> estimate;  // estimate of the current generation
   int stale_dropped = 0;                // outcomes dropped because a newer edit existed
   int results_accepted = 0;
@@ -164,6 +229,7 @@ struct AppState {
   std::map<std::string, render::AxisMap> plots;
   int frame = 0;
   float frame_dt = 1.0f / 60.0f;
+  std::string script_mark;      // set by the script command `mark` (bench --gui reads it)
 
   // Export and screenshots (filled by the platform after rendering a frame).
   ExportJob exp;
@@ -191,8 +257,19 @@ void set_document(AppState& app, const scenario::Scenario& s, const std::string&
 void request_plan(AppState& app);
 /// Collects finished work; drops stale outcomes.
 void poll_worker(AppState& app);
-/// The worker is idle and the accepted result is of the current generation.
+/// The worker is idle and the accepted result is of the current generation (or its job was
+/// cancelled).
 bool plan_idle(const AppState& app);
+/// Stops the running job; the last complete result stays, marked cancelled.
+void cancel_plan(AppState& app);
+/// The value-map figure is shown: asks the worker for the map the current result left out.
+void want_value_map(AppState& app);
+inline constexpr int kValueMapTab = 4;  // AppState::figure_tab of the value map
+/// [ms] during a widget gesture (a drag) a change is sent to the worker at most this often, and
+/// only once the previous one has shown its first plan (or kDragWaitMs passed), so that a drag
+/// shows plans while it moves; the last change is always sent.
+inline constexpr double kDragSubmitPeriodMs = 100;
+inline constexpr double kDragWaitMs = 500;
 
 /// A fresh scenario for File > New: the paper's scenario 1 layout.
 scenario::Scenario default_scenario();

@@ -108,36 +108,82 @@ void set_document(AppState& app, const scenario::Scenario& s, const std::string&
   app.doc.dirty = dirty;
 }
 
+namespace {
+// Sends the current generation to the worker (the running job is cancelled at its next step).
+void submit_plan(AppState& app) {
+  app.worker->submit(app.doc.scenario, app.generation, app.figure_tab == kValueMapTab);
+  app.planned_generation = app.generation;
+  app.last_submit = std::chrono::steady_clock::now();
+  app.plan_pending = false;
+  app.planned_shown = false;
+  app.cancelled = false;
+  app.live.reset();
+}
+
+double ms_since_submit(const AppState& app) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() -
+                                                   app.last_submit).count();
+}
+
+// During a gesture a change waits (docs: kDragSubmitPeriodMs, kDragWaitMs).
+bool throttled(const AppState& app) {
+  if (!app.gesture_open) return false;
+  const double ms = ms_since_submit(app);
+  return ms < kDragSubmitPeriodMs || (!app.planned_shown && ms < kDragWaitMs);
+}
+}  // namespace
+
 void request_plan(AppState& app) {
   ++app.generation;
   app.estimate.reset();
   if (app.validation_error.empty()) {
-    app.worker->submit(app.doc.scenario, app.generation);
+    // A drag re-plans while it moves, throttled; poll_worker sends what is left.
+    if (throttled(app)) app.plan_pending = true;
+    else submit_plan(app);
   } else {
     PlanOutcome o;  // an invalid scenario is not planned: show why instead
     o.generation = app.generation;
     o.scenario = app.doc.scenario;
     o.error = app.validation_error;
-    if (app.result && app.result->ok) {  // keep the last figures visible
-      o.figures = app.result->figures;
-      o.ok = false;
+    // The last figures stay visible (marked stale), drawn with the scenario they are of.
+    const PlanOutcome* last = app.live ? &*app.live : (app.result ? &*app.result : nullptr);
+    if (last != nullptr && !last->figures.egos.empty()) {
+      o.figures = last->figures;
+      o.scenario = last->scenario;
     }
-    app.worker->submit(app.doc.scenario, app.generation);  // cancels the running job
+    submit_plan(app);  // cancels the running job
     app.result = std::move(o);
   }
 }
 
 void poll_worker(AppState& app) {
+  if (app.plan_pending && !throttled(app)) submit_plan(app);
+  app.progress = app.worker->progress();
   if (auto e = app.worker->take_estimate()) {
-    if (e->generation == app.generation) app.estimate = std::move(e);
+    if (e->generation == app.planned_generation) app.estimate = std::move(e);
+  }
+  if (auto p = app.worker->take_partial()) {
+    if (p->generation == app.planned_generation && !app.cancelled) {
+      app.live = std::move(p);
+      app.planned_shown = true;
+      ++app.live_updates;
+      ++app.shown_updates;
+    } else {
+      ++app.stale_dropped;
+    }
   }
   if (auto r = app.worker->take()) {
-    if (r->generation != app.generation) {
+    if (r->generation != app.planned_generation || app.cancelled) {
       ++app.stale_dropped;
       return;
     }
-    if (!r->ok && app.result && app.result->ok && r->figures.egos.empty())
+    app.live.reset();
+    app.planned_shown = true;
+    ++app.shown_updates;
+    if (!r->ok && app.result && r->figures.egos.empty() && !app.result->figures.egos.empty()) {
       r->figures = app.result->figures;  // a refusal keeps the last figures (marked stale)
+      r->scenario = app.result->scenario;
+    }
     app.result = std::move(r);
     ++app.results_accepted;
     double end = 0;
@@ -148,7 +194,25 @@ void poll_worker(AppState& app) {
 }
 
 bool plan_idle(const AppState& app) {
-  return !app.worker->busy() && app.result && app.result->generation == app.generation;
+  if (app.plan_pending || app.worker->busy()) return false;
+  return (app.result && app.result->generation == app.generation) ||
+         (app.cancelled && app.planned_generation == app.generation);
+}
+
+void want_value_map(AppState& app) {
+  if (app.result && app.result->value_map_pending && app.result->generation == app.generation &&
+      !app.cancelled && !app.worker->busy())
+    app.worker->request_value_map(app.generation);
+}
+
+void cancel_plan(AppState& app) {
+  if (app.cancelled || plan_idle(app)) return;
+  app.worker->cancel();
+  app.plan_pending = false;
+  app.planned_generation = app.generation;  // a pending drag value is cancelled too
+  app.cancelled = true;
+  app.live.reset();
+  app.status = "Cancelled: the figures show the last complete result";
 }
 
 scenario::Scenario default_scenario() {

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "keys.hpp"
+#include "ui_internal.hpp"
 #include "merge/scenario/scenario_io.hpp"
 
 namespace merge::gui {
@@ -105,6 +106,16 @@ nlohmann::json state_value(const AppState& app, const std::string& key) {
   if (key == "plan_ok") return app.result && app.result->ok;
   if (key == "plan_error") return app.result ? app.result->error : std::string();
   if (key == "idle") return plan_idle(app);
+  if (key == "cancelled") return app.cancelled;
+  if (key == "partial") return app.live.has_value();
+  if (key == "preview") return app.live && app.live->preview;
+  if (key == "live_updates") return app.live_updates;
+  if (key == "stage") return app.progress.running ? app.progress.stage : std::string();
+  if (key == "progress")  // [0, 1] closed-loop time reached / duration of the running job
+    return app.progress.running && app.progress.duration_s > 0
+               ? std::min(1.0, app.progress.t_s / app.progress.duration_s) : 0.0;
+  if (key == "result_generation") return app.result ? app.result->generation : 0;
+  if (key == "stale") return !ui::stale_badge(app).empty();
   if (key == "status") return app.status;
   if (key == "error") return app.error_text;
   if (key == "estimate_states") return app.estimate ? app.estimate->estimate.states : -1;
@@ -366,6 +377,10 @@ struct ScriptCommands {
   static void new_doc(ScriptRunner&, AppState& app, const Tokens&) {
     set_document(app, default_scenario(), "", false);
   }
+  static void cancel(ScriptRunner&, AppState& app, const Tokens&) { cancel_plan(app); }
+  static void mark(ScriptRunner&, AppState& app, const Tokens& t) {
+    app.script_mark = t.size() > 1 ? t[1] : "";
+  }
   static void undo_cmd(ScriptRunner&, AppState& app, const Tokens&) { undo(app); }
   static void redo_cmd(ScriptRunner&, AppState& app, const Tokens&) { redo(app); }
   static void set(ScriptRunner&, AppState& app, const Tokens& t) {
@@ -470,7 +485,7 @@ const std::vector<ScriptCommands::Entry>& ScriptCommands::table() {
       {"export", 1, export_frames}, {"quit", 0, quit},           {"echo", 0, echo},
       {"assert_model", 3, assert_json}, {"assert_file", 4, assert_json},
       {"assert_count", 2, assert_count}, {"assert_state", 3, assert_state},
-      {"assert_item", 1, assert_item}};
+      {"assert_item", 1, assert_item}, {"cancel", 0, cancel},   {"mark", 0, mark}};
   return kTable;
 }
 

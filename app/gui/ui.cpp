@@ -141,6 +141,25 @@ void menu(AppState& app) {
   ImGui::EndMainMenuBar();
 }
 
+// While a job runs: its stage, the closed-loop time reached, the states of the current plan,
+// and a Cancel button.
+void plan_progress(AppState& app) {
+  ui::spinner(6 * app.ui_scale, app.theme().palette.blue);
+  ImGui::SameLine();
+  const PlanProgress& p = app.progress;
+  if (!p.running || p.generation != app.planned_generation) {
+    ImGui::TextUnformatted("Planning and simulating in the background...");
+  } else if (p.stage == "closed loops") {
+    ImGui::Text("Simulating: t = %.1f / %.0f s, %.2f M states a plan", p.t_s, p.duration_s,
+                static_cast<double>(p.states) * 1e-6);
+  } else {
+    ImGui::Text("Planning: %s (%.2f M states)", p.stage.c_str(),
+                static_cast<double>(p.states) * 1e-6);
+  }
+  ImGui::SameLine();
+  if (ui::button(app, "Cancel##plan")) cancel_plan(app);
+}
+
 void status_bar(AppState& app, float y, float h) {
   const ImGuiIO& io = ImGui::GetIO();
   ImGui::SetNextWindowPos(ImVec2(0, y));
@@ -156,9 +175,9 @@ void status_bar(AppState& app, float y, float h) {
     ImGui::Text("Invalid: %s", app.validation_error.c_str());
     ImGui::PopStyleColor();
   } else if (!plan_idle(app)) {
-    ui::spinner(6 * app.ui_scale, app.theme().palette.blue);
-    ImGui::SameLine();
-    ImGui::TextUnformatted("Planning and simulating in the background...");
+    plan_progress(app);
+  } else if (app.cancelled) {
+    ImGui::TextUnformatted("Cancelled: the figures show the last complete result");
   } else if (app.result && !app.result->error.empty()) {
     ImGui::PushStyleColor(ImGuiCol_Text, IM_COL32(190, 30, 30, 255));
     ImGui::Text("%s", app.result->error.c_str());

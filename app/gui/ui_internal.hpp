@@ -32,8 +32,13 @@ void advance_playback(AppState& app);
 double play_end(const AppState& app);
 
 render::PlotStyle plot_style(const AppState& app, bool large);
-/// The figure data to draw, or nullptr.
+/// The outcome drawn: the partial one of the job running, else the last complete one; nullptr
+/// when there is none.
+const PlanOutcome* shown(const AppState& app);
+/// The figure data to draw (of shown(app)), or nullptr.
 const render::FigureData* figures(const AppState& app);
+/// The badge of figures older or less than the current edit ("" when current and complete).
+std::string stale_badge(const AppState& app);
 void spinner(float radius, std::uint32_t colour);
 std::string fmt(const char* f, double v);
 

@@ -3,7 +3,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
+#include "analysis/figure_data_builder.hpp"
+#include "merge/sim/simulator.hpp"
 #include "render/plot_canvas.hpp"
 #include "ui_internal.hpp"
 
@@ -52,9 +55,25 @@ render::PlotStyle plot_style(const AppState& app, bool large) {
   return st;
 }
 
-const render::FigureData* figures(const AppState& app) {
+const PlanOutcome* shown(const AppState& app) {
+  if (app.live && !app.live->figures.egos.empty()) return &*app.live;
   if (!app.result || app.result->figures.egos.empty()) return nullptr;
-  return &app.result->figures;
+  return &*app.result;
+}
+
+const render::FigureData* figures(const AppState& app) {
+  const PlanOutcome* o = shown(app);
+  return o != nullptr ? &o->figures : nullptr;
+}
+
+std::string stale_badge(const AppState& app) {
+  const PlanOutcome* o = shown(app);
+  if (o == nullptr) return "";
+  if (o->preview) return "first plan; simulating...";
+  if (o->partial) return "simulating...";
+  if (app.cancelled) return "cancelled: last complete result";
+  if (o->generation != app.generation) return o->ok ? "re-planning..." : "stale: see the status bar";
+  return o->ok ? "" : "stale: see the status bar";
 }
 
 double play_end(const AppState& app) {
@@ -93,6 +112,20 @@ void placeholder(ImDrawList* dl, ImVec2 p0, ImVec2 p1, const char* msg) {
               msg);
 }
 
+// "re-planning...", "simulating...": the top right corner of a view whose result is not the
+// current edit's complete one.
+void draw_badge_text(ImDrawList* dl, ImVec2 p0, ImVec2 p1, const std::string& msg) {
+  const ImVec2 ts = ImGui::CalcTextSize(msg.c_str());
+  const ImVec2 a(p1.x - ts.x - 14, p0.y + 4);
+  dl->AddRectFilled(a, ImVec2(p1.x - 4, a.y + ts.y + 6), IM_COL32(255, 240, 200, 230), 3);
+  dl->AddText(ImVec2(a.x + 5, a.y + 3), IM_COL32(120, 60, 0, 255), msg.c_str());
+}
+
+void draw_badge(const AppState& app, ImDrawList* dl, ImVec2 p0, ImVec2 p1) {
+  const std::string msg = stale_badge(app);
+  if (!msg.empty()) draw_badge_text(dl, p0, p1, msg);
+}
+
 // The playback time as a vertical line in every panel; a badge when the result is stale.
 void draw_time_and_badge(AppState& app, FigureKind k, ImDrawList* dl, ImVec2 p0, ImVec2 p1,
                          const render::FigureLayout& layout, const render::PlotStyle& st) {
@@ -103,12 +136,7 @@ void draw_time_and_badge(AppState& app, FigureKind k, ImDrawList* dl, ImVec2 p0,
         dl->AddLine(ImVec2(x, m.min.y), ImVec2(x, m.max.y),
                     render::with_alpha(st.palette.bluish_green, 200), 2.0f * st.scale);
     }
-  if (app.result->ok && app.result->generation == app.generation) return;
-  const char* msg = app.result->ok ? "re-planning..." : "stale: see the status bar";
-  const ImVec2 ts = ImGui::CalcTextSize(msg);
-  const ImVec2 a(p1.x - ts.x - 14, p0.y + 4);
-  dl->AddRectFilled(a, ImVec2(p1.x - 4, a.y + ts.y + 6), IM_COL32(255, 240, 200, 230), 3);
-  dl->AddText(ImVec2(a.x + 5, a.y + 3), IM_COL32(120, 60, 0, 255), msg);
+  draw_badge(app, dl, p0, p1);
 }
 
 // The values under the cursor (x, y of the panel; each ego at that time, or the limit there).
@@ -169,7 +197,10 @@ void interactive_figure(AppState& app, FigureKind k, const std::string& id, ImVe
   ImDrawList* dl = ImGui::GetWindowDrawList();
   const ImVec2 p1(p0.x + size.x, p0.y + size.y);
   if (d == nullptr || !render::figure_available(k, *d)) {
-    placeholder(dl, p0, p1, d == nullptr ? "No plan yet" : "Not available for this run");
+    const bool computing = d != nullptr && k == FigureKind::kValueMap && shown(app)->value_map_pending;
+    placeholder(dl, p0, p1, d == nullptr ? "No plan yet: see the status bar"
+                            : computing  ? "Computing the value map..."
+                                         : "Not available for this run");
     return;
   }
   const render::PlotStyle st = plot_style(app, large);
@@ -201,6 +232,7 @@ void view_figures(AppState& app) {
       track(app, std::string("tab:") + name);
       if (!open) continue;
       app.figure_tab = i;
+      if (i == kValueMapTab) want_value_map(app);
       if (i == 6) {
         view_metrics(app);
       } else {
@@ -241,7 +273,7 @@ void view_metrics(AppState& app) {
     }
     ImGui::EndTable();
   }
-  ImGui::Text("Computed in %.0f ms (both simulations and the value map).", app.result->compute_ms);
+  ImGui::Text("Computed in %.0f ms (both simulations and the value map).", shown(app)->compute_ms);
 }
 
 // ---- Bird's-eye view ---------------------------------------------------------------------------
@@ -272,8 +304,8 @@ struct RoadFrame {
   }
 };
 
-RoadFrame road_frame(AppState& app, ImDrawList* dl, ImVec2 a, ImVec2 b, bool large,
-                     double l_ego_m) {
+RoadFrame road_frame(AppState& app, const scenario::Road& road, ImDrawList* dl, ImVec2 a,
+                     ImVec2 b, bool large, double l_ego_m) {
   RoadFrame f;
   f.dl = dl;
   f.a = a;
@@ -288,8 +320,8 @@ RoadFrame road_frame(AppState& app, ImDrawList* dl, ImVec2 a, ImVec2 b, bool lar
   f.lane = std::max(static_cast<float>(3.5 * f.ppm), std::min(22.0f * f.sc, H * 0.16f));
   f.y_top = a.y + H * 0.5f - f.lane;
   f.y_ramp = f.y_top + f.lane;
-  f.merge_start_m = app.result->scenario.road.merge_start_m;
-  f.lane_end_m = app.result->scenario.road.lane_end_m;
+  f.merge_start_m = road.merge_start_m;
+  f.lane_end_m = road.lane_end_m;
   return f;
 }
 
@@ -378,8 +410,8 @@ void draw_vehicles(AppState& app, const RoadFrame& f, const render::FigureData& 
 }
 
 // The egos at time t: DMDP filled, IDM outlined; a red frame at an unsafe step.
-void draw_egos(AppState& app, const RoadFrame& f, const render::FigureData& d, double t) {
-  const scenario::Scenario& s = app.result->scenario;
+void draw_egos(AppState& app, const RoadFrame& f, const scenario::Scenario& s,
+               const render::FigureData& d, double t) {
   for (std::size_t e = 0; e < d.egos.size(); ++e) {
     const auto& eg = d.egos[e];
     if (eg.t_s.empty()) continue;
@@ -447,31 +479,87 @@ void draw_readout_and_legend(AppState& app, const RoadFrame& f, const render::Fi
   }
 }
 
+// The speed limit of the ramp: a sign (km/h) below the ramp at each point of the profile.
+void draw_speed_limit_signs(const RoadFrame& f, const std::vector<dmdp::SpeedLimitPoint>& pts) {
+  const float r = std::max(9.0f * f.sc, f.fpx * 0.8f);
+  for (const auto& p : pts) {
+    if (p.l_m < f.x0_m || p.l_m > f.x0_m + f.span_m || p.l_m > f.lane_end_m) continue;
+    const ImVec2 c(f.X(p.l_m) + r, f.y_ramp + f.ramp_gap(p.l_m) + f.lane + r + 18 * f.sc);
+    f.dl->AddCircleFilled(c, r, IM_COL32(255, 255, 255, 255));
+    f.dl->AddCircle(c, r, IM_COL32(200, 20, 20, 255), 0, 2.5f * f.sc);
+    char buf[16];
+    std::snprintf(buf, sizeof buf, "%.0f", p.v_mps * kKmh);
+    const ImVec2 ts = text_size(f, buf);
+    f.dl->AddText(f.font, f.fpx, ImVec2(c.x - ts.x / 2, c.y - ts.y / 2), IM_COL32(20, 20, 20, 255), buf);
+  }
+}
+
+// The document itself at t = 0 (the ego and the vehicles where they start), for the bird's-eye
+// view while no plan exists; no figures when the scenario cannot even be sampled.
+PlanOutcome document_at_t0(const AppState& app) {
+  PlanOutcome o;
+  o.generation = app.generation;
+  o.scenario = app.doc.scenario;
+  const scenario::Scenario& s = o.scenario;
+  try {
+    sim::Run run;
+    run.scenario_name = s.name;
+    sim::StepRecord r;
+    r.a_mps2 = s.ego.a_mps2;
+    r.v_mps = s.ego.v_mps;
+    r.l_m = s.ego.l_m;
+    r.v_max_mps = s.speed_limit.points.empty() ? 0.0 : s.speed_limit.at(s.ego.l_m);
+    r.vehicles = sim::initial_samples(s);
+    run.steps.push_back(r);
+    analysis::FigureOptions fo;
+    fo.value_map = false;
+    o.figures = analysis::build_figure_data(s, {run}, fo);
+    o.figures.egos.front().planner = "ego";
+    o.figures.egos.front().safety_note.clear();
+  } catch (const std::exception&) {
+    o.figures = {};
+  }
+  return o;
+}
+
+// What the bird's-eye view draws: the shown outcome, else the document at t = 0.
+const PlanOutcome* birdseye_outcome(AppState& app) {
+  if (const PlanOutcome* o = shown(app)) return o;
+  if (!app.snapshot || app.snapshot->generation != app.generation)
+    app.snapshot = document_at_t0(app);
+  return app.snapshot->figures.egos.empty() ? nullptr : &*app.snapshot;
+}
+
 }  // namespace
 
 void draw_birdseye(AppState& app, ImDrawList* dl, ImVec2 a, ImVec2 b, bool large) {
   dl->AddRectFilled(a, b, IM_COL32(196, 214, 178, 255));  // grass
-  const render::FigureData* d = figures(app);
-  if (d == nullptr) {
+  const PlanOutcome* o = birdseye_outcome(app);
+  if (o == nullptr) {
     ImFont* font = large ? app.fonts.plot_large.tick : app.fonts.plot.tick;
     const float fpx = large ? app.fonts.plot_large.tick_px : app.fonts.plot.tick_px;
     dl->AddText(font, fpx, ImVec2(a.x + 10, a.y + 10), IM_COL32(0, 0, 0, 255), "No plan yet");
     return;
   }
-  const double t = app.play.t_s;
+  const render::FigureData* d = &o->figures;
+  const bool at_t0 = app.snapshot && o == &*app.snapshot;  // no plan yet: the document
+  const double t = at_t0 ? 0.0 : app.play.t_s;
   const auto& ego0 = d->egos.front();
-  const RoadFrame f = road_frame(app, dl, a, b, large, interp(ego0.t_s, ego0.l_m, t));
-  const scenario::Road& road = app.result->scenario.road;
+  const scenario::Road& road = o->scenario.road;
+  const RoadFrame f = road_frame(app, road, dl, a, b, large, interp(ego0.t_s, ego0.l_m, t));
   dl->PushClipRect(a, b, true);
   const ImDrawListFlags saved_flags = dl->Flags;
   dl->Flags &= ~ImDrawListFlags_AntiAliasedFill;  // no seams between the road's quads
   draw_road(f, road);
   draw_markers_and_ruler(f, road);
   draw_vehicles(app, f, *d, t);
-  draw_egos(app, f, *d, t);
+  draw_egos(app, f, o->scenario, *d, t);
+  draw_speed_limit_signs(f, d->speed_limit);
   dl->Flags = saved_flags;
   dl->PopClipRect();
   draw_readout_and_legend(app, f, *d, t);
+  if (at_t0) draw_badge_text(dl, a, b, "no plan: the scenario at t = 0 (see the status bar)");
+  else draw_badge(app, dl, a, b);
 }
 
 void view_birdseye(AppState& app, ImVec2 size, bool large) {
