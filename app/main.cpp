@@ -1,5 +1,6 @@
 // merge-studio: dispatches to a command of the cli (cli/cmd_*.cpp) or to the GUI (gui/gui.hpp),
 // two peers that never include each other.
+#include <algorithm>
 #include <exception>
 #include <iostream>
 #include <string>
@@ -67,6 +68,9 @@ int main(int argc, char** argv) {
       return kExitOk;
     }
   try {
+    // `bench --gui` drives the real UI offscreen: the GUI implements it (gui/gui_bench.cpp).
+    if (name == "bench" && std::find(args.begin(), args.end(), "--gui") != args.end())
+      return merge::gui::run_gui_bench(args);
     return cmd->run(args);
   } catch (const UsageError& e) {
     std::cerr << "merge-studio " << name << ": " << e.what() << "\n(see merge-studio " << name

@@ -41,7 +41,10 @@ const char* kHelp =
     "  --thinning   also: what 0.5 m cells cost against the exact lattice (dj 0.5): value and\n"
     "               trajectory of the first plan, and the closed-loop merge gaps\n"
     "  --threads N  threads of the sweep (default 2)\n"
-    "  --json FILE  also write every figure as JSON (for tables and plots)\n";
+    "  --json FILE  also write every figure as JSON (for tables and plots)\n"
+    "\n"
+    "merge-studio bench --gui [--scenarios DIR] [--size WxH]: the editor's latency instead\n"
+    "(first plan and complete result after typical edits, updates/s while dragging; docs/gui.md).\n";
 
 using dmdp::LatticeParams;
 

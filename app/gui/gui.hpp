@@ -30,8 +30,15 @@ bool parse_gui_args(const std::vector<std::string>& args, GuiOptions* o, std::st
 extern const char* const kGuiHelp;
 
 /// Runs the UI in an OSMesa context (no display, no GLFW). `on_exit` (tests) sees the final
-/// state. Returns 0, 1 (script failure) or 2 (bad input / no context).
-int run_offscreen(const GuiOptions& o, const std::function<void(AppState&)>& on_exit = {});
+/// state, `on_frame` (bench --gui) the state after every rendered frame. Returns 0, 1 (script
+/// failure) or 2 (bad input / no context).
+int run_offscreen(const GuiOptions& o, const std::function<void(AppState&)>& on_exit = {},
+                  const std::function<void(AppState&)>& on_frame = {});
+
+/// `merge-studio bench --gui [--scenarios DIR] [--size WxH]`: the editor's latency on the real
+/// UI offscreen (gui_bench.cpp). Prints Markdown tables; returns 0, 1 (an edit never finished)
+/// or 2 (bad arguments).
+int run_gui_bench(const std::vector<std::string>& args);
 /// Runs the UI in a GLFW window.
 int run_window(const GuiOptions& o);
 

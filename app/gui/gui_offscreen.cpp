@@ -61,7 +61,8 @@ int prepare_script(ScriptRunner& script, const GuiOptions& o, AppState& app) {
 }
 
 // One frame at 30 frames/s of simulated time; returns false when the script has finished.
-bool run_frame(AppState& app, ScriptRunner& script, int W, int H) {
+bool run_frame(AppState& app, ScriptRunner& script, int W, int H,
+               const std::function<void(AppState&)>& on_frame) {
   ImGuiIO& io = ImGui::GetIO();
   rebuild_fonts_if_needed(app);
   io.DisplaySize = ImVec2(static_cast<float>(W), static_cast<float>(H));
@@ -80,12 +81,14 @@ bool run_frame(AppState& app, ScriptRunner& script, int W, int H) {
   ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
   after_render(app);
   script.after_frame(app);
+  if (on_frame) on_frame(app);
   return !script.finished();
 }
 
 // The application in the current context until the script ends; returns the exit code.
 int run_app(const GuiOptions& o, render::PlotAssets assets,
-            const std::function<void(AppState&)>& on_exit) {
+            const std::function<void(AppState&)>& on_exit,
+            const std::function<void(AppState&)>& on_frame) {
   const int W = o.width, H = o.height;
   AppState app;
   app.offscreen = true;
@@ -96,7 +99,7 @@ int run_app(const GuiOptions& o, render::PlotAssets assets,
   app.capture = [W, H] { return render::gl_read_image(W, H); };
   ScriptRunner script;
   int rc = prepare_script(script, o, app);
-  while (!app.quit_now && run_frame(app, script, W, H)) {
+  while (!app.quit_now && run_frame(app, script, W, H, on_frame)) {
   }
   if (script.failed()) rc = 1;
   if (app.ffmpeg.joinable()) app.ffmpeg.join();
@@ -108,7 +111,8 @@ int run_app(const GuiOptions& o, render::PlotAssets assets,
 
 }  // namespace
 
-int run_offscreen(const GuiOptions& o, const std::function<void(AppState&)>& on_exit) {
+int run_offscreen(const GuiOptions& o, const std::function<void(AppState&)>& on_exit,
+                  const std::function<void(AppState&)>& on_frame) {
   const int W = o.width, H = o.height;
   render::PlotAssets assets;
   std::string error;
@@ -139,7 +143,7 @@ int run_offscreen(const GuiOptions& o, const std::function<void(AppState&)>& on_
   io.LogFilename = nullptr;
   io.DisplaySize = ImVec2(static_cast<float>(W), static_cast<float>(H));
   set_key_map(io);
-  const int rc = run_app(o, std::move(assets), on_exit);
+  const int rc = run_app(o, std::move(assets), on_exit, on_frame);
   ImGui::DestroyContext(imgui);
   if (previous != nullptr) ImGui::SetCurrentContext(previous);
   OSMesaDestroyContext(ctx);
