@@ -67,12 +67,14 @@ std::vector<Edit> edits_for(const scenario::Scenario& s) {
   const auto& p = pts.size() > 1 ? pts[1] : pts.front();
   const double kmh = p.v_mps * 3.6;
   const double v_typed = s.vehicles.empty() ? 20.0 : s.vehicles.front().v_mps + 1.0;
-  std::ostringstream typed, limit;
+  std::ostringstream typed, limit, slider;
+  // The ego speed slider (0 .. 50 m/s), grabbed at its handle and moved 6 px.
+  slider << "drag_item \"Ego speed\" 6 0 " << kDragFrames << " " << s.ego.v_mps / 50.0 << " 0.5\n";
   typed << "click_item \"Speed/input\"\nkey ctrl+a\ntype " << v_typed << "\nkey enter\n";
   limit << "click_item \"tab:Speed limit\"\nwait 3\ndrag_data speed_limit " << p.l_m << " " << kmh
         << " " << p.l_m << " " << kmh - 5 << " " << kDragFrames << "\n";
   return {{"typed vehicle speed", typed.str(), false},
-          {"slider drag", "drag_item \"Ego speed\" 6 0 " + std::to_string(kDragFrames) + "\n", true},
+          {"slider drag", slider.str(), true},
           {"speed-limit point drag", limit.str(), true},
           {"add vehicle", "click_item \"tab:Scenario\"\nwait 3\nclick_item \"Add vehicle\"\n", false}};
 }

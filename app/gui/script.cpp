@@ -305,7 +305,8 @@ struct ScriptCommands {
     r.drag(ImVec2(arg_f(t, 1), arg_f(t, 2)), ImVec2(arg_f(t, 3), arg_f(t, 4)), arg_int_or(t, 5, 10));
   }
   static void drag_item(ScriptRunner& r, AppState& app, const Tokens& t) {
-    const ImVec2 a = r.item_point(app, t[1]);
+    const bool at = t.size() > 6;  // from the fraction FX, FY of the item (a slider's handle)
+    const ImVec2 a = r.item_point(app, t[1], at ? arg_f(t, 5) : 0.5f, at ? arg_f(t, 6) : 0.5f);
     r.drag(a, ImVec2(a.x + arg_f(t, 2), a.y + arg_f(t, 3)), arg_int_or(t, 4, 10));
   }
   static void drag_data(ScriptRunner& r, AppState& app, const Tokens& t) {
