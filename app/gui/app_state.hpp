@@ -88,7 +88,9 @@ class PlanWorker {
   /// Replaces any pending request; a running job of an older generation is cancelled at its next
   /// step. Never blocks on a computation. Without `value_map` the complete result has none (it
   /// costs a plan that keeps every value) until request_value_map.
-  void submit(const scenario::Scenario& s, std::uint64_t generation, bool value_map = true);
+  /// With `first_plan_only` (during a drag) the job ends after its first plan.
+  void submit(const scenario::Scenario& s, std::uint64_t generation, bool value_map = true,
+              bool first_plan_only = false);
   /// Adds the value map to the last complete result if it is of `generation` and has none: a
   /// new complete outcome follows.
   void request_value_map(std::uint64_t generation);
@@ -120,6 +122,7 @@ class PlanWorker {
   scenario::Scenario job_;
   std::uint64_t job_gen_ = 0;
   bool job_value_map_ = true;    // the job computes the value map
+  bool job_first_only_ = false;  // the job ends after its first plan
   bool job_map_only_ = false;    // the job adds the value map to last_ (worker thread's own)
   std::optional<PlanOutcome> last_;    // the last complete outcome and its runs (worker thread)
   std::vector<sim::Run> last_runs_;
@@ -179,6 +182,7 @@ struct AppState {
   std::uint64_t planned_generation = 0; // the newest generation sent to the worker
   bool plan_pending = false;            // a change waits for the drag throttle
   bool planned_shown = false;           // an outcome of planned_generation was accepted
+  bool planned_first_only = false;      // planned_generation was sent for its first plan only
   std::chrono::steady_clock::time_point last_submit;
   bool cancelled = false;               // the user cancelled planned_generation's job
   PlanProgress progress;                // of the running job (status bar)
@@ -270,6 +274,8 @@ inline constexpr int kValueMapTab = 4;  // AppState::figure_tab of the value map
 /// shows plans while it moves; the last change is always sent.
 inline constexpr double kDragSubmitPeriodMs = 100;
 inline constexpr double kDragWaitMs = 500;
+/// [ms] a drag that holds still this long after its first plan gets the whole job.
+inline constexpr double kDragHoldMs = 300;
 
 /// A fresh scenario for File > New: the paper's scenario 1 layout.
 scenario::Scenario default_scenario();

@@ -110,13 +110,20 @@ void set_document(AppState& app, const scenario::Scenario& s, const std::string&
 
 namespace {
 // Sends the current generation to the worker (the running job is cancelled at its next step).
+// During a gesture only the first plan is computed (the closed loops would be cancelled by the
+// next change anyway); the whole job follows when the gesture ends or holds still.
 void submit_plan(AppState& app) {
-  app.worker->submit(app.doc.scenario, app.generation, app.figure_tab == kValueMapTab);
+  const bool first_plan_only = app.gesture_open;
+  app.worker->submit(app.doc.scenario, app.generation, app.figure_tab == kValueMapTab,
+                     first_plan_only);
+  const bool same = app.planned_generation == app.generation;
   app.planned_generation = app.generation;
+  app.planned_first_only = first_plan_only;
   app.last_submit = std::chrono::steady_clock::now();
   app.plan_pending = false;
-  app.planned_shown = false;
   app.cancelled = false;
+  if (same) return;  // the whole job of a first plan shown: keep showing it
+  app.planned_shown = false;
   app.live.reset();
 }
 
@@ -158,6 +165,9 @@ void request_plan(AppState& app) {
 
 void poll_worker(AppState& app) {
   if (app.plan_pending && !throttled(app)) submit_plan(app);
+  if (app.planned_first_only && !app.plan_pending && !app.cancelled &&
+      (!app.gesture_open || (app.planned_shown && ms_since_submit(app) >= kDragHoldMs)))
+    submit_plan(app);  // the whole job of the drag's value
   app.progress = app.worker->progress();
   if (auto e = app.worker->take_estimate()) {
     if (e->generation == app.planned_generation) app.estimate = std::move(e);

@@ -141,10 +141,12 @@ void menu(AppState& app) {
   ImGui::EndMainMenuBar();
 }
 
-// While a job runs: its stage, the closed-loop time reached, the states of the current plan,
-// and a Cancel button.
+// While a job runs: a Cancel button (first: it stays where it is while the text changes), its
+// stage, the closed-loop time reached, the states of the current plan.
 void plan_progress(AppState& app) {
   ui::spinner(6 * app.ui_scale, app.theme().palette.blue);
+  ImGui::SameLine();
+  if (ui::button(app, "Cancel##plan")) cancel_plan(app);
   ImGui::SameLine();
   const PlanProgress& p = app.progress;
   if (!p.running || p.generation != app.planned_generation) {
@@ -156,8 +158,6 @@ void plan_progress(AppState& app) {
     ImGui::Text("Planning: %s (%.2f M states)", p.stage.c_str(),
                 static_cast<double>(p.states) * 1e-6);
   }
-  ImGui::SameLine();
-  if (ui::button(app, "Cancel##plan")) cancel_plan(app);
 }
 
 void status_bar(AppState& app, float y, float h) {

@@ -229,12 +229,14 @@ PlanWorker::~PlanWorker() {
   if (thread_.joinable()) thread_.join();
 }
 
-void PlanWorker::submit(const scenario::Scenario& s, std::uint64_t generation, bool value_map) {
+void PlanWorker::submit(const scenario::Scenario& s, std::uint64_t generation, bool value_map,
+                        bool first_plan_only) {
   {
     std::lock_guard<std::mutex> lock(mu_);
     job_ = s;
     job_gen_ = generation;
     job_value_map_ = value_map;
+    job_first_only_ = first_plan_only;
     job_map_only_ = false;
     has_job_ = true;
     latest_gen_.store(generation);
@@ -323,7 +325,7 @@ void PlanWorker::loop() {
   for (;;) {
     scenario::Scenario s;
     std::uint64_t gen = 0;
-    bool value_map = true, only_map = false;
+    bool value_map = true, only_map = false, first_only = false;
     {
       std::unique_lock<std::mutex> lock(mu_);
       cv_.wait(lock, [&] { return stop_ || has_job_; });
@@ -333,6 +335,7 @@ void PlanWorker::loop() {
       else s = std::move(job_);
       gen = job_gen_;
       value_map = job_value_map_;
+      first_only = job_first_only_;
       has_job_ = false;
       running_ = true;
       progress_ = PlanProgress{true, gen, only_map ? "value map" : "estimate", 0, s.sim.duration_s, 0};
@@ -344,6 +347,7 @@ void PlanWorker::loop() {
         cancelled = !map_only(job);
       } else if (job.estimate()) {
         job.first_plan();
+        if (first_only) throw Cancelled{};  // nothing more to publish
         std::vector<sim::Run> runs = job.closed_loops();
         job.complete(runs, value_map);
         last_ = job.out;
