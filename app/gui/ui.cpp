@@ -154,9 +154,11 @@ void plan_progress(AppState& app) {
   } else if (p.stage == "closed loops") {
     ImGui::Text("Simulating: t = %.1f / %.0f s, %.2f M states a plan", p.t_s, p.duration_s,
                 static_cast<double>(p.states) * 1e-6);
-  } else {
+  } else if (p.states > 0) {
     ImGui::Text("Planning: %s (%.2f M states)", p.stage.c_str(),
                 static_cast<double>(p.states) * 1e-6);
+  } else {
+    ImGui::Text("Planning: %s", p.stage.c_str());
   }
 }
 

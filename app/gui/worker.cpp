@@ -360,7 +360,7 @@ void PlanWorker::loop() {
     } catch (const std::exception& e) {
       job.out.error = std::string("Planning failed: ") + e.what();
     }
-    job.out.compute_ms = ms_since(job.t0);
+    job.out.compute_ms += ms_since(job.t0);  // a value map adds to its result's time
     std::lock_guard<std::mutex> lock(mu_);
     if (!cancelled && !stopped(gen)) done_ = std::move(job.out);
     running_ = false;
