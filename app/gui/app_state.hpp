@@ -25,6 +25,8 @@
 #include <vector>
 
 #include "merge/dmdp/planner.hpp"
+#include "field_labels.hpp"
+#include "sweep.hpp"
 #include "merge/scenario/scenario.hpp"
 #include "merge/sim/simulator.hpp"
 #include "render/figure_data.hpp"
@@ -168,6 +170,43 @@ struct ExportJob {
 
 enum class Modal { kNone, kError, kOpen, kSaveAs, kQuit, kRecover };
 
+/// A press on a speed-limit point: it moves only once the mouse has left the press by a few px.
+struct SpeedLimitDrag {
+  ImVec2 press{0, 0};           // [px] where the button went down
+  double l0_m = 0, v0_mps = 0;  // the point then
+  bool moving = false;          // the mouse has moved beyond the click slop
+};
+
+/// The vehicles drawn in the bird's-eye view in the last frame, and a vehicle being dragged.
+struct BirdseyeState {
+  struct Car {
+    std::string id;
+    ImVec2 min, max;  // [px] its box
+  };
+  std::vector<Car> cars;
+  double px_per_m = 1;
+  std::string drag_id;        // the vehicle pressed ("" none)
+  ImVec2 press{0, 0};         // [px] where
+  double l0_m = 0;            // its scenario position then
+  bool moving = false;        // the mouse has left the click slop
+};
+
+/// A result pinned as "A" for comparison (pin.cpp).
+struct PinnedResult {
+  std::uint64_t serial = 0;     // bumped on every pin
+  bool active = false;
+  render::FigureData a;         // the pinned figure data (no value map)
+  render::FigureData shown;     // the current result with A's egos appended as ghosts (cached)
+  std::uint64_t shown_key = 0;  // what `shown` was built from
+};
+
+/// A figure's PNG to write from the next rendered frame (figure_export.cpp).
+struct FigurePng {
+  std::string path;
+  ImVec2 min{0, 0}, max{0, 0};  // [px] its rectangle in the window
+  bool pending = false;
+};
+
 struct AppState {
   AppState();
   ~AppState();
@@ -193,11 +232,23 @@ struct AppState {
   int stale_dropped = 0;                // outcomes dropped because a newer edit existed
   int results_accepted = 0;
   std::string validation_error;         // of doc.scenario, "" when valid
+  FieldError field_error;               // the field it names, outlined in the editor
+
+  // Edit semantics (widgets.cpp).
+  struct Typing { ImGuiID id = 0; double value = 0; };
+  Typing typing;                        // the number being typed (applies on commit)
+  std::pair<ImGuiID, std::string> typing_text;  // the text being typed
+  bool own_undo_step = false;           // this frame's edit is an undo step of its own
+  FieldScope field_scope;               // the list entries of the widgets being drawn
+  std::string edit_note;                // what this frame's edit did, for the status bar
+  std::string hover_text;               // the last figure readout shown (scripts read it)
 
   // Selection and views.
   int selected_vehicle = 0;
+  bool scroll_to_selected = false;  // scroll the vehicle list to the selected vehicle once
   int selected_point = -1;      // speed-limit point
   int drag_point = -1;          // speed-limit point being dragged
+  SpeedLimitDrag limit_drag;    // where its drag started
   int figure_tab = 0;           // index into kAllFigures, or 6 = metrics
   std::map<std::string, render::FigureView> views;  // zoom/pan per interactive figure
   double birdseye_span_m = 300; // visible road length of the bird's-eye view
@@ -205,6 +256,7 @@ struct AppState {
   bool presentation = false;
   bool want_fullscreen = false; // platform: full screen while presenting (GLFW)
   float ui_scale = 1.0f;
+  bool speeds_in_kmh = true;    // the unit of every speed shown or typed (the file keeps m/s)
   bool fonts_dirty = false;     // rebuild fonts (UI scale changed)
   GuiFonts fonts;
   render::PlotAssets assets;    // the assets folder, its theme and fonts (render::load_plot_assets)
@@ -216,6 +268,7 @@ struct AppState {
   Modal modal = Modal::kNone;   // requested modal; the UI opens it
   std::string active_modal;     // title of the modal shown in the last frame ("" none)
   std::string path_input;       // the Open / Save As path field
+  std::string replace_armed;    // Save As: the existing file a first Save asked to replace
   bool quit_requested = false;  // ask (unsaved changes) then quit
   bool quit_now = false;        // the platform leaves its loop
 
@@ -237,6 +290,12 @@ struct AppState {
 
   // Export and screenshots (filled by the platform after rendering a frame).
   ExportJob exp;
+  FigurePng figure_png;
+  BirdseyeState birdseye;
+  PinnedResult pin;
+  SweepSpec sweep_spec;               // the Sweep tab's field and range
+  std::unique_ptr<SweepJob> sweep;    // the running or last sweep
+  int sweep_metric = 0;               // the metric plotted
   std::function<render::Image()> capture;  // reads the current framebuffer (top row first)
   std::atomic<int> mp4_state{0};  // 0 none, 1 encoding, 2 done, 3 failed
   std::thread ffmpeg;
@@ -291,7 +350,8 @@ bool write_atomic(const std::string& path, const std::string& text, std::string*
 bool open_file(AppState& app, const std::string& path);  // errors go to the error modal
 bool save_file(AppState& app, const std::string& path);  // "" = doc.path (Save As if none)
 void add_recent(AppState& app, const std::string& path);
-void load_state(AppState& app);        // recent files, autosave offer
+void load_state(AppState& app);        // recent files, the speed unit, autosave offer
+void save_preferences(AppState& app);  // the speed unit
 void maybe_autosave(AppState& app);    // periodic, when dirty
 void recover_autosave(AppState& app);
 void discard_autosave(AppState& app);
@@ -313,5 +373,21 @@ void apply_style(float scale);
 
 /// Records the last ImGui item's rectangle under `name` (for scripts).
 void track(AppState& app, const std::string& name);
+
+// ---- A/B comparison (pin.cpp) ------------------------------------------------------------------
+
+void pin_result(AppState& app);  // the current result becomes A
+void unpin(AppState& app);
+/// The figure data the figures draw: the current result, plus A's egos as ghosts when pinned.
+const render::FigureData* display_figures(AppState& app);
+/// The metric table with A's columns and the differences (current minus A) after it.
+render::MetricTable compared_metrics(const render::MetricTable& now, const render::MetricTable& a);
+
+// ---- Figure export (figure_export.cpp) ---------------------------------------------------------
+
+/// Writes the figure's data as <folder>/<scenario>_<figure>.csv and asks for its PNG (the item
+/// `item` as on screen), written by write_figure_png after the frame is rendered.
+void export_figure(AppState& app, render::FigureKind k, const std::string& item);
+void write_figure_png(AppState& app);
 
 }  // namespace merge::gui

@@ -10,20 +10,40 @@ namespace merge::gui::ui {
 /// A slider and a typed-number field for one quantity shown as value*factor (e.g. 3.6 for km/h).
 bool num(AppState& app, const char* label, double* v, double lo, double hi, const char* fmt,
          double factor = 1.0);
-/// A speed: slider in km/h and a typed field in m/s.
+/// A speed: slider and typed field in the UI's speed unit (km/h or m/s, the View menu).
 bool speed(AppState& app, const char* label, double* v_mps, double hi_mps);
+/// The unit speeds are shown and typed in: value shown = v [m/s] * factor.
+struct SpeedUnit {
+  double factor;
+  const char *name, *slider_format, *field_format;
+};
+SpeedUnit speed_unit(const AppState& app);
 bool int_field(AppState& app, const char* label, int* v, int lo, int hi);
+/// A typed number alone (tables): applies on Enter or focus loss.
+bool typed_number(AppState& app, const char* id, double* v, const char* fmt);
+bool typed_integer(AppState& app, const char* id, std::int64_t* v);
+/// A text field that applies on Enter or focus loss; `name` is its name for scripts and errors.
+bool text_field(AppState& app, const char* name, const char* label, std::string* text,
+                const char* hint = nullptr);
+/// The widget named `name`, drawn in the current field scope, is the one the error is about.
+bool is_error_field(const AppState& app, const std::string& name);
 /// Button + track.
 bool button(AppState& app, const char* label, ImVec2 size = ImVec2(0, 0));
 
 void panel_scenario(AppState& app);
 void panel_speed_limit(AppState& app);
 void panel_planner(AppState& app);
+void panel_sweep(AppState& app);
+void panel_traffic(AppState& app);  // panel_traffic.cpp
 
 void view_figures(AppState& app);
+/// Above the figures: each planner's outcome in one line, errors in full.
+void outcome_banner(AppState& app);
 void view_metrics(AppState& app);
 void view_birdseye(AppState& app, ImVec2 size, bool large);
 void draw_birdseye(AppState& app, ImDrawList* dl, ImVec2 a, ImVec2 b, bool large);
+/// The mouse on the bird's-eye view: select a vehicle, drag it (its position), Ctrl+wheel its speed.
+void edit_birdseye(AppState& app, bool hovered, bool active);
 void playback_bar(AppState& app);
 void interactive_figure(AppState& app, render::FigureKind k, const std::string& id, ImVec2 size,
                         bool large);

@@ -139,6 +139,17 @@ void draw_time_and_badge(AppState& app, FigureKind k, ImDrawList* dl, ImVec2 p0,
   draw_badge(app, dl, p0, p1);
 }
 
+// The value map's V at (t since the plan, l): the best over acceleration and speed in that cell.
+std::string value_under(const render::ValueMap& m, double t_s, double l_m) {
+  const render::HeatGrid g = render::value_grid(m, 1 << 24);  // one row a cell: exact values
+  const int i = static_cast<int>(std::floor((t_s - g.x0) / g.dx));
+  const int j = static_cast<int>(std::floor((l_m - g.y0) / g.dy));
+  if (i < 0 || j < 0 || i >= g.nx || j >= g.ny) return "outside the plan";
+  const double v = g.value[static_cast<std::size_t>(j) * static_cast<std::size_t>(g.nx) +
+                           static_cast<std::size_t>(i)];
+  return std::isfinite(v) ? fmt("V = %.4g (best over a, v)", v) : "not reachable";
+}
+
 // The values under the cursor (x, y of the panel; each ego at that time, or the limit there).
 std::string hover_text(FigureKind k, std::size_t panel, const render::FigureData& d, double x,
                        double y) {
@@ -154,16 +165,20 @@ std::string hover_text(FigureKind k, std::size_t panel, const render::FigureData
     }
   } else if (k == FigureKind::kVelocityPosition) {
     tip += fmt("\nv_max(l) = %.1f km/h", render::speed_limit_at(d.speed_limit, x) * kKmh);
+  } else if (k == FigureKind::kValueMap && d.has_value_map) {
+    tip += "\n" + value_under(d.value_map, x, y);
   }
   return tip + "\nwheel: zoom, drag: pan, double-click: reset";
 }
 
 // Hover readout, wheel zoom around the cursor (shift: x only, ctrl: y only), double-click reset.
-void hover_and_zoom(FigureKind k, const render::FigureData& d, const render::AxisMap& m,
-                    std::size_t panel, render::FigureView& view) {
+// Returns the readout shown.
+std::string hover_and_zoom(FigureKind k, const render::FigureData& d, const render::AxisMap& m,
+                           std::size_t panel, render::FigureView& view) {
   const ImGuiIO& io = ImGui::GetIO();
   const double x = m.x_of(io.MousePos.x), y = m.y_of(io.MousePos.y);
-  ImGui::SetTooltip("%s", hover_text(k, panel, d, x, y).c_str());
+  const std::string tip = hover_text(k, panel, d, x, y);
+  ImGui::SetTooltip("%s", tip.c_str());
   if (io.MouseWheel != 0) {
     const double f = std::pow(0.85, static_cast<double>(io.MouseWheel));
     render::ViewLimits& v = view.panels[panel];
@@ -171,6 +186,7 @@ void hover_and_zoom(FigureKind k, const render::FigureData& d, const render::Axi
     if (!io.KeyShift) v.y = render::Range{y - (y - m.y.lo) * f, y + (m.y.hi - y) * f};
   }
   if (ImGui::IsMouseDoubleClicked(ImGuiMouseButton_Left)) view.panels.assign(view.panels.size(), {});
+  return tip;
 }
 
 // Drag to pan; stacked panels share the time axis.
@@ -189,7 +205,7 @@ void pan(const render::AxisMap& m, std::size_t panel, render::FigureView& view) 
 
 void interactive_figure(AppState& app, FigureKind k, const std::string& id, ImVec2 size,
                         bool large) {
-  const render::FigureData* d = figures(app);
+  const render::FigureData* d = display_figures(app);
   const ImVec2 p0 = ImGui::GetCursorScreenPos();
   ImGui::InvisibleButton(id.c_str(), size);
   track(app, id);
@@ -218,7 +234,7 @@ void interactive_figure(AppState& app, FigureKind k, const std::string& id, ImVe
     if (layout.panels[i].inside(ImGui::GetIO().MousePos)) pi = i;
   if (view.panels.size() < layout.panels.size()) view.panels.resize(layout.panels.size());
   if (pi >= layout.panels.size()) return;
-  if (hovered) hover_and_zoom(k, *d, layout.panels[pi], pi, view);
+  if (hovered) app.hover_text = hover_and_zoom(k, *d, layout.panels[pi], pi, view);
   if (active) pan(layout.panels[pi], pi, view);
 }
 
@@ -237,7 +253,20 @@ void view_figures(AppState& app) {
         view_metrics(app);
       } else {
         const std::string id = std::string("figure:") + render::figure_name(render::kAllFigures[i]);
+        {  // the editor's selected vehicle is emphasised in every figure
+          const auto& vs = app.doc.scenario.vehicles;
+          const int sel = app.selected_vehicle;
+          const std::string id_sel =
+              sel >= 0 && sel < static_cast<int>(vs.size()) ? vs[static_cast<std::size_t>(sel)].id : "";
+          if (app.result) app.result->figures.highlight_vehicle_id = id_sel;
+          if (app.live) app.live->figures.highlight_vehicle_id = id_sel;
+        }
         if (button(app, "Reset view")) app.views[id] = {};
+        ImGui::SameLine();
+        if (button(app, "Export PNG + CSV")) export_figure(app, render::kAllFigures[i], id);
+        ImGui::SameLine();
+        if (app.pin.active ? button(app, "Unpin A") : button(app, "Pin as A"))
+          app.pin.active ? unpin(app) : pin_result(app);
         ImGui::SameLine();
         ImGui::TextDisabled("hover: values   wheel: zoom (shift: x, ctrl: y)   drag: pan");
         const ImVec2 avail = ImGui::GetContentRegionAvail();
@@ -255,7 +284,8 @@ void view_metrics(AppState& app) {
     ImGui::TextUnformatted("No plan yet.");
     return;
   }
-  const auto& t = d->metrics;
+  const render::MetricTable t =
+      app.pin.active ? compared_metrics(d->metrics, app.pin.a.metrics) : d->metrics;
   ImGui::Text("%s", d->description.c_str());
   if (ImGui::BeginTable("##metrics", 1 + static_cast<int>(t.columns.size()),
                         ImGuiTableFlags_Borders | ImGuiTableFlags_RowBg)) {
@@ -390,6 +420,13 @@ void draw_vehicles(AppState& app, const RoadFrame& f, const render::FigureData& 
     const auto& v = d.vehicles[i];
     if (v.t_s.empty()) continue;
     const double l = interp(v.t_s, v.l_m, t);
+    if (v.run > 0) {  // another run's reactive traffic: outlined in that ego's colour, no zones
+      if (!std::isfinite(l)) continue;
+      f.dl->AddRect(ImVec2(f.X(l - v.length_m), f.y_top + f.lane * 0.30f),
+                    ImVec2(f.X(l), f.y_top + f.lane * 0.60f),
+                    render::with_alpha(app.theme().palette.vermillion, 150), 1, 0, 1.2f * f.sc);
+      continue;
+    }
     const double cr = interp(v.t_s, v.cr_m, t), pr = interp(v.t_s, v.pr_m, t);
     const double pf = interp(v.t_s, v.pf_m, t), cf = interp(v.t_s, v.cf_m, t);
     const float zy0 = f.y_top + f.lane * 0.84f, zy1 = f.y_top + f.lane * 1.0f;
@@ -402,8 +439,11 @@ void draw_vehicles(AppState& app, const RoadFrame& f, const render::FigureData& 
     if (!std::isfinite(l)) continue;  // not on the road at t (another engine's vehicle)
     const ImVec2 p(f.X(l - v.length_m), f.y_top + f.lane * 0.15f);
     const ImVec2 q(f.X(l), f.y_top + f.lane * 0.75f);
+    const bool selected = v.id == d.highlight_vehicle_id;
     f.dl->AddRectFilled(p, q, IM_COL32(235, 235, 235, 255), 2);
-    f.dl->AddRect(p, q, IM_COL32(20, 20, 20, 255), 2, 0, 1.5f);
+    f.dl->AddRect(p, q, IM_COL32(20, 20, 20, 255), 2, 0, (selected ? 4.0f : 1.5f) * f.sc);
+    app.birdseye.cars.push_back({v.id, p, q});  // for selecting and dragging (birdseye_edit.cpp)
+    app.items["car:" + v.id] = {p, q, app.frame};
     f.dl->AddText(f.font, f.fpx, ImVec2(p.x, f.y_top - f.lane * 0.5f - f.fpx * 0.5f),
                   IM_COL32(255, 255, 255, 255), v.id.c_str());
   }
@@ -547,6 +587,8 @@ void draw_birdseye(AppState& app, ImDrawList* dl, ImVec2 a, ImVec2 b, bool large
   const auto& ego0 = d->egos.front();
   const scenario::Road& road = o->scenario.road;
   const RoadFrame f = road_frame(app, road, dl, a, b, large, interp(ego0.t_s, ego0.l_m, t));
+  app.birdseye.cars.clear();
+  app.birdseye.px_per_m = f.ppm;
   dl->PushClipRect(a, b, true);
   const ImDrawListFlags saved_flags = dl->Flags;
   dl->Flags &= ~ImDrawListFlags_AntiAliasedFill;  // no seams between the road's quads
@@ -566,11 +608,13 @@ void view_birdseye(AppState& app, ImVec2 size, bool large) {
   const ImVec2 p0 = ImGui::GetCursorScreenPos();
   ImGui::InvisibleButton("birdseye", size);
   track(app, "birdseye");
-  if (ImGui::IsItemHovered() && ImGui::GetIO().MouseWheel != 0)
+  const bool hovered = ImGui::IsItemHovered(), active = ImGui::IsItemActive();
+  if (hovered && ImGui::GetIO().MouseWheel != 0 && !ImGui::GetIO().KeyCtrl)
     app.birdseye_span_m = std::clamp(
         app.birdseye_span_m * std::pow(0.85, static_cast<double>(ImGui::GetIO().MouseWheel)), 60.0,
         3000.0);
   draw_birdseye(app, ImGui::GetWindowDrawList(), p0, ImVec2(p0.x + size.x, p0.y + size.y), large);
+  if (!large) edit_birdseye(app, hovered, active);
 }
 
 // ---- Playback ----------------------------------------------------------------------------------

@@ -25,6 +25,8 @@ struct EgoTrack {
   std::vector<double> unsafe_t_s, unsafe_l_m;           // the unsafe steps (a prohibited zone
                                                         // before the merge, the lane end, a collision)
   std::string safety_note;                              // "" when safe, else what went wrong
+  std::string outcome;  // at a glance: "merged at 7.2 s, 231 m; gap ahead ..." or "no merge: ..."
+  bool ghost = false;   // a pinned earlier result, drawn faint and dashed for comparison
 };
 
 /// A target-lane vehicle: its path and its zone bounds (absolute ego positions) over time.
@@ -34,6 +36,10 @@ struct VehicleTrack {
   double length_m = 5;   // [m]
   std::vector<double> t_s, l_m, v_mps;  // NaN while the vehicle is not on the road (other engines)
   std::vector<double> cr_m, pr_m, pf_m, cf_m;  // same length as t_s
+  /// The run that drove it: an index into FigureData::egos, or -1 when every run saw the same
+  /// vehicles (the internal world, where they do not react to the ego). Reactive traffic (SUMO)
+  /// differs from run to run: each run's vehicles are listed, the first run's first.
+  int run = -1;
 };
 
 /// One plan's value function, for the "intermediate result" figure.
@@ -76,6 +82,7 @@ struct FigureData {
   double a_max_mps2 = 2.0, j_max_mps3 = 2.0;       // planner limits
   bool has_value_map = false;
   ValueMap value_map;
+  std::string highlight_vehicle_id;  // drawn emphasised in every figure ("" none): the selection
   MetricTable metrics;
 };
 
