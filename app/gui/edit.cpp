@@ -64,6 +64,7 @@ void commit_edits(AppState& app, bool gesture_active) {
       app.gesture_open = true;
     }
     app.doc.scenario = app.draft;
+    if (own_step) app.gesture_open = false;  // a typed value is planned at once, not as a drag
     app.status = app.edit_note;  // never the last action's ("Undo") after a new edit
     after_change(app);
   }

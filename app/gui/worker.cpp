@@ -130,8 +130,9 @@ struct JobRunner {
 std::vector<sim::Run> JobRunner::closed_loops() {
   const std::vector<study::PlannerConfig> pair = study::scenario_planner_pair(s);
   w.set_progress("closed loops", 0, out.estimate.states);
-  // IDM beside DMDP (internal traffic: a SUMO world keeps one worker process a thread).
-  const bool parallel = s.traffic.engine == scenario::TrafficEngine::kInternal;
+  // Internal traffic only: the IDM loop beside the DMDP one (a SUMO world keeps one worker
+  // process a thread) and partial runs (another engine's run lists its vehicles at its end).
+  const bool internal = s.traffic.engine == scenario::TrafficEngine::kInternal;
   std::atomic<bool> abort_idm{false};  // the DMDP run failed: the IDM run stops too
   sim::SimOptions idm_hooks;
   idm_hooks.on_step = [&](const sim::Run&) {
@@ -140,7 +141,7 @@ std::vector<sim::Run> JobRunner::closed_loops() {
   };
   std::future<sim::Run> idm;
   double idm_ms = 0;
-  if (parallel)
+  if (internal)
     idm = std::async(std::launch::async, [&] {
       const auto t = Clock::now();
       sim::Run r = study::run_planner(s, pair[1], idm_hooks);
@@ -156,7 +157,7 @@ std::vector<sim::Run> JobRunner::closed_loops() {
   };
   hooks.on_step = [&](const sim::Run& run) {
     check();
-    if (ms_since(last) < PlanWorker::kPartialPeriodMs) return;
+    if (!internal || ms_since(last) < PlanWorker::kPartialPeriodMs) return;
     if (!idm_run && idm.valid() &&
         idm.wait_for(std::chrono::seconds(0)) == std::future_status::ready)
       idm_run = idm.get();
