@@ -24,6 +24,7 @@ TEST(GuiGlitches, ValueMapReadoutShowsTheValueUnderTheCursor) {
   const std::string dir = temp_dir("valuehover");
   const std::string body = "open " + write_light(dir) + "\nwait_idle 300\n"
                            "click_item \"tab:Value map\"\nwait 2\n"
+                           "wait_idle 60\n"  // the map is computed once its tab is shown
                            "hover_data figure:value-map 0 0\nwait 2\n"  // the plan's start
                            "assert_state hover contains \"V = \"\n";
   EXPECT_EQ(run_script_text(dir, body), 0);
