@@ -44,6 +44,11 @@ void outcome_banner(AppState& app) {
   }
   const render::FigureData* d = figures(app);
   if (d == nullptr) return;
+  if (shown(app)->partial) {  // no verdict on a run in progress or on the first plan alone
+    ImGui::TextDisabled("Outcome: simulating (%s shown)...",
+                        shown(app)->preview ? "the first plan" : "the runs so far");
+    return;
+  }
   const bool current = shown(app)->generation == app.generation;
   if (!current) ImGui::TextDisabled("Outcome of the previous edit:");
   const render::PlotStyle& st = app.theme();
