@@ -48,7 +48,7 @@ const render::FigureData* display_figures(AppState& app) {
   const render::FigureData* d = ui::figures(app);
   if (d == nullptr || !app.pin.active) return d;
   PinnedResult& p = app.pin;
-  const std::uint64_t key = (static_cast<std::uint64_t>(app.results_accepted) << 20) ^
+  const std::uint64_t key = (static_cast<std::uint64_t>(app.shown_updates) << 20) ^
                             (d->egos.empty() ? 0 : d->egos[0].t_s.size()) ^ (p.serial << 40);
   if (p.shown_key != key || p.shown.egos.empty()) {
     p.shown = *d;
