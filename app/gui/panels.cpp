@@ -356,7 +356,8 @@ bool speed_limit_row(AppState& app, std::size_t i) {
   ImGui::TableNextColumn();
   ImGui::SetNextItemWidth(-1);
   double shown = pts[i].v_mps * speed_unit(app).factor;
-  if (typed_number(app, "##v", &shown, "%.2f")) pts[i].v_mps = std::max(0.0, shown / speed_unit(app).factor);
+  if (typed_number(app, "##v", &shown, app.speeds_in_kmh ? "%.1f" : "%.2f"))
+    pts[i].v_mps = std::max(0.0, shown / speed_unit(app).factor);
   track(app, name + " v");
   ImGui::TableNextColumn();
   ImGui::Text("%.2f", pts[i].v_mps);

@@ -334,8 +334,10 @@ struct RoadFrame {
   }
 };
 
+// `readout_lines`: the lines of the readout in the top-left corner; the road goes below them
+// (and below the vehicles' labels) where the view is tall enough.
 RoadFrame road_frame(AppState& app, const scenario::Road& road, ImDrawList* dl, ImVec2 a,
-                     ImVec2 b, bool large, double l_ego_m) {
+                     ImVec2 b, bool large, double l_ego_m, int readout_lines) {
   RoadFrame f;
   f.dl = dl;
   f.a = a;
@@ -349,6 +351,9 @@ RoadFrame road_frame(AppState& app, const scenario::Road& road, ImDrawList* dl, 
   f.ppm = W / f.span_m;
   f.lane = std::max(static_cast<float>(3.5 * f.ppm), std::min(22.0f * f.sc, H * 0.16f));
   f.y_top = a.y + H * 0.5f - f.lane;
+  const float below_readout = a.y + 12 + f.fpx * 1.2f * static_cast<float>(readout_lines + 1);
+  const float lowest = b.y - 2.6f * f.lane - 3.0f * f.fpx;  // ramp, its gap and the ruler fit
+  f.y_top = std::max(f.y_top, std::min(below_readout, lowest));
   f.y_ramp = f.y_top + f.lane;
   f.merge_start_m = road.merge_start_m;
   f.lane_end_m = road.lane_end_m;
@@ -515,7 +520,7 @@ void draw_readout_and_legend(AppState& app, const RoadFrame& f, const render::Fi
   const float sw = f.fpx * 1.2f, gap = 6 * f.sc;
   float width = text_size(f, title).x;
   for (const auto& [name, colour] : items) width += 2 * gap + sw + text_size(f, name).x;
-  ImVec2 p(f.b.x - width - 16, f.b.y - 2 * f.fpx - 26 * f.sc);
+  ImVec2 p(f.b.x - width - 16, f.a.y + 9);  // top right, in the grass beside the readout
   f.dl->AddRectFilled(ImVec2(p.x - 4, p.y - 3), ImVec2(f.b.x - 6, p.y + f.fpx + 3),
                       IM_COL32(255, 255, 255, 220), 3);
   f.dl->AddText(f.font, f.fpx, p, IM_COL32(20, 20, 20, 255), title);
@@ -596,7 +601,10 @@ void draw_birdseye(AppState& app, ImDrawList* dl, ImVec2 a, ImVec2 b, bool large
   const double t = at_t0 ? 0.0 : app.play.t_s;
   const auto& ego0 = d->egos.front();
   const scenario::Road& road = o->scenario.road;
-  const RoadFrame f = road_frame(app, road, dl, a, b, large, interp(ego0.t_s, ego0.l_m, t));
+  int lines = 1;  // the readout: t, then a line per ego and one per unsafe note
+  for (const auto& e : d->egos) lines += e.safety_note.empty() ? 1 : 2;
+  const RoadFrame f =
+      road_frame(app, road, dl, a, b, large, interp(ego0.t_s, ego0.l_m, t), lines);
   app.birdseye.cars.clear();
   app.birdseye.px_per_m = f.ppm;
   dl->PushClipRect(a, b, true);

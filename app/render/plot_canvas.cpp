@@ -246,10 +246,12 @@ void PlotCanvas::place_plot_area(const DataBounds::Fitted& limits) {
   float legend_w = legend_width_ > 0 ? legend_width_ : needed_legend_width();
   const float canvas_w = rect_max_.x - rect_min_.x;
   legend_below_ = legend_width_ <= 0 && legend_w > kMaxLegendShare * canvas_w;
-  if (legend_below_) {
+  if (legend_below_) {  // ... unless the plot would keep less than half its height
     legend_columns_ = std::max(1, static_cast<int>((canvas_w - 2 * pad) / legend_w));
-    legend_w = 0;
+    const float plot_h = (rect_max_.y - rect_min_.y) - top - bottom;
+    legend_below_ = legend_below_height() < 0.5f * plot_h;
   }
+  if (legend_below_) legend_w = 0;
   const float right = pad + reserve_right_ + (legend_w > 0 ? legend_w + pad : s(24.0f));
   const float below = legend_below_height();
   map_.x = limits.x;
@@ -392,10 +394,13 @@ void PlotCanvas::draw_legend_below() {
 
 void PlotCanvas::draw_legend() {
   if (legend_.empty()) return;
-  if (legend_below_) {
-    draw_legend_below();
-    return;
-  }
+  dl_->PushClipRect(rect_min_, rect_max_, true);  // a tall legend never spills out of its canvas
+  if (legend_below_) draw_legend_below();
+  else draw_legend_beside();
+  dl_->PopClipRect();
+}
+
+void PlotCanvas::draw_legend_beside() {
   const Fonts& f = style_.fonts;
   const float pad = s(style_.pad_px);
   const float w = legend_width_ > 0 ? legend_width_ : needed_legend_width();

@@ -106,7 +106,8 @@ class PlotCanvas {
   /// Forces the left margin (so stacked panels align); 0 = computed.
   void set_left_margin(float px) { left_margin_ = px; }
   /// Forces the legend column width (so stacked panels align); 0 = computed. A computed legend
-  /// wider than 30 % of the canvas is drawn below the plot area instead, in columns.
+  /// wider than 30 % of the canvas is drawn below the plot area instead, in columns, when the
+  /// plot keeps at least half its height.
   void set_legend_width(float px) { legend_width_ = px; }
 
   void add_legend_line(std::string text, const SeriesStyle& s);
@@ -185,6 +186,7 @@ class PlotCanvas {
   float legend_row_px() const;
   float legend_below_height() const;  // [px] of the legend below the plot (0 beside it)
   void draw_legend_below();
+  void draw_legend_beside();
 };
 
 /// Draws text with a font of the style (null = current font) at `px` size.

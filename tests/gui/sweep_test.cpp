@@ -51,7 +51,9 @@ TEST(GuiSweep, SweepInTheGuiMatchesRunsOfTheVariantsAndOpensOne) {
     const sim::Run run = study::run_planner(v, study::planner_of(v));
     const sim::Metrics m = sim::compute_metrics(run, v);
     EXPECT_EQ(p.merged, m.merged) << p.value;
-    if (m.merged) EXPECT_DOUBLE_EQ(p.merge_time_s, m.merge_time_s) << p.value;
+    if (m.merged) {
+      EXPECT_DOUBLE_EQ(p.merge_time_s, m.merge_time_s) << p.value;
+    }
     EXPECT_DOUBLE_EQ(p.rms_jerk_mps3, m.rms_jerk_mps3) << p.value;
   }
   EXPECT_DOUBLE_EQ(pts[1].value, 20.0);
