@@ -520,7 +520,9 @@ void draw_readout_and_legend(AppState& app, const RoadFrame& f, const render::Fi
   const float sw = f.fpx * 1.2f, gap = 6 * f.sc;
   float width = text_size(f, title).x;
   for (const auto& [name, colour] : items) width += 2 * gap + sw + text_size(f, name).x;
-  ImVec2 p(f.b.x - width - 16, f.a.y + 9);  // top right, in the grass beside the readout
+  // Top right, in the grass beside the readout; under it when the view is too narrow for both.
+  ImVec2 p(f.b.x - width - 16, f.a.y + 9);
+  if (p.x < f.a.x + 24 + ts.x) p = ImVec2(f.a.x + 10, f.a.y + 18 + ts.y);
   f.dl->AddRectFilled(ImVec2(p.x - 4, p.y - 3), ImVec2(f.b.x - 6, p.y + f.fpx + 3),
                       IM_COL32(255, 255, 255, 220), 3);
   f.dl->AddText(f.font, f.fpx, p, IM_COL32(20, 20, 20, 255), title);
@@ -603,6 +605,7 @@ void draw_birdseye(AppState& app, ImDrawList* dl, ImVec2 a, ImVec2 b, bool large
   const scenario::Road& road = o->scenario.road;
   int lines = 1;  // the readout: t, then a line per ego and one per unsafe note
   for (const auto& e : d->egos) lines += e.safety_note.empty() ? 1 : 2;
+  if (b.x - a.x < 700.0f * (large ? 1.7f : 1.0f) * app.ui_scale) ++lines;  // the legend under it
   const RoadFrame f =
       road_frame(app, road, dl, a, b, large, interp(ego0.t_s, ego0.l_m, t), lines);
   app.birdseye.cars.clear();

@@ -246,10 +246,11 @@ void PlotCanvas::place_plot_area(const DataBounds::Fitted& limits) {
   float legend_w = legend_width_ > 0 ? legend_width_ : needed_legend_width();
   const float canvas_w = rect_max_.x - rect_min_.x;
   legend_below_ = legend_width_ <= 0 && legend_w > kMaxLegendShare * canvas_w;
-  if (legend_below_) {  // ... unless the plot would keep less than half its height
-    legend_columns_ = std::max(1, static_cast<int>((canvas_w - 2 * pad) / legend_w));
+  if (legend_below_) {  // ... unless the plot would keep less than 40 % of its height
+    // Columns as wide as the widest entry (a column needs no frame padding of its own).
+    legend_columns_ = std::max(1, static_cast<int>((canvas_w - pad) / (legend_w - pad)));
     const float plot_h = (rect_max_.y - rect_min_.y) - top - bottom;
-    legend_below_ = legend_below_height() < 0.5f * plot_h;
+    legend_below_ = legend_below_height() < 0.6f * plot_h;
   }
   if (legend_below_) legend_w = 0;
   const float right = pad + reserve_right_ + (legend_w > 0 ? legend_w + pad : s(24.0f));

@@ -107,7 +107,7 @@ class PlotCanvas {
   void set_left_margin(float px) { left_margin_ = px; }
   /// Forces the legend column width (so stacked panels align); 0 = computed. A computed legend
   /// wider than 30 % of the canvas is drawn below the plot area instead, in columns, when the
-  /// plot keeps at least half its height.
+  /// plot keeps at least 40 % of its height.
   void set_legend_width(float px) { legend_width_ = px; }
 
   void add_legend_line(std::string text, const SeriesStyle& s);
