@@ -191,6 +191,14 @@ struct BirdseyeState {
   bool moving = false;        // the mouse has left the click slop
 };
 
+/// A vehicle pressed in the position-time figure (figure_edit.cpp).
+struct VehicleDrag {
+  std::string id;           // "" none
+  ImVec2 press{0, 0};       // [px]
+  double l0_m = 0;          // its scenario position at the press
+  bool moving = false;      // the mouse has left the click slop
+};
+
 /// A result pinned as "A" for comparison (pin.cpp).
 struct PinnedResult {
   std::uint64_t serial = 0;     // bumped on every pin
@@ -292,6 +300,7 @@ struct AppState {
   ExportJob exp;
   FigurePng figure_png;
   BirdseyeState birdseye;
+  VehicleDrag figure_drag;
   PinnedResult pin;
   SweepSpec sweep_spec;               // the Sweep tab's field and range
   std::unique_ptr<SweepJob> sweep;    // the running or last sweep

@@ -44,6 +44,10 @@ void view_birdseye(AppState& app, ImVec2 size, bool large);
 void draw_birdseye(AppState& app, ImDrawList* dl, ImVec2 a, ImVec2 b, bool large);
 /// The mouse on the bird's-eye view: select a vehicle, drag it (its position), Ctrl+wheel its speed.
 void edit_birdseye(AppState& app, bool hovered, bool active);
+/// The mouse on the position-time figure (`pressed`, `active`: its item's state): a vehicle's
+/// line selects and drags it. True while the press belongs to a vehicle (no panning then).
+bool edit_position_figure(AppState& app, const render::FigureData& d, const render::AxisMap& map,
+                          bool pressed, bool active);
 void playback_bar(AppState& app);
 void interactive_figure(AppState& app, render::FigureKind k, const std::string& id, ImVec2 size,
                         bool large);

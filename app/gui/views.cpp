@@ -210,6 +210,7 @@ void interactive_figure(AppState& app, FigureKind k, const std::string& id, ImVe
   ImGui::InvisibleButton(id.c_str(), size);
   track(app, id);
   const bool hovered = ImGui::IsItemHovered(), active = ImGui::IsItemActive();
+  const bool pressed = ImGui::IsItemClicked(ImGuiMouseButton_Left);
   ImDrawList* dl = ImGui::GetWindowDrawList();
   const ImVec2 p1(p0.x + size.x, p0.y + size.y);
   if (d == nullptr || !render::figure_available(k, *d)) {
@@ -235,7 +236,10 @@ void interactive_figure(AppState& app, FigureKind k, const std::string& id, ImVe
   if (view.panels.size() < layout.panels.size()) view.panels.resize(layout.panels.size());
   if (pi >= layout.panels.size()) return;
   if (hovered) app.hover_text = hover_and_zoom(k, *d, layout.panels[pi], pi, view);
-  if (active) pan(layout.panels[pi], pi, view);
+  // In the editor's position-time figure a press on a vehicle's line moves the vehicle.
+  const bool moves = k == FigureKind::kPositionTime && !large &&
+                     edit_position_figure(app, *d, layout.panels[pi], pressed, active);
+  if (active && !moves) pan(layout.panels[pi], pi, view);
 }
 
 void view_figures(AppState& app) {

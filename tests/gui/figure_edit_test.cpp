@@ -1,0 +1,31 @@
+// Direct manipulation in the position-time figure with the mouse: a click on a vehicle's line
+// selects it, a drag moves its initial position by the vertical motion (one undo step), a drag
+// away from the lines pans the view and edits nothing.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "script_fixture.hpp"
+
+namespace fs = std::filesystem;
+using namespace merge_test;
+
+TEST(GuiFigureEdit, ClickSelectsDragMovesAndElsewherePans) {
+  const std::string dir = temp_dir("figedit");
+  // light.json: v1 starts at 50 m, v3 at -110 m, both at 22.22 m/s: at t = 5 s they are at
+  // 161.1 m and 1.1 m.
+  const std::string body = "open " + write_light(dir) + "\nwait_idle 300\n"
+                           "click_data figure:position 5 161.1\nwait 2\n"
+                           "assert_state selected_vehicle == 0\n"
+                           "assert_state undo == 0\n"
+                           "drag_data figure:position 5 1.1 5 31.1 10\nwait 2\n"
+                           "assert_state selected_vehicle == 2\n"
+                           "assert_state undo == 1\n"
+                           "assert_model /vehicles/2/l_m ~ -80 2.5\n"
+                           "key ctrl+z\n"
+                           "assert_model /vehicles/2/l_m == -110\n"
+                           "drag_data figure:position 16 -60 16 -30 10\nwait 2\n"  // no line there
+                           "assert_state undo == 0\n";
+  EXPECT_EQ(run_script_text(dir, body), 0);
+  fs::remove_all(dir);
+}
