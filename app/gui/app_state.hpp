@@ -175,6 +175,7 @@ struct SpeedLimitDrag {
   ImVec2 press{0, 0};           // [px] where the button went down
   double l0_m = 0, v0_mps = 0;  // the point then
   bool moving = false;          // the mouse has moved beyond the click slop
+  double press_l_m = 0, press_v_mps = 0;  // the press in the canvas's data (its axes may refit)
 };
 
 /// The vehicles drawn in the bird's-eye view in the last frame, and a vehicle being dragged.
@@ -197,6 +198,7 @@ struct VehicleDrag {
   ImVec2 press{0, 0};       // [px]
   double l0_m = 0;          // its scenario position at the press
   bool moving = false;      // the mouse has left the click slop
+  render::FigureView view_before;  // the figure's view, restored at the release
 };
 
 /// A result pinned as "A" for comparison (pin.cpp).

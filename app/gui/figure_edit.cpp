@@ -52,19 +52,25 @@ std::string vehicle_under(const AppState& app, const render::FigureData& d, cons
 }  // namespace
 
 bool edit_position_figure(AppState& app, const render::FigureData& d, const render::AxisMap& map,
-                          bool pressed, bool active) {
+                          render::FigureView& view, bool pressed, bool active) {
   VehicleDrag& g = app.figure_drag;
   const ImVec2 m = ImGui::GetIO().MousePos;
   if (pressed && map.inside(m)) {
-    g = VehicleDrag{vehicle_under(app, d, map, m), m, 0, false};
+    g = VehicleDrag{vehicle_under(app, d, map, m), m, 0, false, {}};
     const int k = vehicle_index(app.draft, g.id);
     if (k >= 0) {
       app.selected_vehicle = k;
       app.scroll_to_selected = true;
       g.l0_m = app.draft.vehicles[static_cast<std::size_t>(k)].l_m;
+      // The axes hold still while the vehicle is dragged (new plans would refit them).
+      g.view_before = view;
+      view.panels.assign(1, render::ViewLimits{map.x, map.y});
     }
   }
-  if (!active) g.id.clear();
+  if (!active && !g.id.empty()) {  // released: the view the user had
+    view = g.view_before;
+    g.id.clear();
+  }
   const int k = vehicle_index(app.draft, g.id);
   if (k < 0 || !ImGui::IsMouseDown(ImGuiMouseButton_Left)) return false;
   if (std::abs(m.y - g.press.y) > kSlopPx * app.ui_scale) g.moving = true;

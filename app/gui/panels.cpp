@@ -288,8 +288,9 @@ void drag_point_to(AppState& app, const render::AxisMap& map, ImVec2 m) {
   const double snap = app.speeds_in_kmh ? 2.0 * kKmh : 10.0;  // steps a m/s: 0.5 km/h, 0.1 m/s
   const std::size_t k = static_cast<std::size_t>(app.drag_point);
   const SpeedLimitDrag& d = app.limit_drag;
-  const double l = d.l0_m + map.x_of(m.x) - map.x_of(d.press.x);
-  const double v = d.v0_mps + (map.y_of(m.y) - map.y_of(d.press.y)) / vu;
+  // In data units: the canvas refits its axes as the point moves, the press's pixel would drift.
+  const double l = d.l0_m + map.x_of(m.x) - d.press_l_m;
+  const double v = d.v0_mps + map.y_of(m.y) / vu - d.press_v_mps;
   const double lo = k > 0 ? pts[k - 1].l_m + 0.5 : -1e9;
   const double hi = k + 1 < pts.size() ? pts[k + 1].l_m - 0.5 : 1e9;
   pts[k].l_m = std::clamp(std::round(l * 2) / 2, lo, hi);
@@ -311,7 +312,7 @@ void edit_speed_limit_canvas(AppState& app, const render::AxisMap& map, bool hov
     if (app.drag_point >= 0) {  // a click selects; only a drag beyond a few pixels moves it
       app.selected_point = app.drag_point;
       const auto& p = pts[static_cast<std::size_t>(app.drag_point)];
-      app.limit_drag = {m, p.l_m, p.v_mps, false};
+      app.limit_drag = {m, p.l_m, p.v_mps, false, map.x_of(m.x), map.y_of(m.y) / speed_unit(app).factor};
     }
   } else if (ImGui::IsItemClicked(ImGuiMouseButton_Right)) {
     const int k = nearest_point(pts, map, speed_unit(app).factor, m, 12);

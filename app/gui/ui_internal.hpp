@@ -47,7 +47,7 @@ void edit_birdseye(AppState& app, bool hovered, bool active);
 /// The mouse on the position-time figure (`pressed`, `active`: its item's state): a vehicle's
 /// line selects and drags it. True while the press belongs to a vehicle (no panning then).
 bool edit_position_figure(AppState& app, const render::FigureData& d, const render::AxisMap& map,
-                          bool pressed, bool active);
+                          render::FigureView& view, bool pressed, bool active);
 void playback_bar(AppState& app);
 void interactive_figure(AppState& app, render::FigureKind k, const std::string& id, ImVec2 size,
                         bool large);

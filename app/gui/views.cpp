@@ -238,7 +238,7 @@ void interactive_figure(AppState& app, FigureKind k, const std::string& id, ImVe
   if (hovered) app.hover_text = hover_and_zoom(k, *d, layout.panels[pi], pi, view);
   // In the editor's position-time figure a press on a vehicle's line moves the vehicle.
   const bool moves = k == FigureKind::kPositionTime && !large &&
-                     edit_position_figure(app, *d, layout.panels[pi], pressed, active);
+                     edit_position_figure(app, *d, layout.panels[pi], view, pressed, active);
   if (active && !moves) pan(layout.panels[pi], pi, view);
 }
 
