@@ -116,6 +116,12 @@ void sweep_plot(AppState& app, const std::vector<SweepPoint>& pts, const SweepMe
   const render::AxisMap map = c.map();
   c.end();
   app.plots["sweep"] = map;
+  for (std::size_t i = 0; i < pts.size(); ++i) {  // each point, for scripts: "sweep point:I"
+    if (!std::isfinite(m.of(pts[i]))) continue;
+    const ImVec2 q = map.to_pixel(pts[i].value, m.of(pts[i]));
+    app.items["sweep point:" + std::to_string(i)] = {ImVec2(q.x - 2, q.y - 2), ImVec2(q.x + 2, q.y + 2),
+                                                    app.frame};
+  }
   if (!clicked) return;
   for (const auto& p : pts) {  // the variant nearest the click, within 12 px
     const ImVec2 q = map.to_pixel(p.value, m.of(p));

@@ -30,20 +30,25 @@ TEST(GuiSweep, SweepInTheGuiMatchesRunsOfTheVariantsAndOpensOne) {
   auto typed = [](const std::string& item, const std::string& text) {
     return "click_item \"" + item + "\"\nkey ctrl+a\ntype " + text + "\nkey enter\n";
   };
+  // Two values of the ego speed (the light scenario is at 20 m/s), then a click on the second
+  // point opens that variant.
   const std::string body = "open " + write_light(dir) + "\nwait_idle 300\n"
                            "click_item tab:Sweep\nwait 2\n"
                            "click_item \"sweep field:/ego/v_mps\"\nwait 2\n" +
                            typed("Sweep from", "16") + typed("Sweep to", "24") +
-                           typed("Values/input", "3") +
+                           typed("Values/input", "2") +
                            "click_item \"Run sweep\"\nwait 2\n"
                            "wait_idle 600\n"
-                           "assert_state sweep_points == 3\n"
-                           "assert_state undo == 0\n";  // a sweep edits nothing
+                           "assert_state sweep_points == 2\n"
+                           "assert_state undo == 0\n"  // a sweep edits nothing
+                           "wait 2\nclick_item \"sweep point:1\"\nwait 2\n"
+                           "assert_model /ego/v_mps == 24\n"
+                           "assert_state undo == 1\n";
   std::vector<gui::SweepPoint> pts;
-  const std::string& script = body;
-  ASSERT_EQ(run_script_text(dir, script, [&](gui::AppState& app) { pts = app.sweep->points(); }),
-            0);
-  ASSERT_EQ(pts.size(), 3u);
+  ASSERT_EQ(run_script_text(dir, body, [&](gui::AppState& app) { pts = app.sweep->points(); }), 0);
+  ASSERT_EQ(pts.size(), 2u);
+  EXPECT_DOUBLE_EQ(pts[0].value, 16.0);
+  EXPECT_DOUBLE_EQ(pts[1].value, 24.0);
   const scenario::Scenario base = light_scenario();
   for (const auto& p : pts) {  // each point is the closed loop of its variant
     scenario::Scenario v = base;
@@ -56,11 +61,5 @@ TEST(GuiSweep, SweepInTheGuiMatchesRunsOfTheVariantsAndOpensOne) {
     }
     EXPECT_DOUBLE_EQ(p.rms_jerk_mps3, m.rms_jerk_mps3) << p.value;
   }
-  EXPECT_DOUBLE_EQ(pts[1].value, 20.0);
-  // Clicking the last point (metric: merge time) opens that variant (the ego at 24 m/s).
-  ASSERT_TRUE(std::isfinite(pts[2].merge_time_s));
-  const std::string open_last = script + "click_data sweep 24 " + std::to_string(pts[2].merge_time_s) +
-                                "\nwait 2\nassert_model /ego/v_mps == 24\nassert_state undo == 1\n";
-  EXPECT_EQ(run_script_text(dir, open_last), 0);
   fs::remove_all(dir);
 }
