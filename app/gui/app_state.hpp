@@ -26,6 +26,7 @@
 
 #include "merge/dmdp/planner.hpp"
 #include "field_labels.hpp"
+#include "redraw.hpp"
 #include "sweep.hpp"
 #include "merge/scenario/scenario.hpp"
 #include "merge/sim/simulator.hpp"
@@ -237,6 +238,7 @@ struct AppState {
   PlanProgress progress;                // of the running job (status bar)
   int live_updates = 0;                 // partial outcomes accepted
   std::uint64_t shown_updates = 0;      // outcomes (partial or complete) accepted for drawing
+  RedrawGate redraw;                    // which frames the platform rasterises (redraw.hpp)
   std::optional<PlanOutcome> snapshot;  // the document at t = 0, drawn while no result exists
   std::optional<PlanOutcome> estimate;  // estimate of the current generation
   int stale_dropped = 0;                // outcomes dropped because a newer edit existed

@@ -18,6 +18,7 @@ struct GuiOptions {
   std::string state_dir;       // "" = $MERGE_STUDIO_STATE_DIR or ~/.local/state/merge-studio
   double autosave_interval_s = -1;  // < 0 = $MERGE_STUDIO_AUTOSAVE_S or 10 s
   bool presentation = false;
+  bool draw_every_frame = false;  // rasterise every frame, even one identical to the last
 };
 
 /// The GUI as `merge-studio [gui] [OPTIONS] [FILE.json]` starts it (args after the program name

@@ -35,7 +35,9 @@ const char* kBenchHelp =
     "vehicle. Prints a Markdown table: first plan ms (from the frame of the edit to the frame\n"
     "that draws its first plan), full result ms (from the frame of the last change to the frame\n"
     "that accepts the complete result), updates/s while dragging; then where the time of each\n"
-    "complete result went. Exit 1 when an edit produced no complete result.\n";
+    "complete result went. Each scenario runs twice, first with every frame drawn, then with\n"
+    "the redraw gate (a frame is drawn when it changed), and both are printed. Exit 1 when an\n"
+    "edit produced no complete result.\n";
 
 struct Row {
   std::string scenario, edit;
@@ -68,8 +70,9 @@ std::vector<Edit> edits_for(const scenario::Scenario& s) {
   const double kmh = p.v_mps * 3.6;
   const double v_typed = s.vehicles.empty() ? 20.0 : s.vehicles.front().v_mps + 1.0;
   std::ostringstream typed, limit, slider;
-  // The ego speed slider (0 .. 50 m/s), grabbed at its handle and moved 6 px.
-  slider << "drag_item \"Ego speed\" 6 0 " << kDragFrames << " " << s.ego.v_mps / 50.0 << " 0.5\n";
+  // The ego speed slider (0 .. 50 m/s), grabbed at its handle and moved 30 px to the left
+  // (a value every 1.5 frames).
+  slider << "drag_item \"Ego speed\" -30 0 " << kDragFrames << " " << s.ego.v_mps / 50.0 << " 0.5\n";
   typed << "click_item \"Speed/input\"\nkey ctrl+a\ntype " << v_typed << "\nkey enter\n";
   limit << "click_item \"tab:Speed limit\"\nwait 3\ndrag_data speed_limit " << p.l_m << " " << kmh
         << " " << p.l_m << " " << kmh - 5 << " " << kDragFrames << "\n";
@@ -211,30 +214,44 @@ int run_gui_bench(const std::vector<std::string>& args) {
   o.state_dir = state;
   o.autosave_interval_s = 1e9;
   std::cout << "load average before: " << load_average() << "\n\n";
-  std::vector<Row> rows;
+  // Each scenario with every frame drawn (as without the redraw gate), then with the gate.
+  std::vector<Row> rows[2];
   std::size_t expected = 0;
-  std::string frame_notes;
+  std::string frame_notes[2];
   for (const char* name : {"paper_scenario1", "paper_scenario2"}) {
     o.scenario = (fs::path(dir) / (std::string(name) + ".json")).string();
     const std::vector<Edit> edits = edits_for(scenario::load_scenario(o.scenario));
     expected += edits.size();
     o.script = std::string(state) + "/bench.script";
     std::ofstream(o.script) << script_for(edits);
-    Probe probe;
-    probe.rows = &rows;
-    probe.scenario = name;
-    probe.edits = &edits;
-    run_offscreen(o, {}, [&](AppState& app) { probe.on_frame(app); });
-    frame_notes += "- " + std::string(name) + ": " + std::to_string(probe.frames) +
-                   " frames, " + num(probe.frame_ms / std::max(1, probe.frames), 1) +
-                   " ms a frame (UI drawn and rendered by OSMesa)\n";
+    for (int gated = 0; gated < 2; ++gated) {
+      o.draw_every_frame = gated == 0;
+      Probe probe;
+      probe.rows = &rows[gated];
+      probe.scenario = name;
+      probe.edits = &edits;
+      int drawn = 0;
+      run_offscreen(o, {}, [&](AppState& app) {
+        probe.on_frame(app);
+        drawn = app.redraw.frames_drawn;
+      });
+      frame_notes[gated] += "- " + std::string(name) + ": " + std::to_string(probe.frames) +
+                            " frames built, " + std::to_string(drawn) + " drawn, " +
+                            num(probe.frame_ms / std::max(1, probe.frames), 1) +
+                            " ms a frame (UI built, drawn by OSMesa when it changed)\n";
+    }
   }
-  print_tables(rows);
-  std::cout << "\n" << frame_notes;
-  std::cout << "\nload average after: " << load_average() << "\n";
+  const char* titles[2] = {"Every frame drawn (without the redraw gate):",
+                           "Frames drawn only when they change (docs/gui.md, redraw):"};
+  for (int gated = 0; gated < 2; ++gated) {
+    std::cout << "## " << titles[gated] << "\n\n";
+    print_tables(rows[gated]);
+    std::cout << "\n" << frame_notes[gated] << "\n";
+  }
+  std::cout << "load average after: " << load_average() << "\n";
   std::error_code ec;
   fs::remove_all(state, ec);
-  return rows.size() == expected ? 0 : 1;
+  return rows[0].size() == expected && rows[1].size() == expected ? 0 : 1;
 }
 
 }  // namespace merge::gui

@@ -11,6 +11,7 @@
 #include "app_state.hpp"
 #include "gui.hpp"
 #include "keys.hpp"
+#include "redraw.hpp"
 #include "render/gl_loader.hpp"
 #include "script.hpp"
 
@@ -60,9 +61,15 @@ int prepare_script(ScriptRunner& script, const GuiOptions& o, AppState& app) {
   return 0;
 }
 
-// One frame at 30 frames/s of simulated time; returns false when the script has finished.
+double steady_now_s() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+// One frame at 30 frames/s of simulated time; returns false when the script has finished. The
+// frame is rasterised only when the redraw gate asks for it (the buffer keeps the last one).
 bool run_frame(AppState& app, ScriptRunner& script, int W, int H,
                const std::function<void(AppState&)>& on_frame) {
+  RedrawGate& gate = app.redraw;
   ImGuiIO& io = ImGui::GetIO();
   rebuild_fonts_if_needed(app);
   io.DisplaySize = ImVec2(static_cast<float>(W), static_cast<float>(H));
@@ -72,13 +79,19 @@ bool run_frame(AppState& app, ScriptRunner& script, int W, int H,
   script.before_frame(app, io);
   if (script.finished()) return false;
   if (script.waiting()) std::this_thread::sleep_for(std::chrono::milliseconds(15));
+  FrameCause cause;
+  cause.input = input_changed(gate, io);
   ImGui_ImplOpenGL3_NewFrame();
   ImGui::NewFrame();
   draw_ui(app);
   ImGui::Render();
-  render::gl_viewport(0, 0, W, H);
-  render::gl_clear_color(0.94f, 0.94f, 0.94f, 1.0f);
-  ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+  cause.new_content = content_changed(gate, app);
+  cause.must_draw = script.wants_capture() || frame_is_captured(app);
+  if (should_draw(gate, *ImGui::GetDrawData(), cause, steady_now_s())) {
+    render::gl_viewport(0, 0, W, H);
+    render::gl_clear_color(0.94f, 0.94f, 0.94f, 1.0f);
+    ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+  }
   after_render(app);
   script.after_frame(app);
   if (on_frame) on_frame(app);

@@ -75,6 +75,7 @@ void init_app(AppState& app, const GuiOptions& o) {
   if (o.ui_scale > 0) app.ui_scale = o.ui_scale;
   app.presentation = o.presentation;
   app.want_fullscreen = o.presentation;
+  app.redraw.every_frame = o.draw_every_frame;
   set_document(app, default_scenario(), "", false);
   load_state(app);  // may ask to recover an autosave
   if (!o.scenario.empty()) open_file(app, o.scenario);

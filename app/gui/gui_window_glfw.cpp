@@ -8,6 +8,7 @@
 #include <imgui_impl_opengl3.h>
 
 #include <algorithm>
+#include <chrono>
 #include <filesystem>
 #include <iostream>
 #include <string>
@@ -16,6 +17,7 @@
 #include "app_state.hpp"
 #include "gui.hpp"
 #include "render/gl_loader.hpp"
+#include "redraw.hpp"
 #include "script.hpp"
 
 namespace merge::gui {
@@ -119,12 +121,18 @@ struct FullscreenToggle {
   }
 };
 
+// Set when the window system asks for the window's contents again (exposed, resized).
+bool g_window_damaged = true;
+void on_window_refresh(GLFWwindow*) { g_window_damaged = true; }
+
 // Waits for events when nothing moves (no plan running, no playback, export, script or
-// dialog), polls otherwise; the close button asks first when there are unsaved changes.
-void handle_events(GLFWwindow* window, AppState& app, const ScriptRunner& script) {
+// dialog), and for a display frame's time after a frame that was not drawn, polls otherwise;
+// the close button asks first when there are unsaved changes.
+void handle_events(GLFWwindow* window, AppState& app, const ScriptRunner& script, bool last_drawn) {
   const bool idle = plan_idle(app) && !app.play.playing && !app.exp.active && !script.active() &&
                     app.modal == Modal::kNone;
   if (idle) glfwWaitEventsTimeout(0.25);
+  else if (!last_drawn) glfwWaitEventsTimeout(1.0 / 60.0);
   else glfwPollEvents();
   if (glfwWindowShouldClose(window) != 0) {
     glfwSetWindowShouldClose(window, GLFW_FALSE);
@@ -132,9 +140,16 @@ void handle_events(GLFWwindow* window, AppState& app, const ScriptRunner& script
   }
 }
 
-// One frame: the script's input, the UI, GL drawing, the script's checks. Returns false when
-// the script has finished (the frame is still shown).
-bool run_frame(GLFWwindow* window, AppState& app, ScriptRunner& script, int* fw, int* fh) {
+double steady_now_s() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+// One frame: the script's input, the UI, GL drawing and the buffer swap when the redraw gate
+// asks for them, the script's checks. Returns false when the script has finished (the frame is
+// still shown); *drawn tells whether this frame was drawn.
+bool run_frame(GLFWwindow* window, AppState& app, ScriptRunner& script, int* fw, int* fh,
+               bool* drawn) {
+  RedrawGate& gate = app.redraw;
   ImGuiIO& io = ImGui::GetIO();
   rebuild_fonts_if_needed(app);
   ImGui_ImplOpenGL3_NewFrame();
@@ -144,20 +159,28 @@ bool run_frame(GLFWwindow* window, AppState& app, ScriptRunner& script, int* fw,
     script.before_frame(app, io);
     if (script.finished()) return false;
   }
+  FrameCause cause;
+  cause.input = input_changed(gate, io);
   ImGui::NewFrame();
   draw_ui(app);
   ImGui::Render();
   glfwGetFramebufferSize(window, fw, fh);
-  render::gl_viewport(0, 0, *fw, *fh);
-  render::gl_clear_color(0.94f, 0.94f, 0.94f, 1.0f);
-  ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+  cause.new_content = content_changed(gate, app);
+  cause.must_draw = g_window_damaged || script.wants_capture() || frame_is_captured(app);
+  *drawn = should_draw(gate, *ImGui::GetDrawData(), cause, steady_now_s());
+  if (*drawn) {
+    g_window_damaged = false;
+    render::gl_viewport(0, 0, *fw, *fh);
+    render::gl_clear_color(0.94f, 0.94f, 0.94f, 1.0f);
+    ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+  }
   after_render(app);
   bool go_on = true;
   if (script.active()) {
     script.after_frame(app);
     go_on = !script.finished();
   }
-  glfwSwapBuffers(window);
+  if (*drawn) glfwSwapBuffers(window);
   return go_on;
 }
 
@@ -177,14 +200,16 @@ int run_app(GLFWwindow* window, const GuiOptions& o, render::PlotAssets assets) 
   ImGui_ImplOpenGL3_Init("#version 330 core");
   int fw = 0, fh = 0;
   app.capture = [&fw, &fh] { return render::gl_read_image(fw, fh); };
+  glfwSetWindowRefreshCallback(window, on_window_refresh);
   ScriptRunner script;
+  bool drawn = true;
   int rc = load_script_option(script, o.script, app);
   std::string title;
   FullscreenToggle fullscreen{false, 0, 0, o.width, o.height};
   while (!app.quit_now) {
-    handle_events(window, app, script);
+    handle_events(window, app, script, drawn);
     fullscreen.follow(window, app.want_fullscreen);
-    if (!run_frame(window, app, script, &fw, &fh)) break;
+    if (!run_frame(window, app, script, &fw, &fh, &drawn)) break;
     const std::string t = title_of(app);
     if (t != title) {
       title = t;

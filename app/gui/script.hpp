@@ -28,6 +28,8 @@ class ScriptRunner {
   const std::string& error() const { return error_; }
   /// The frame should not be rushed (waiting for the worker or the clock).
   bool waiting() const { return waiting_; }
+  /// This frame is saved as a screenshot after it is drawn.
+  bool wants_capture() const { return has_current_ && !current_.screenshot.empty(); }
 
  private:
   friend struct ScriptCommands;  // the script's commands (script.cpp)

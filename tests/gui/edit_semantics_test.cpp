@@ -14,14 +14,6 @@ namespace fs = std::filesystem;
 using namespace merge;
 using namespace merge_test;
 
-namespace {
-
-// Selects the whole text of a typed field (a click, then Ctrl+A) and types `text`.
-std::string type_into(const std::string& item, const std::string& text) {
-  return "click_item \"" + item + "\"\nkey ctrl+a\ntype " + text + "\n";
-}
-
-}  // namespace
 
 TEST(GuiEditSemantics, TypedValueAppliesOnEnterAsOneUndoStep) {
   const std::string dir = temp_dir("typed");

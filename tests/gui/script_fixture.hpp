@@ -49,9 +49,8 @@ inline std::string write_light(const std::string& dir) {
   return p;
 }
 
-/// Runs a script file in the offscreen UI (1280x760); on_exit sees the final state.
-inline int run_script(const std::string& script, const std::string& state,
-                      const std::function<void(merge::gui::AppState&)>& on_exit = {}) {
+/// The options of a scripted offscreen run (1280x760, no autosave).
+inline merge::gui::GuiOptions script_options(const std::string& script, const std::string& state) {
   merge::gui::GuiOptions o;
   o.offscreen = true;
   o.script = script;
@@ -59,7 +58,19 @@ inline int run_script(const std::string& script, const std::string& state,
   o.height = 760;
   o.state_dir = state;
   o.autosave_interval_s = 1000;
-  return merge::gui::run_offscreen(o, on_exit);
+  return o;
+}
+
+/// Runs a script file in the offscreen UI (1280x760); on_exit sees the final state.
+inline int run_script(const std::string& script, const std::string& state,
+                      const std::function<void(merge::gui::AppState&)>& on_exit = {}) {
+  return merge::gui::run_offscreen(script_options(script, state), on_exit);
+}
+
+/// Script lines that select the whole text of a typed field (a click, then Ctrl+A) and type
+/// `text`, not yet committed.
+inline std::string type_into(const std::string& item, const std::string& text) {
+  return "click_item \"" + item + "\"\nkey ctrl+a\ntype " + text + "\n";
 }
 
 /// Writes `body` as a script in dir and runs it.

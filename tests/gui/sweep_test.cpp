@@ -28,7 +28,7 @@ TEST(GuiSweep, ValuesAreEvenlySpacedEndsIncluded) {
 TEST(GuiSweep, SweepInTheGuiMatchesRunsOfTheVariantsAndOpensOne) {
   const std::string dir = temp_dir("sweep");
   auto typed = [](const std::string& item, const std::string& text) {
-    return "click_item \"" + item + "\"\nkey ctrl+a\ntype " + text + "\nkey enter\n";
+    return type_into(item, text) + "key enter\n";
   };
   // Two values of the ego speed (the light scenario is at 20 m/s), then a click on the second
   // point opens that variant.
