@@ -179,6 +179,15 @@ struct SpeedLimitDrag {
   double press_l_m = 0, press_v_mps = 0;  // the press in the canvas's data (its axes may refit)
 };
 
+/// A vehicle pressed in the bird's-eye view or a figure: it moves once the mouse has left the
+/// press by a few px.
+struct VehicleDrag {
+  std::string id;           // "" none
+  ImVec2 press{0, 0};       // [px] where the button went down
+  double value0 = 0;        // what the drag changes, at the press (position [m] or speed [m/s])
+  bool moving = false;      // the mouse has left the click slop
+};
+
 /// The vehicles drawn in the bird's-eye view in the last frame, and a vehicle being dragged.
 struct BirdseyeState {
   struct Car {
@@ -187,19 +196,7 @@ struct BirdseyeState {
   };
   std::vector<Car> cars;
   double px_per_m = 1;
-  std::string drag_id;        // the vehicle pressed ("" none)
-  ImVec2 press{0, 0};         // [px] where
-  double l0_m = 0;            // its scenario position then
-  bool moving = false;        // the mouse has left the click slop
-};
-
-/// A vehicle pressed in the position-time figure (figure_edit.cpp).
-struct VehicleDrag {
-  std::string id;           // "" none
-  ImVec2 press{0, 0};       // [px]
-  double l0_m = 0;          // its scenario position at the press
-  bool moving = false;      // the mouse has left the click slop
-  render::FigureView view_before;  // the figure's view, restored at the release
+  VehicleDrag drag;
 };
 
 /// A result pinned as "A" for comparison (pin.cpp).
@@ -305,6 +302,7 @@ struct AppState {
   FigurePng figure_png;
   BirdseyeState birdseye;
   VehicleDrag figure_drag;
+  render::FigureView figure_view_before;  // the figure's view at the press, restored at the release
   PinnedResult pin;
   SweepSpec sweep_spec;               // the Sweep tab's field and range
   std::unique_ptr<SweepJob> sweep;    // the running or last sweep

@@ -14,14 +14,6 @@ namespace merge::gui::ui {
 namespace {
 
 constexpr float kSlopPx = 5.0f;
-constexpr double kKmh = 3.6;
-
-// The index in the draft of the vehicle `id` ("" or not listed: -1, e.g. SUMO's traffic).
-int vehicle_index(const scenario::Scenario& s, const std::string& id) {
-  for (std::size_t i = 0; i < s.vehicles.size(); ++i)
-    if (s.vehicles[i].id == id) return static_cast<int>(i);
-  return -1;
-}
 
 // The listed vehicle under the pixel m (its box grown by a few px), or "".
 std::string car_at(const AppState& app, ImVec2 m) {
@@ -35,34 +27,33 @@ std::string car_at(const AppState& app, ImVec2 m) {
 
 void press(AppState& app, ImVec2 m) {
   BirdseyeState& b = app.birdseye;
-  b.drag_id = car_at(app, m);
-  const int k = vehicle_index(app.draft, b.drag_id);
+  b.drag = VehicleDrag{car_at(app, m), m, 0, false};
+  const int k = vehicle_index(app.draft, b.drag.id);
   if (k < 0) return;
   app.selected_vehicle = k;
   app.scroll_to_selected = true;
-  b.press = m;
-  b.l0_m = app.draft.vehicles[static_cast<std::size_t>(k)].l_m;
-  b.moving = false;
+  b.drag.value0 = app.draft.vehicles[static_cast<std::size_t>(k)].l_m;
 }
 
 void drag(AppState& app, ImVec2 m) {
   BirdseyeState& b = app.birdseye;
-  const int k = vehicle_index(app.draft, b.drag_id);
+  VehicleDrag& g = b.drag;
+  const int k = vehicle_index(app.draft, g.id);
   if (k < 0) return;
-  const float dx = m.x - b.press.x, dy = m.y - b.press.y;
-  if (dx * dx + dy * dy > kSlopPx * kSlopPx * app.ui_scale * app.ui_scale) b.moving = true;
-  if (!b.moving) return;
-  const double l = b.l0_m + static_cast<double>(dx) / std::max(1e-9, b.px_per_m);
+  const float dx = m.x - g.press.x, dy = m.y - g.press.y;
+  if (dx * dx + dy * dy > kSlopPx * kSlopPx * app.ui_scale * app.ui_scale) g.moving = true;
+  if (!g.moving) return;
+  const double l = g.value0 + static_cast<double>(dx) / std::max(1e-9, b.px_per_m);
   app.draft.vehicles[static_cast<std::size_t>(k)].l_m = std::round(l * 2) / 2;
-  app.edit_note = "Moved " + b.drag_id;
+  app.edit_note = "Moved " + g.id;
 }
 
 // While dragging, the box follows the mouse (the figures follow with the next plan).
 void draw_dragged(const AppState& app) {
   const BirdseyeState& b = app.birdseye;
   for (const auto& c : b.cars) {
-    if (c.id != b.drag_id || !b.moving) continue;
-    const float dx = ImGui::GetIO().MousePos.x - b.press.x;
+    if (c.id != b.drag.id || !b.drag.moving) continue;
+    const float dx = ImGui::GetIO().MousePos.x - b.drag.press.x;
     ImGui::GetWindowDrawList()->AddRect(ImVec2(c.min.x + dx, c.min.y), ImVec2(c.max.x + dx, c.max.y),
                                         app.theme().palette.black, 2, 0, 2.5f * app.ui_scale);
   }
@@ -74,13 +65,14 @@ void edit_birdseye(AppState& app, bool hovered, bool active) {
   const ImGuiIO& io = ImGui::GetIO();
   if (ImGui::IsItemClicked(ImGuiMouseButton_Left)) press(app, io.MousePos);
   if (active && ImGui::IsMouseDown(ImGuiMouseButton_Left)) drag(app, io.MousePos);
-  if (!active) app.birdseye.drag_id.clear();
+  if (!active) app.birdseye.drag.id.clear();
   draw_dragged(app);
   if (hovered && io.KeyCtrl && io.MouseWheel != 0) {  // the speed of the vehicle under the mouse
     const int k = vehicle_index(app.draft, car_at(app, io.MousePos));
     if (k < 0) return;
     double& v = app.draft.vehicles[static_cast<std::size_t>(k)].v_mps;
-    v = std::max(0.0, std::round(v * kKmh + io.MouseWheel) / kKmh);
+    const double f = speed_unit(app).factor;  // a wheel step is one unit of the UI's speed unit
+    v = std::max(0.0, std::round(v * f + io.MouseWheel) / f);
     app.selected_vehicle = k;
     app.edit_note = "Speed of " + app.draft.vehicles[static_cast<std::size_t>(k)].id;
   }

@@ -278,10 +278,14 @@ struct ScriptCommands {
     m.pos = p;
     r.frames_.push_back(m);
   }
-  static void wheel(ScriptRunner& r, ImVec2 p, float amount) {
+  // A wheel step at p, with the modifiers named in `mods` ("ctrl", "shift+ctrl", "" none) held.
+  static void wheel(ScriptRunner& r, ImVec2 p, float amount, const std::string& mods) {
     hover(r, p);
     Frame w;
     w.wheel = amount;
+    w.ctrl = mods.find("ctrl") != std::string::npos;
+    w.shift = mods.find("shift") != std::string::npos;
+    w.alt = mods.find("alt") != std::string::npos;
     r.frames_.push_back(w);
     r.frames_.push_back(Frame{});
   }
@@ -329,10 +333,10 @@ struct ScriptCommands {
            r.data_point(app, t[1], to_num(t[4]), to_num(t[5])), arg_int_or(t, 6, 10));
   }
   static void scroll(ScriptRunner& r, AppState&, const Tokens& t) {
-    wheel(r, ImVec2(arg_f(t, 1), arg_f(t, 2)), arg_f(t, 3));
+    wheel(r, ImVec2(arg_f(t, 1), arg_f(t, 2)), arg_f(t, 3), t.size() > 4 ? t[4] : "");
   }
   static void scroll_item(ScriptRunner& r, AppState& app, const Tokens& t) {
-    wheel(r, r.item_point(app, t[1]), arg_f(t, 2));
+    wheel(r, r.item_point(app, t[1]), arg_f(t, 2), t.size() > 3 ? t[3] : "");
   }
   static void key(ScriptRunner& r, AppState&, const Tokens& t) {
     Frame k;

@@ -263,6 +263,7 @@ void file_list(AppState& app, bool save) {
       if (ImGui::Selectable(("recent: " + r).c_str())) app.path_input = r;
   }
   ImGui::EndChild();
+  track(app, "file_list");
 }
 
 // Open / Save / Replace and Cancel; saving over an existing file takes a second, deliberate press.

@@ -44,10 +44,18 @@ void view_birdseye(AppState& app, ImVec2 size, bool large);
 void draw_birdseye(AppState& app, ImDrawList* dl, ImVec2 a, ImVec2 b, bool large);
 /// The mouse on the bird's-eye view: select a vehicle, drag it (its position), Ctrl+wheel its speed.
 void edit_birdseye(AppState& app, bool hovered, bool active);
-/// The mouse on the position-time figure (`pressed`, `active`: its item's state): a vehicle's
-/// line selects and drags it. True while the press belongs to a vehicle (no panning then).
-bool edit_position_figure(AppState& app, const render::FigureData& d, const render::AxisMap& map,
-                          render::FigureView& view, bool pressed, bool active);
+/// What a vehicle's line in a figure shows, and what dragging it changes.
+enum class TrackQuantity { kPosition, kSpeed };
+/// The mouse on the position-time (kPosition) or velocity-time (kSpeed) figure (`pressed`,
+/// `active`: its item's state): a vehicle's line selects it, dragging it up or down changes the
+/// vehicle's start position (0.5 m steps) or speed (whole steps of the UI's unit). True while
+/// the press belongs to a vehicle (no panning then).
+bool edit_vehicle_figure(AppState& app, const render::FigureData& d, const render::AxisMap& map,
+                         render::FigureView& view, bool pressed, bool active, TrackQuantity q);
+/// The index in the draft of the listed vehicle `id` ("" or not listed: -1, e.g. SUMO's traffic).
+int vehicle_index(const scenario::Scenario& s, const std::string& id);
+/// ys(t), linear between the samples of the sorted ts, clamped at the ends; NaN when empty.
+double interp(const std::vector<double>& ts, const std::vector<double>& ys, double t);
 void playback_bar(AppState& app);
 void interactive_figure(AppState& app, render::FigureKind k, const std::string& id, ImVec2 size,
                         bool large);

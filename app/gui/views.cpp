@@ -12,11 +12,6 @@
 
 namespace merge::gui::ui {
 
-namespace {
-using render::FigureKind;
-constexpr double kKmh = 3.6;
-
-/// Linear interpolation of ys(t) on a sorted time axis (clamped at the ends).
 double interp(const std::vector<double>& ts, const std::vector<double>& ys, double t) {
   if (ts.empty() || ys.size() != ts.size()) return render::kNaN;
   if (t <= ts.front()) return ys.front();
@@ -26,6 +21,16 @@ double interp(const std::vector<double>& ts, const std::vector<double>& ys, doub
   const double w = (t - ts[i - 1]) / (ts[i] - ts[i - 1]);
   return ys[i - 1] + w * (ys[i] - ys[i - 1]);
 }
+
+int vehicle_index(const scenario::Scenario& s, const std::string& id) {
+  for (std::size_t i = 0; i < s.vehicles.size(); ++i)
+    if (s.vehicles[i].id == id) return static_cast<int>(i);
+  return -1;
+}
+
+namespace {
+using render::FigureKind;
+constexpr double kKmh = 3.6;
 
 bool time_axis(FigureKind k) {
   return k == FigureKind::kPositionTime || k == FigureKind::kVelocityTime ||
@@ -52,6 +57,9 @@ render::PlotStyle plot_style(const AppState& app, bool large) {
   render::PlotStyle st = app.theme();
   st.fonts = large ? app.fonts.plot_large : app.fonts.plot;
   st.scale = st.fonts.label_px / 20.0f;
+  const SpeedUnit u = speed_unit(app);  // speed axes in the UI's unit
+  st.speed_scale = u.factor;
+  st.speed_unit = u.name;
   return st;
 }
 
@@ -150,21 +158,24 @@ std::string value_under(const render::ValueMap& m, double t_s, double l_m) {
   return std::isfinite(v) ? fmt("V = %.4g (best over a, v)", v) : "not reachable";
 }
 
-// The values under the cursor (x, y of the panel; each ego at that time, or the limit there).
+// The values under the cursor (x, y of the panel; each ego at that time, or the limit there),
+// speeds in the UI's unit su.
 std::string hover_text(FigureKind k, std::size_t panel, const render::FigureData& d, double x,
-                       double y) {
+                       double y, const SpeedUnit& su) {
   const Units u = units(k, panel);
-  std::string tip = fmt("x = %.2f ", x) + u.x + fmt(",  y = %.2f ", y) + u.y;
-  if (std::string(u.y) == "m/s") tip += fmt(" (%.1f km/h)", y * kKmh);
+  const bool speed_y = std::string(u.y) == "m/s";
+  std::string tip = fmt("x = %.2f ", x) + u.x + (speed_y ? fmt(",  y = %.2f ", y * su.factor) + su.name
+                                                         : fmt(",  y = %.2f ", y) + u.y);
   if (time_axis(k) && k != FigureKind::kCalcTime) {
     for (const auto& e : d.egos) {
       tip += "\n" + e.planner + fmt(" at t = %.2f s: ", x);
       tip += fmt("l = %.1f m, ", interp(e.t_s, e.l_m, x));
       const double v = interp(e.t_s, e.v_mps, x);
-      tip += fmt("v = %.1f km/h, ", v * kKmh) + fmt("a = %.2f m/s\xc2\xb2", interp(e.t_s, e.a_mps2, x));
+      tip += fmt("v = %.1f ", v * su.factor) + su.name +
+             fmt(", a = %.2f m/s\xc2\xb2", interp(e.t_s, e.a_mps2, x));
     }
   } else if (k == FigureKind::kVelocityPosition) {
-    tip += fmt("\nv_max(l) = %.1f km/h", render::speed_limit_at(d.speed_limit, x) * kKmh);
+    tip += fmt("\nv_max(l) = %.1f ", render::speed_limit_at(d.speed_limit, x) * su.factor) + su.name;
   } else if (k == FigureKind::kValueMap && d.has_value_map) {
     tip += "\n" + value_under(d.value_map, x, y);
   }
@@ -174,10 +185,10 @@ std::string hover_text(FigureKind k, std::size_t panel, const render::FigureData
 // Hover readout, wheel zoom around the cursor (shift: x only, ctrl: y only), double-click reset.
 // Returns the readout shown.
 std::string hover_and_zoom(FigureKind k, const render::FigureData& d, const render::AxisMap& m,
-                           std::size_t panel, render::FigureView& view) {
+                           std::size_t panel, render::FigureView& view, const SpeedUnit& su) {
   const ImGuiIO& io = ImGui::GetIO();
   const double x = m.x_of(io.MousePos.x), y = m.y_of(io.MousePos.y);
-  const std::string tip = hover_text(k, panel, d, x, y);
+  const std::string tip = hover_text(k, panel, d, x, y, su);
   ImGui::SetTooltip("%s", tip.c_str());
   if (io.MouseWheel != 0) {
     const double f = std::pow(0.85, static_cast<double>(io.MouseWheel));
@@ -235,10 +246,13 @@ void interactive_figure(AppState& app, FigureKind k, const std::string& id, ImVe
     if (layout.panels[i].inside(ImGui::GetIO().MousePos)) pi = i;
   if (view.panels.size() < layout.panels.size()) view.panels.resize(layout.panels.size());
   if (pi >= layout.panels.size()) return;
-  if (hovered) app.hover_text = hover_and_zoom(k, *d, layout.panels[pi], pi, view);
-  // In the editor's position-time figure a press on a vehicle's line moves the vehicle.
-  const bool moves = k == FigureKind::kPositionTime && !large &&
-                     edit_position_figure(app, *d, layout.panels[pi], view, pressed, active);
+  if (hovered) app.hover_text = hover_and_zoom(k, *d, layout.panels[pi], pi, view, speed_unit(app));
+  // In the editor's position-time and velocity figures a press on a vehicle's line edits it.
+  bool moves = false;
+  if (!large && (k == FigureKind::kPositionTime || k == FigureKind::kVelocityTime))
+    moves = edit_vehicle_figure(app, *d, layout.panels[pi], view, pressed, active,
+                                k == FigureKind::kPositionTime ? TrackQuantity::kPosition
+                                                               : TrackQuantity::kSpeed);
   if (active && !moves) pan(layout.panels[pi], pi, view);
 }
 
@@ -372,6 +386,12 @@ float car_half_px(const RoadFrame& f, double length_m) {
   return std::clamp(to_scale, 3.0f * f.sc, f.lane * 0.3f);
 }
 
+// The left end [px] of a vehicle whose front is at l_m: to scale, or, where the view is zoomed
+// out so far that it would be shorter than twice its drawn width, that long (from its front).
+float car_rear_px(const RoadFrame& f, double l_m, double length_m, float half_px) {
+  return std::min(f.X(l_m - length_m), f.X(l_m) - 4.4f * half_px);
+}
+
 ImVec2 text_size(const RoadFrame& f, const char* text) {
   return f.font != nullptr ? f.font->CalcTextSizeA(f.fpx, 1e9f, 0, text) : ImVec2(0, 0);
 }
@@ -409,8 +429,14 @@ void draw_road(const RoadFrame& f, const scenario::Road& road) {
                   kMarking, 1.5f * f.sc);
 }
 
-// Merge start, merge-by and lane end below the ramp; a distance ruler at the bottom.
-void draw_markers_and_ruler(const RoadFrame& f, const scenario::Road& road) {
+// Records a drawn rectangle under `name` in app.items (scripts and tests find it there).
+void record_rect(AppState& app, const std::string& name, ImVec2 min, ImVec2 max) {
+  app.items[name] = {min, max, app.frame};
+}
+
+// Merge start, merge-by and lane end below the ramp; a distance ruler at the bottom. Their
+// bands are recorded as "birdseye:markers" and "birdseye:ruler".
+void draw_markers_and_ruler(AppState& app, const RoadFrame& f, const scenario::Road& road) {
   auto marker = [&](double l, const char* name, std::uint32_t c) {
     const float x = f.X(l), y = f.y_ramp + f.lane;
     f.dl->AddLine(ImVec2(x, y + 2), ImVec2(x, y + 14 * f.sc), c, 2.0f * f.sc);
@@ -419,7 +445,10 @@ void draw_markers_and_ruler(const RoadFrame& f, const scenario::Road& road) {
   marker(road.merge_start_m, "merge start", IM_COL32(0, 90, 60, 255));
   marker(road.merge_by_m, "merge-by", IM_COL32(0, 90, 60, 255));
   marker(road.lane_end_m, "lane end", IM_COL32(150, 20, 20, 255));
+  record_rect(app, "birdseye:markers", ImVec2(f.a.x, f.y_ramp + f.lane + 2),
+              ImVec2(f.b.x, f.y_ramp + f.lane + std::max(14 * f.sc, 4 * f.sc + f.fpx)));
   const float ry = f.b.y - f.fpx - 10 * f.sc;
+  record_rect(app, "birdseye:ruler", ImVec2(f.a.x, ry), ImVec2(f.b.x, ry + 4 * f.sc + f.fpx));
   const double tick = f.span_m > 800 ? 100 : (f.span_m < 150 ? 20 : 50);
   for (double l = std::ceil(f.x0_m / tick) * tick; l < f.x0_m + f.span_m; l += tick) {
     f.dl->AddLine(ImVec2(f.X(l), ry), ImVec2(f.X(l), ry + 6 * f.sc), IM_COL32(40, 40, 40, 255),
@@ -455,7 +484,7 @@ void draw_vehicles(AppState& app, const RoadFrame& f, const render::FigureData& 
     }
     if (!std::isfinite(l)) continue;  // not on the road at t (another engine's vehicle)
     const float cy = f.y_top + f.lane * 0.45f, half = car_half_px(f, v.length_m);
-    const ImVec2 p(f.X(l - v.length_m), cy - half);
+    const ImVec2 p(car_rear_px(f, l, v.length_m, half), cy - half);
     const ImVec2 q(f.X(l), cy + half);
     const bool selected = v.id == d.highlight_vehicle_id;
     f.dl->AddRectFilled(p, q, IM_COL32(235, 235, 235, 255), 2);
@@ -479,7 +508,7 @@ void draw_egos(AppState& app, const RoadFrame& f, const scenario::Scenario& s,
     const std::uint32_t c = e == 0 ? app.theme().palette.blue : app.theme().palette.vermillion;
     const float cy = y + f.lane * 0.5f;
     const float half = car_half_px(f, s.ego.length_m) * (e == 0 ? 1.0f : 0.8f);
-    const ImVec2 p(f.X(l - s.ego.length_m), cy - half), q(f.X(l), cy + half);
+    const ImVec2 p(car_rear_px(f, l, s.ego.length_m, half), cy - half), q(f.X(l), cy + half);
     if (e == 0) f.dl->AddRectFilled(p, q, c, 2);
     f.dl->AddRect(p, q, c, 2, 0, e == 0 ? 1.0f : 3.0f * f.sc);
     // An unsafe step at this time (within half a control period): a red frame and a label.
@@ -508,12 +537,14 @@ void draw_readout_and_legend(AppState& app, const RoadFrame& f, const render::Fi
   std::string text = fmt("t = %.1f s", t);
   for (const auto& eg : d.egos)
     text += "\n" + eg.planner + fmt(": l = %.1f m", interp(eg.t_s, eg.l_m, t)) +
-            fmt(", v = %.1f km/h", interp(eg.t_s, eg.v_mps, t) * kKmh) +
+            fmt(", v = %.1f ", interp(eg.t_s, eg.v_mps, t) * speed_unit(app).factor) +
+            speed_unit(app).name +
             (eg.merged && t >= eg.merge_t_s ? ", merged" : "") +
             (eg.safety_note.empty() ? "" : "\n  UNSAFE: " + eg.safety_note);
   const ImVec2 ts = text_size(f, text.c_str());
   f.dl->AddRectFilled(ImVec2(f.a.x + 6, f.a.y + 6), ImVec2(f.a.x + 14 + ts.x, f.a.y + 12 + ts.y),
                       IM_COL32(255, 255, 255, 220), 3);
+  record_rect(app, "birdseye:readout", ImVec2(f.a.x + 6, f.a.y + 6), ImVec2(f.a.x + 14 + ts.x, f.a.y + 12 + ts.y));
   f.dl->AddText(f.font, f.fpx, ImVec2(f.a.x + 10, f.a.y + 9), IM_COL32(20, 20, 20, 255),
                 text.c_str());
   // "zones (ego front bounds): [swatch] caution [swatch] prohibited"
@@ -529,6 +560,7 @@ void draw_readout_and_legend(AppState& app, const RoadFrame& f, const render::Fi
   if (p.x < f.a.x + 24 + ts.x) p = ImVec2(f.a.x + 10, f.a.y + 18 + ts.y);
   f.dl->AddRectFilled(ImVec2(p.x - 4, p.y - 3), ImVec2(f.b.x - 6, p.y + f.fpx + 3),
                       IM_COL32(255, 255, 255, 220), 3);
+  record_rect(app, "birdseye:legend", ImVec2(p.x - 4, p.y - 3), ImVec2(f.b.x - 6, p.y + f.fpx + 3));
   f.dl->AddText(f.font, f.fpx, p, IM_COL32(20, 20, 20, 255), title);
   p.x += text_size(f, title).x;
   for (const auto& [name, colour] : items) {
@@ -618,7 +650,7 @@ void draw_birdseye(AppState& app, ImDrawList* dl, ImVec2 a, ImVec2 b, bool large
   const ImDrawListFlags saved_flags = dl->Flags;
   dl->Flags &= ~ImDrawListFlags_AntiAliasedFill;  // no seams between the road's quads
   draw_road(f, road);
-  draw_markers_and_ruler(f, road);
+  draw_markers_and_ruler(app, f, road);
   draw_vehicles(app, f, *d, t);
   draw_egos(app, f, o->scenario, *d, t);
   draw_speed_limit_signs(f, d->speed_limit);

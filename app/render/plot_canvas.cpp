@@ -216,10 +216,10 @@ float PlotCanvas::needed_left_margin(const Range& y) const {
                                       : s(style_.tick_len_px) + s(style_.pad_px);
   const float h = (rect_max_.y - rect_min_.y) - top - bottom;
   double step = 1;
-  const auto ticks = nice_ticks(y, std::max(2, static_cast<int>(h / s(75.0f))), &step);
+  const auto ticks = y_ticks_of(y, std::max(2, static_cast<int>(h / s(75.0f))), &step);
   float tw = 0;
   for (double t : ticks)
-    tw = std::max(tw, text_size(style_.fonts.tick, style_.fonts.tick_px, format_tick(t, step)).x);
+    tw = std::max(tw, text_size(style_.fonts.tick, style_.fonts.tick_px, format_tick(t * y_scale_, step)).x);
   const float label = y_label_.empty() ? 0.0f : style_.fonts.label_px + s(style_.pad_px);
   return s(style_.pad_px) + label + tw + s(style_.tick_len_px) + s(6.0f);
 }
@@ -263,7 +263,13 @@ void PlotCanvas::place_plot_area(const DataBounds::Fitted& limits) {
   if (map_.max.y < map_.min.y + 10) map_.max.y = map_.min.y + 10;
   const float pw = map_.max.x - map_.min.x, ph = map_.max.y - map_.min.y;
   xticks_ = nice_ticks(map_.x, std::max(2, static_cast<int>(pw / s(130.0f))), &xstep_);
-  yticks_ = nice_ticks(map_.y, std::max(2, static_cast<int>(ph / s(75.0f))), &ystep_);
+  yticks_ = y_ticks_of(map_.y, std::max(2, static_cast<int>(ph / s(75.0f))), &ystep_);
+}
+
+std::vector<double> PlotCanvas::y_ticks_of(const Range& y, int target, double* step) const {
+  std::vector<double> t = nice_ticks(Range{y.lo * y_scale_, y.hi * y_scale_}, target, step);
+  for (double& v : t) v /= y_scale_;
+  return t;
 }
 
 void PlotCanvas::draw_grid() {
@@ -295,7 +301,7 @@ float PlotCanvas::draw_ticks() {
   for (double t : yticks_) {
     const float y = std::round(map_.to_pixel(0, t).y) + 0.5f;
     dl_->AddLine(ImVec2(map_.min.x - tl, y), ImVec2(map_.min.x, y), st.axis, s(st.axis_px));
-    const std::string txt = format_tick(t, ystep_);
+    const std::string txt = format_tick(t * y_scale_, ystep_);
     const ImVec2 sz = text_size(f.tick, f.tick_px, txt);
     max_tick_w = std::max(max_tick_w, sz.x);
     draw_text(dl_, f.tick, f.tick_px, ImVec2(map_.min.x - tl - s(5.0f) - sz.x, y - sz.y * 0.5f),

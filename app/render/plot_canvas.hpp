@@ -99,6 +99,12 @@ class PlotCanvas {
   void set_title(std::string title) { title_ = std::move(title); }
   void set_x_label(std::string label) { x_label_ = std::move(label); }
   void set_y_label(std::string label) { y_label_ = std::move(label); }
+  /// The y axis's tick labels show data y * factor (another unit of the same quantity: km/h for
+  /// data in m/s); the data, the map and the view stay in the data's unit. Default 1.
+  void set_y_scale(double factor) { y_scale_ = factor; }
+  /// After begin(): the y ticks drawn (data units) and their step (the labels' unit).
+  const std::vector<double>& y_ticks() const { return yticks_; }
+  double y_tick_step() const { return ystep_; }
   /// Hide the x tick labels and label (for the upper panel of a stacked figure).
   void set_x_tick_labels(bool on) { x_tick_labels_ = on; }
   /// Pixels kept free right of the plot area before the legend (a colour bar goes there).
@@ -176,8 +182,11 @@ class PlotCanvas {
   float reserve_right_ = 0, left_margin_ = 0, legend_width_ = 0;
   std::vector<LegendEntry> legend_;
   AxisMap map_;
-  std::vector<double> xticks_, yticks_;
-  double xstep_ = 1, ystep_ = 1;
+  std::vector<double> xticks_, yticks_;  // in data units
+  double xstep_ = 1, ystep_ = 1;         // ystep_ in the labels' unit (y_scale_)
+  double y_scale_ = 1;
+  /// Nice y ticks over y in the labels' unit, returned in data units.
+  std::vector<double> y_ticks_of(const Range& y, int target, double* step) const;
   bool clipping_ = false;
   // A legend wider than kMaxLegendShare of the canvas goes below the plot, in columns.
   static constexpr float kMaxLegendShare = 0.3f;

@@ -3,6 +3,7 @@
 // sizes come from the theme file assets/theme.json (render/theme.hpp), their one definition;
 // the fonts from assets/fonts.json (render/plot_fonts.hpp).
 #include <cstdint>
+#include <string>
 
 struct ImFont;
 
@@ -60,6 +61,9 @@ struct PlotStyle {
   std::uint32_t grid = 0;
   std::uint32_t marker_edge = 0;  // the outline of markers
   float axis_px = 0, grid_px = 0, tick_len_px = 0, pad_px = 0;
+  /// Speed axes are labelled in this unit: v [m/s] * speed_scale (the data stay in m/s).
+  double speed_scale = 1.0;
+  std::string speed_unit = "m/s";
 
   // Series roles.
   SeriesStyle ego_dmdp, ego_idm, ego_other, vehicle;

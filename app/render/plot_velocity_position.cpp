@@ -10,7 +10,8 @@ FigureLayout plot_velocity_position(ImDrawList* dl, ImVec2 min, ImVec2 max, cons
                                     const PlotStyle& st, const FigureView& view) {
   PlotCanvas c(dl, min, max, st);
   detail::set_up_figure(c, FigureKind::kVelocityPosition, d, st, "position l [m]",
-                        "velocity v [m/s]");
+                        "velocity v [" + st.speed_unit + "]");
+  c.set_y_scale(st.speed_scale);
   const bool has_limit = !d.speed_limit.empty();
   if (has_limit) {
     c.add_legend_line("ramp speed limit v_max(l)", st.limit);

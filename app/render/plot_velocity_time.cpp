@@ -6,7 +6,8 @@ namespace merge::render {
 FigureLayout plot_velocity_time(ImDrawList* dl, ImVec2 min, ImVec2 max, const FigureData& d,
                                 const PlotStyle& st, const FigureView& view) {
   PlotCanvas c(dl, min, max, st);
-  detail::set_up_figure(c, FigureKind::kVelocityTime, d, st, "time t [s]", "velocity v [m/s]");
+  detail::set_up_figure(c, FigureKind::kVelocityTime, d, st, "time t [s]", "velocity v [" + st.speed_unit + "]");
+  c.set_y_scale(st.speed_scale);
   detail::add_vehicle_legend(c, st, d);
   const bool has_vmax = !d.egos.empty() && !d.egos.front().v_max_mps.empty();
   SeriesStyle vmax = st.limit;

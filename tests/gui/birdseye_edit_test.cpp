@@ -1,5 +1,6 @@
 // Direct manipulation in the bird's-eye view with the mouse: a click selects a vehicle without
-// moving it, a drag moves it by the mouse's motion (one undo step).
+// moving it, a drag moves it by the mouse's motion (one undo step), Ctrl+wheel changes its speed
+// by one unit of the UI's speed unit a notch.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -32,5 +33,23 @@ TEST(GuiBirdseyeEdit, ClickSelectsAndDragMovesOneUndoStep) {
             }),
             0);
   EXPECT_NEAR(l, -30 + 60 / px_per_m, 0.6);  // 60 px at the view's scale, in 0.5 m steps
+  fs::remove_all(dir);
+}
+
+TEST(GuiBirdseyeEdit, CtrlWheelChangesTheSpeedInTheUisUnit) {
+  const std::string dir = temp_dir("birdwheel");
+  // light.json: v3 at 80 km/h (22.22 m/s). Two notches up in km/h: 82 km/h; then in m/s (the
+  // View menu's unit), one notch down from 22.78 m/s: 22 m/s (whole
+  // m/s). A wheel without Ctrl changes nothing of the vehicle.
+  const std::string body = "open " + write_light(dir) + "\nwait_idle 300\n"
+                           "scroll_item car:v3 1 ctrl\nwait 2\nscroll_item car:v3 1 ctrl\nwait 2\n"
+                           "assert_state selected_vehicle == 2\n"
+                           "assert_model /vehicles/2/v_mps ~ 22.7777778 1e-6\n"
+                           "scroll_item car:v3 1\nwait 2\n"
+                           "assert_model /vehicles/2/v_mps ~ 22.7777778 1e-6\n"
+                           "click_item menu:View\nwait 2\nclick_item \"Speeds in m/s\"\nwait 2\n"
+                           "scroll_item car:v3 -1 ctrl\nwait 2\n"
+                           "assert_model /vehicles/2/v_mps ~ 22 1e-9\n";
+  EXPECT_EQ(run_script_text(dir, body), 0);
   fs::remove_all(dir);
 }

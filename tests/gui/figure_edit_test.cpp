@@ -1,6 +1,6 @@
-// Direct manipulation in the position-time figure with the mouse: a click on a vehicle's line
-// selects it, a drag moves its initial position by the vertical motion (one undo step), a drag
-// away from the lines pans the view and edits nothing.
+// Direct manipulation in the position-time and velocity figures with the mouse: a click on a
+// vehicle's line selects it, a drag changes its initial position or speed by the vertical motion
+// (one undo step), a drag away from the lines pans the view and edits nothing.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -27,6 +27,28 @@ TEST(GuiFigureEdit, ClickSelectsDragMovesAndElsewherePans) {
                            "assert_model /vehicles/2/l_m == -110\n"
                            "drag_data figure:position 16 -60 16 -30 10\nwait 2\n"  // no line there
                            "assert_state undo == 0\n";
+  EXPECT_EQ(run_script_text(dir, body), 0);
+  fs::remove_all(dir);
+}
+
+TEST(GuiFigureEdit, DraggingAVehiclesVelocityLineChangesItsSpeed) {
+  const std::string dir = temp_dir("figspeed");
+  // light.json: v2 starts at 22.22 m/s and is at 26.39 m/s from t = 3.8 s on (1.5 m/s^2 from
+  // t = 1 s); v1 and v3 stay at 22.22 m/s. Dragged up by 2 m/s: its start speed is 24.22 m/s,
+  // in whole km/h (the UI's unit) 87 km/h = 24.17 m/s.
+  const std::string body = "open " + write_light(dir) + "\nwait_idle 300\n"
+                           "click_item tab:Velocity\nwait 3\n"
+                           "click_data figure:velocity 8 26.39\nwait 2\n"
+                           "assert_state selected_vehicle == 1\n"
+                           "assert_state undo == 0\n"
+                           "drag_data figure:velocity 8 26.39 8 28.39 10\nwait 2\n"
+                           "assert_state undo == 1\n"
+                           "assert_model /vehicles/1/v_mps > 23.6\n"
+                           "assert_model /vehicles/1/v_mps < 24.8\n"
+                           "assert_model /vehicles/0/v_mps ~ 22.2222222 1e-6\n"
+                           "assert_model /vehicles/2/v_mps ~ 22.2222222 1e-6\n"
+                           "key ctrl+z\n"
+                           "assert_model /vehicles/1/v_mps ~ 22.2222222 1e-6\n";
   EXPECT_EQ(run_script_text(dir, body), 0);
   fs::remove_all(dir);
 }

@@ -1,13 +1,35 @@
 // Small UI faults, each reproduced through the real UI offscreen: Escape closes the file dialog,
-// the value map's readout gives V under the cursor, saving keeps the file's layout.
+// the value map's readout gives V under the cursor, saving keeps the file's layout, the figures'
+// speeds follow the UI's unit, the file list is opaque, the speed-limit canvas keeps clear of
+// the scrollbars, cars are landscape and the bird's-eye overlays leave the road's labels free at
+// every UI scale.
 #include <gtest/gtest.h>
+#include <imgui_internal.h>
 
 #include <filesystem>
 
+#include "render/image.hpp"
 #include "script_fixture.hpp"
 
 namespace fs = std::filesystem;
 using namespace merge_test;
+
+namespace {
+
+using Rect = merge::gui::AppState::Rect;
+
+bool overlap(const Rect& a, const Rect& b) {
+  return a.min.x < b.max.x && b.min.x < a.max.x && a.min.y < b.max.y && b.min.y < a.max.y;
+}
+
+// The ImGui window whose name contains `part` (a child's name holds its parent's), or nullptr.
+ImGuiWindow* window_named(const char* part) {
+  for (ImGuiWindow* w : GImGui->Windows)
+    if (std::string(w->Name).find(part) != std::string::npos && w->WasActive) return w;
+  return nullptr;
+}
+
+}  // namespace
 
 TEST(GuiGlitches, EscapeClosesTheFileDialog) {
   const std::string dir = temp_dir("escape");
@@ -79,4 +101,98 @@ TEST(GuiGlitches, PresentationKeepsThePlotWideAndTheBarInside) {
   EXPECT_GT(plot.max.x - plot.min.x, 0.75f * (fig.max.x - fig.min.x));
   EXPECT_LE(view.max.x, width);
   fs::remove_all(dir);
+}
+
+TEST(GuiGlitches, FigureReadoutsFollowTheUisSpeedUnit) {
+  const std::string dir = temp_dir("unit");
+  // Hovering 26.5 m/s = 95.4 km/h (the readout is of the pixel: within 0.2 km/h).
+  const std::string body = "open " + write_light(dir) + "\nwait_idle 300\n"
+                           "click_item tab:Velocity\nwait 3\n"
+                           "hover_data figure:velocity 8 26.5\nwait 2\n"
+                           "assert_state hover contains \"y = 95.\"\n"
+                           "assert_state hover contains \" km/h, a = \"\n"  // the egos' speeds
+                           "click_item menu:View\nwait 2\nclick_item \"Speeds in m/s\"\nwait 2\n"
+                           "hover_data figure:velocity 8 26.5\nwait 2\n"
+                           "assert_state hover contains \"y = 26.\"\n"
+                           "assert_state hover contains \" m/s, a = \"\n";
+  EXPECT_EQ(run_script_text(dir, body), 0);
+  fs::remove_all(dir);
+}
+
+// The open dialog's file list over the figures: its empty lower part is one opaque colour.
+TEST(GuiGlitches, TheFileListIsOpaque) {
+  const std::string dir = temp_dir("opaque");
+  const std::string shot = dir + "/dialog.png";
+  const std::string body = "open " + write_light(dir) + "\nwait_idle 300\n"
+                           "key ctrl+o\nwait 3\nscreenshot " + shot + "\n";
+  Rect list{};
+  ASSERT_EQ(run_script_text(dir, body, [&](merge::gui::AppState& app) { list = app.items["file_list"]; }), 0);
+  merge::render::Image img;
+  std::string err;
+  ASSERT_TRUE(merge::render::read_png(shot, &img, &err)) << err;
+  const int x0 = static_cast<int>(list.min.x) + 4, x1 = static_cast<int>(list.max.x) - 4;
+  const int y1 = static_cast<int>(list.max.y) - 4, y0 = y1 - static_cast<int>((list.max.y - list.min.y) / 4);
+  ASSERT_GT(x1 - x0, 100);
+  ASSERT_GT(y1 - y0, 20);
+  const merge::render::Rgba bg = img.at(x0, y0);
+  int other = 0;
+  for (int y = y0; y < y1; ++y)
+    for (int x = x0; x < x1; ++x) other += merge::render::colour_distance(img.at(x, y), bg) > 0;
+  EXPECT_EQ(other, 0);
+  fs::remove_all(dir);
+}
+
+// The speed-limit canvas fits its panel: no horizontal scrollbar, nothing under the vertical one.
+TEST(GuiGlitches, SpeedLimitCanvasKeepsClearOfTheScrollbars) {
+  for (const char* scale : {"1", "1.5"}) {
+    const std::string dir = temp_dir("canvas");
+    const std::string body = "open " + write_light(dir) + "\nui_scale " + scale + "\nwait 3\n"
+                             "click_item \"tab:Speed limit\"\nwait 5\n";
+    bool found = false, scrollbar_x = true;
+    float canvas_right = 0, inner_right = 0;
+    ASSERT_EQ(run_script_text(dir, body, [&](merge::gui::AppState& app) {
+                const ImGuiWindow* w = window_named("##sl");
+                found = w != nullptr;
+                if (!found) return;
+                scrollbar_x = w->ScrollbarX;
+                inner_right = w->InnerClipRect.Max.x;
+                canvas_right = app.items["speed_limit_canvas"].max.x;
+              }),
+              0);
+    ASSERT_TRUE(found) << scale;
+    EXPECT_FALSE(scrollbar_x) << scale;
+    EXPECT_LE(canvas_right, inner_right + 0.5f) << scale;
+    fs::remove_all(dir);
+  }
+}
+
+// At UI scales 1 and 1.5, in the editor and in presentation mode: every car is wider than tall,
+// and the readout and the zone legend cover neither each other nor the markers and the ruler.
+TEST(GuiGlitches, BirdseyeCarsAreLandscapeAndOverlaysLeaveTheLabelsFree) {
+  for (const char* scale : {"1", "1.5"}) {
+    for (const char* mode : {"", "presentation on\nwait 3\n"}) {
+      const std::string dir = temp_dir("overlays");
+      const std::string body = "open " + write_light(dir) + "\nwait_idle 300\nui_scale " + scale +
+                               "\nwait 3\n" + mode + "seek 6\nwait 3\n";
+      std::vector<merge::gui::BirdseyeState::Car> cars;
+      std::map<std::string, Rect> r;
+      ASSERT_EQ(run_script_text(dir, body, [&](merge::gui::AppState& app) {
+                  cars = app.birdseye.cars;
+                  for (const char* k : {"birdseye:readout", "birdseye:legend", "birdseye:markers",
+                                        "birdseye:ruler"})
+                    r[k] = app.items[k];
+                }),
+                0);
+      const std::string what = std::string("scale ") + scale + (*mode ? ", presentation" : "");
+      ASSERT_FALSE(cars.empty()) << what;
+      for (const auto& c : cars) EXPECT_GT(c.max.x - c.min.x, c.max.y - c.min.y) << what << " " << c.id;
+      for (const char* k : {"birdseye:readout", "birdseye:legend", "birdseye:markers", "birdseye:ruler"})
+        ASSERT_GT(r[k].max.x, r[k].min.x) << what << " " << k;
+      EXPECT_FALSE(overlap(r["birdseye:readout"], r["birdseye:legend"])) << what;
+      for (const char* o : {"birdseye:readout", "birdseye:legend"})
+        for (const char* l : {"birdseye:markers", "birdseye:ruler"})
+          EXPECT_FALSE(overlap(r[o], r[l])) << what << ": " << o << " over " << l;
+      fs::remove_all(dir);
+    }
+  }
 }

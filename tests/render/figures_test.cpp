@@ -210,6 +210,47 @@ TEST_F(RenderTest, MissingFiguresAreSkipped) {
   EXPECT_EQ(out.size(), 4u);
 }
 
+// A speed axis in km/h: the ticks are nice in km/h (placed at their m/s values), the data and
+// the view stay in m/s (the same limits as in m/s).
+TEST_F(RenderTest, SpeedAxesAreLabelledInTheStylesUnit) {
+  mr::PlotStyle kmh = mr::make_style(*ctx_);
+  kmh.speed_scale = 3.6;
+  kmh.speed_unit = "km/h";
+  std::vector<double> ticks;
+  double step = 0;
+  auto canvas = [&](ImDrawList* dl, float w, float h) {
+    mr::PlotCanvas c(dl, ImVec2(0, 0), ImVec2(w, h), kmh);
+    c.set_y_scale(kmh.speed_scale);
+    c.begin(mr::Range{0, 10}, mr::Range{0, 10});
+    ticks = c.y_ticks();
+    step = c.y_tick_step();
+    c.end();
+  };
+  ctx_->render(canvas, 1);
+  ASSERT_GE(ticks.size(), 3u);
+  bool off_whole_mps = false;
+  for (double t : ticks) {
+    EXPECT_NEAR(std::remainder(t * 3.6, step), 0.0, 1e-9) << t;  // nice in km/h
+    EXPECT_GE(t, -1e-12);
+    EXPECT_LE(t, 10 + 1e-12);
+    off_whole_mps = off_whole_mps || std::abs(t - std::round(t)) > 1e-6;
+  }
+  EXPECT_TRUE(off_whole_mps);  // e.g. 10 km/h = 2.78 m/s: not the m/s ticks
+  const mr::FigureData d = mr::testing::synthetic_figure_data();
+  const mr::PlotStyle mps = mr::make_style(*ctx_);
+  mr::FigureLayout in_mps, in_kmh;
+  ctx_->render([&](ImDrawList* dl, float w, float h) {
+    in_mps = mr::plot_figure(mr::FigureKind::kVelocityTime, dl, ImVec2(0, 0), ImVec2(w, h), d, mps);
+  }, 1);
+  ctx_->render([&](ImDrawList* dl, float w, float h) {
+    in_kmh = mr::plot_figure(mr::FigureKind::kVelocityTime, dl, ImVec2(0, 0), ImVec2(w, h), d, kmh);
+  }, 1);
+  ASSERT_EQ(in_mps.panels.size(), 1u);
+  ASSERT_EQ(in_kmh.panels.size(), 1u);
+  EXPECT_DOUBLE_EQ(in_mps.panels[0].y.lo, in_kmh.panels[0].y.lo);
+  EXPECT_DOUBLE_EQ(in_mps.panels[0].y.hi, in_kmh.panels[0].y.hi);
+}
+
 TEST(RenderUnits, NiceTicksAndLabels) {
   double step = 0;
   const auto t = mr::nice_ticks({0.0, 20.0}, 5, &step);
