@@ -14,7 +14,7 @@ namespace merge::cli {
 namespace {
 
 const char* kHelp =
-    "usage: merge-studio render FILE... --out DIR [--size WxH] [--figures LIST]\n"
+    "usage: merge-studio render FILE... --out DIR [--size WxH] [--figures LIST] [--svg]\n"
     "                                   [--value-at T] [--set key=value ...]\n"
     "\n"
     "Simulates every scenario with the DMDP planner and the IDM baseline and writes its figures\n"
@@ -25,6 +25,8 @@ const char* kHelp =
     "  --size WxH       image size in pixels (default 1600x900; fonts scale with it)\n"
     "  --figures LIST   comma-separated subset of: position, velocity, speed-limit, accel-jerk,\n"
     "                   value-map, calc-time (default: all)\n"
+    "  --svg            also write each figure as SVG, DIR/<scenario>_<figure>.svg (vectors\n"
+    "                   and text, the same drawing as the PNG at the same size)\n"
     "  --value-at T     simulation time [s] of the DMDP plan shown in the value map (default:\n"
     "                   the step from which the ego reaches the merge start in half a horizon)\n"
     "  --set key=value  override a field of every scenario (repeatable)\n"
@@ -65,7 +67,7 @@ std::vector<render::FigureKind> parse_figures(const std::string& list) {
 }
 
 int run_render(const std::vector<std::string>& args) {
-  const ParsedArgs p = parse_args(args, {"out", "size", "figures", "value-at", "set"});
+  const ParsedArgs p = parse_args(args, {"out", "size", "figures", "value-at", "set"}, {"svg"});
   if (p.positional.empty()) throw UsageError("render wants at least one scenario FILE");
   const auto out = p.get("out");
   if (!out || out->empty()) throw UsageError("render wants --out DIR");
@@ -111,7 +113,8 @@ int run_render(const std::vector<std::string>& args) {
     const auto t1 = std::chrono::steady_clock::now();
     render::ReportSection sec;
     sec.data = &data.back();
-    if (!render::render_to_files(*ctx, data.back(), kinds, *out, &sec.figures, &err)) {
+    if (!render::render_to_files(*ctx, data.back(), kinds, *out, &sec.figures, &err) ||
+        (p.get("svg") && !render::render_svg_files(*ctx, data.back(), kinds, *out, &err))) {
       std::cerr << "render: " << err << "\n";
       return kExitFailed;
     }

@@ -1,9 +1,12 @@
-// Export of the figure on screen: its data as CSV at once, and its pixels as PNG once the frame
-// is rendered (what the user sees: the zoom and pan, the playback line, the stale badge).
+// Export of the figure on screen: its data as CSV and the figure as SVG (the same drawing, view
+// and size, as vectors; without the editor's playback line and badge) at once, and its pixels as
+// PNG once the frame is rendered (what the user sees: the zoom and pan, the playback line, the
+// stale badge).
 #include <filesystem>
 #include <fstream>
 
 #include "render/figure_csv.hpp"
+#include "render/figure_svg.hpp"
 #include "ui_internal.hpp"
 
 namespace fs = std::filesystem;
@@ -47,8 +50,16 @@ void export_figure(AppState& app, render::FigureKind k, const std::string& item)
   }
   const auto it = app.items.find(item);
   if (it == app.items.end()) return;
+  const ImVec2 size(it->second.max.x - it->second.min.x, it->second.max.y - it->second.min.y);
+  const render::FigureData* shown = display_figures(app);
+  const std::string svg = render::figure_svg(k, shown != nullptr ? *shown : *d, ui::plot_style(app, false),
+                                             app.views[item], size);
+  if (!write_atomic(stem + ".svg", svg, &err)) {
+    app.status = "Export failed: " + err;
+    return;
+  }
   app.figure_png = {stem + ".png", it->second.min, it->second.max, true};
-  app.status = "Exported " + stem + ".csv";
+  app.status = "Exported " + stem + ".csv and .svg";
 }
 
 void write_figure_png(AppState& app) {
@@ -62,7 +73,7 @@ void write_figure_png(AppState& app) {
     app.status = "Export failed: " + err;
     return;
   }
-  app.status = "Exported " + p.path + " and its .csv";
+  app.status = "Exported " + p.path + " and its .csv and .svg";
 }
 
 }  // namespace merge::gui

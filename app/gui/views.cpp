@@ -281,7 +281,7 @@ void view_figures(AppState& app) {
         }
         if (button(app, "Reset view")) app.views[id] = {};
         ImGui::SameLine();
-        if (button(app, "Export PNG + CSV")) export_figure(app, render::kAllFigures[i], id);
+        if (button(app, "Export PNG, SVG + CSV")) export_figure(app, render::kAllFigures[i], id);
         ImGui::SameLine();
         if (app.pin.active ? button(app, "Unpin A") : button(app, "Pin as A"))
           app.pin.active ? unpin(app) : pin_result(app);

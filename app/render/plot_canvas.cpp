@@ -6,6 +6,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "render/figure_svg.hpp"
+
 namespace merge::render {
 
 namespace {
@@ -161,11 +163,20 @@ ImVec2 text_size(ImFont* font, float px, const std::string& text) {
                                                text.c_str() + text.size());
 }
 
-void draw_text(ImDrawList* dl, ImFont* font, float px, ImVec2 pos, std::uint32_t colour,
-               const std::string& text) {
-  // Whole pixels keep glyphs sharp and the output independent of sub-pixel layout noise.
+namespace {
+// Whole pixels keep glyphs sharp and the output independent of sub-pixel layout noise.
+void add_text(ImDrawList* dl, ImFont* font, float px, ImVec2 pos, std::uint32_t colour,
+              const std::string& text) {
   dl->AddText(font_or_current(font), px, ImVec2(std::round(pos.x), std::round(pos.y)), colour,
               text.c_str(), text.c_str() + text.size());
+}
+}  // namespace
+
+void draw_text(ImDrawList* dl, ImFont* font, float px, ImVec2 pos, std::uint32_t colour,
+               const std::string& text) {
+  record_text(*dl, font_or_current(font), px, ImVec2(std::round(pos.x), std::round(pos.y)), colour,
+              text, false);
+  add_text(dl, font, px, pos, colour, text);
 }
 
 void draw_text_vertical(ImDrawList* dl, ImFont* font, float px, ImVec2 centre,
@@ -175,9 +186,10 @@ void draw_text_vertical(ImDrawList* dl, ImFont* font, float px, ImVec2 centre,
   const ImVec2 sz = text_size(font, px, text);
   const ImVec2 origin(std::round(dl->GetClipRectMin().x + 2.0f), std::round(dl->GetClipRectMin().y + 2.0f));
   const int first = dl->VtxBuffer.Size;
-  draw_text(dl, font, px, origin, colour, text);
+  add_text(dl, font, px, origin, colour, text);
   const ImVec2 from(origin.x + std::round(sz.x * 0.5f), origin.y + std::round(sz.y * 0.5f));
   const ImVec2 to(std::round(centre.x), std::round(centre.y));
+  record_text(*dl, font_or_current(font), px, to, colour, text, true);
   for (int i = first; i < dl->VtxBuffer.Size; ++i) {  // rotate by -90 degrees, then move
     ImVec2& p = dl->VtxBuffer[i].pos;
     const float dx = p.x - from.x, dy = p.y - from.y;

@@ -5,6 +5,8 @@
 #include <future>
 #include <memory>
 
+#include "render/figure_svg.hpp"
+
 namespace merge::render {
 
 PlotStyle make_style(const OffscreenContext& ctx) { return ctx.style(); }
@@ -60,6 +62,22 @@ bool render_to_files(OffscreenContext& ctx, const FigureData& data,
     if (out != nullptr) out->push_back(p.figure);
   }
   if (!ok) return false;
+  return true;
+}
+
+bool render_svg_files(OffscreenContext& ctx, const FigureData& data,
+                      const std::vector<FigureKind>& kinds, const std::string& dir, std::string* error) {
+  std::vector<FigureKind> list = kinds;
+  if (list.empty()) list.assign(std::begin(kAllFigures), std::end(kAllFigures));
+  const PlotStyle style = make_style(ctx);
+  const std::string stem = data.scenario.empty() ? std::string("figure") : data.scenario;
+  for (FigureKind k : list) {
+    if (!figure_available(k, data)) continue;
+    std::string svg;
+    ctx.render([&](ImDrawList*, float w, float h) { svg = figure_svg(k, data, style, {}, ImVec2(w, h)); });
+    const auto path = std::filesystem::path(dir) / (stem + "_" + figure_name(k) + ".svg");
+    if (!write_text_atomically(path, svg, error)) return false;
+  }
   return true;
 }
 

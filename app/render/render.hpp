@@ -1,5 +1,6 @@
 #pragma once
 // From FigureData to PNG files: one OffscreenContext, one frame set per figure.
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -29,6 +30,15 @@ struct RenderedFigure {
 bool render_to_files(OffscreenContext& ctx, const FigureData& data,
                      const std::vector<FigureKind>& kinds, const std::string& dir,
                      std::vector<RenderedFigure>* out, std::string* error);
+
+/// Writes `text` to `path` through a temporary file in the same folder and a rename: the file is
+/// whole or untouched. Returns false and sets *error on failure.
+bool write_text_atomically(const std::filesystem::path& path, const std::string& text, std::string* error);
+
+/// Writes the available figures of `kinds` (all when empty) as SVG, DIR/<scenario>_<figure>.svg,
+/// at the context's size (figure_svg.hpp). Returns false and sets *error on the first failure.
+bool render_svg_files(OffscreenContext& ctx, const FigureData& data,
+                      const std::vector<FigureKind>& kinds, const std::string& dir, std::string* error);
 
 /// One scenario's section of the report.
 struct ReportSection {

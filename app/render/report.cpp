@@ -61,11 +61,18 @@ bool write_report(const std::string& dir, const std::vector<ReportSection>& sect
       o << "### " << figure_title(f.kind) << "\n\n![" << figure_title(f.kind) << "](" << f.file
         << ")\n\n";
   }
-  const std::filesystem::path path = std::filesystem::path(dir) / "report.md";
-  const std::filesystem::path tmp = std::filesystem::path(dir) / ".report.md.tmp";
+  return write_text_atomically(std::filesystem::path(dir) / "report.md", o.str(), error);
+}
+
+bool write_text_atomically(const std::filesystem::path& path, const std::string& text, std::string* error) {
+  std::string name = path.filename().string();
+  name.insert(0, 1, '.');
+  name.append(".tmp");
+  std::filesystem::path tmp = path;
+  tmp.replace_filename(name);
   {
     std::ofstream f(tmp, std::ios::binary);
-    f << o.str();
+    f << text;
     if (!f) {
       if (error != nullptr) *error = "cannot write " + tmp.string();
       return false;

@@ -1,7 +1,9 @@
-// Export from a figure in the GUI: the PNG is the figure as on screen (its size), the CSV holds
-// the data the figure shows (the DMDP ego's every sample).
+// Export from a figure in the GUI: the PNG is the figure as on screen (its size), the SVG the
+// same figure as vectors at that size, the CSV holds the data the figure shows (the DMDP ego's
+// every sample).
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <sstream>
 
@@ -15,7 +17,7 @@ using namespace merge_test;
 TEST(GuiFigureExport, PngIsTheFigureOnScreenAndCsvItsData) {
   const std::string dir = temp_dir("figexport");
   const std::string body = "open " + write_light(dir) + "\nwait_idle 300\n"
-                           "click_item \"Export PNG + CSV\"\nwait 3\n"
+                           "click_item \"Export PNG, SVG + CSV\"\nwait 3\n"
                            "assert_state status contains \"paper_scenario2_position.png\"\n";
   gui::AppState::Rect fig{};
   std::vector<double> t, l;
@@ -30,6 +32,14 @@ TEST(GuiFigureExport, PngIsTheFigureOnScreenAndCsvItsData) {
   ASSERT_TRUE(render::read_png(dir + "/paper_scenario2_position.png", &png, &err)) << err;
   EXPECT_NEAR(png.width, fig.max.x - fig.min.x, 1.0);
   EXPECT_NEAR(png.height, fig.max.y - fig.min.y, 1.0);
+  const std::string svg = read_text(dir + "/paper_scenario2_position.svg");
+  char size[96];
+  std::snprintf(size, sizeof size, "width=\"%g\" height=\"%g\"", std::round(fig.max.x - fig.min.x),
+                std::round(fig.max.y - fig.min.y));
+  EXPECT_NE(svg.find(size), std::string::npos) << size;
+  EXPECT_NE(svg.find("Position over time"), std::string::npos);
+  EXPECT_NE(svg.find(">ego (DMDP)</text>"), std::string::npos);  // the legend
+  EXPECT_EQ(svg.rfind("</svg>\n"), svg.size() - 7);
   std::stringstream csv(read_text(dir + "/paper_scenario2_position.csv"));
   std::string line;
   std::getline(csv, line);

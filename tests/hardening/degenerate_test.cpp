@@ -311,11 +311,18 @@ TEST(NoNaN, FiguresOfAnInfeasibleScenario) {
   TempDir dir("figures");
   merge::scenario::save_scenario(s, dir.path / "s.json");
   const std::string err = (dir.path / "err.txt").string();
-  ASSERT_EQ(run_cli("render " + (dir.path / "s.json").string() + " --size 480x270 --out " +
+  ASSERT_EQ(run_cli("render " + (dir.path / "s.json").string() + " --size 480x270 --svg --out " +
                         (dir.path / "out").string(), "/dev/null", err), 0) << slurp(err);
   EXPECT_FALSE(text_has_non_finite(slurp(dir.path / "out" / "report.md")));
   int pngs = 0;
-  for (const auto& e : fs::directory_iterator(dir.path / "out")) pngs += e.path().extension() == ".png";
+  for (const auto& e : fs::directory_iterator(dir.path / "out")) {
+    if (e.path().extension() != ".png") continue;
+    ++pngs;
+    fs::path svg = e.path();
+    svg.replace_extension(".svg");  // each figure also as SVG, every number finite
+    ASSERT_TRUE(fs::exists(svg)) << svg;
+    EXPECT_FALSE(text_has_non_finite(slurp(svg))) << svg;
+  }
   EXPECT_GE(pngs, 5);  // the value map needs a feasible plan; without one it is left out
   ASSERT_EQ(run_cli("simulate " + (dir.path / "s.json").string() + " --out " +
                         (dir.path / "run.csv").string(), (dir.path / "m.json").string(), err), 0);
