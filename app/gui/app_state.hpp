@@ -169,7 +169,7 @@ struct ExportJob {
   std::string status;
 };
 
-enum class Modal { kNone, kError, kOpen, kSaveAs, kQuit, kRecover };
+enum class Modal { kNone, kError, kOpen, kSaveAs, kQuit, kRecover, kCompare };
 
 /// A press on a speed-limit point: it moves only once the mouse has left the press by a few px.
 struct SpeedLimitDrag {
@@ -204,6 +204,7 @@ struct PinnedResult {
   std::uint64_t serial = 0;     // bumped on every pin
   bool active = false;
   render::FigureData a;         // the pinned figure data (no value map)
+  std::string source;           // what A is: "the current result" or a file's name
   render::FigureData shown;     // the current result with A's egos appended as ghosts (cached)
   std::uint64_t shown_key = 0;  // what `shown` was built from
 };
@@ -304,6 +305,8 @@ struct AppState {
   VehicleDrag figure_drag;
   render::FigureView figure_view_before;  // the figure's view at the press, restored at the release
   PinnedResult pin;
+  std::unique_ptr<PlanWorker> compare_worker;  // plans the file compared with (pin.cpp)
+  std::string compare_path;
   SweepSpec sweep_spec;               // the Sweep tab's field and range
   std::unique_ptr<SweepJob> sweep;    // the running or last sweep
   int sweep_metric = 0;               // the metric plotted
@@ -359,6 +362,8 @@ std::string fresh_vehicle_id(const scenario::Scenario& s);
 bool write_atomic(const std::string& path, const std::string& text, std::string* error,
                   const std::function<void(std::size_t)>& chunk = {});
 bool open_file(AppState& app, const std::string& path);  // errors go to the error modal
+/// The error dialog with `title` and the full `text` (the status bar says `title`).
+void show_error(AppState& app, const std::string& title, const std::string& text);
 bool save_file(AppState& app, const std::string& path);  // "" = doc.path (Save As if none)
 void add_recent(AppState& app, const std::string& path);
 void load_state(AppState& app);        // recent files, the speed unit, autosave offer
@@ -388,6 +393,11 @@ void track(AppState& app, const std::string& name);
 // ---- A/B comparison (pin.cpp) ------------------------------------------------------------------
 
 void pin_result(AppState& app);  // the current result becomes A
+/// Plans the scenario file `path` in the background; its complete result becomes A (errors in
+/// the error dialog, naming the file). The document is not touched.
+bool compare_with_file(AppState& app, const std::string& path);
+/// Takes the comparison file's result when it is ready (every frame).
+void poll_compare(AppState& app);
 void unpin(AppState& app);
 /// The figure data the figures draw: the current result, plus A's egos as ghosts when pinned.
 const render::FigureData* display_figures(AppState& app);

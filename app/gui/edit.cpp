@@ -51,6 +51,7 @@ AppState::~AppState() {
 
 void begin_frame(AppState& app) {
   poll_worker(app);
+  poll_compare(app);
   app.draft = app.doc.scenario;
 }
 
@@ -219,7 +220,7 @@ void poll_worker(AppState& app) {
 }
 
 bool plan_idle(const AppState& app) {
-  if (app.plan_pending || app.worker->busy()) return false;
+  if (app.plan_pending || app.worker->busy() || app.compare_worker) return false;
   return (app.result && app.result->generation == app.generation) ||
          (app.cancelled && app.planned_generation == app.generation);
 }

@@ -43,13 +43,14 @@ void save_recent(const AppState& app) {
   write_atomic(recent_path(app), text, &err);
 }
 
+}  // namespace
+
 void show_error(AppState& app, const std::string& title, const std::string& text) {
   app.error_title = title;
   app.error_text = text;
   app.modal = Modal::kError;
   app.status = title;
 }
-}  // namespace
 
 std::string default_state_dir() {
   if (const char* d = std::getenv("MERGE_STUDIO_STATE_DIR"); d != nullptr && *d != '\0')

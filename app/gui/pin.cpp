@@ -1,8 +1,12 @@
 // A/B comparison: a result pinned as "A" stays on screen while the scenario is edited; every
 // figure draws A's egos faint and dashed under the current ones, and the Metrics tab gives A's
-// values and the differences (current minus A).
+// values and the differences (current minus A). A is the current result, or another scenario
+// file's, planned in the background by a worker of its own.
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
+
+#include "merge/scenario/scenario_io.hpp"
 
 #include "ui_internal.hpp"
 
@@ -28,20 +32,60 @@ std::string delta_text(const std::string& now, const std::string& a) {
 
 }  // namespace
 
-void pin_result(AppState& app) {
-  const render::FigureData* d = ui::figures(app);
-  if (d == nullptr) return;
-  app.pin.a = *d;
+namespace {
+
+void pin_figures(AppState& app, const render::FigureData& d, const std::string& source) {
+  app.pin.a = d;
   app.pin.a.value_map = {};  // not drawn for A: a plan's map is not a comparison
   app.pin.a.has_value_map = false;
   app.pin.active = true;
+  app.pin.source = source;
   ++app.pin.serial;
+}
+
+}  // namespace
+
+void pin_result(AppState& app) {
+  const render::FigureData* d = ui::figures(app);
+  if (d == nullptr) return;
+  pin_figures(app, *d, "the current result");
   app.status = "Pinned the current result as A";
 }
 
 void unpin(AppState& app) {
-  app.pin = PinnedResult{0, false, {}, {}};
+  app.pin = PinnedResult{};
+  app.compare_worker.reset();
   app.status = "Unpinned A";
+}
+
+bool compare_with_file(AppState& app, const std::string& path) {
+  try {
+    const scenario::Scenario s = scenario::load_scenario(path);
+    scenario::validate_scenario(s, path);
+    app.compare_worker = std::make_unique<PlanWorker>();
+    app.compare_worker->submit(s, 1, /*value_map=*/false);
+    app.compare_path = path;
+    app.status = "Planning " + path + " to compare with...";
+    return true;
+  } catch (const std::exception& e) {
+    show_error(app, "Cannot compare with the scenario", e.what());
+  }
+  return false;
+}
+
+void poll_compare(AppState& app) {
+  if (!app.compare_worker) return;
+  app.compare_worker->take_partial();  // only the complete result is pinned
+  std::optional<PlanOutcome> r = app.compare_worker->take();
+  if (!r) return;
+  app.compare_worker.reset();
+  const std::string name = std::filesystem::path(app.compare_path).filename().string();
+  if (!r->ok) {
+    show_error(app, "Cannot compare with the scenario", app.compare_path + ": " + r->error);
+    return;
+  }
+  pin_figures(app, r->figures, name);
+  app.status = "Pinned " + name + " as A";
 }
 
 const render::FigureData* display_figures(AppState& app) {

@@ -107,6 +107,7 @@ nlohmann::json state_value(const AppState& app, const std::string& key) {
   if (key == "path_input") return app.path_input;
   if (key == "hover") return app.hover_text;
   if (key == "pinned") return app.pin.active;
+  if (key == "pinned_source") return app.pin.source;
   if (key == "sweep_points") return app.sweep ? app.sweep->points().size() : 0;
   if (key == "plan_ok") return app.result && app.result->ok;
   if (key == "plan_error") return app.result ? app.result->error : std::string();
@@ -391,6 +392,7 @@ struct ScriptCommands {
 
   // ---- the document ----
   static void open(ScriptRunner&, AppState& app, const Tokens& t) { open_file(app, t[1]); }
+  static void compare_file(ScriptRunner&, AppState& app, const Tokens& t) { compare_with_file(app, t[1]); }
   static void save(ScriptRunner&, AppState& app, const Tokens& t) {
     save_file(app, t.size() > 1 ? t[1] : "");
   }
@@ -499,7 +501,7 @@ const std::vector<ScriptCommands::Entry>& ScriptCommands::table() {
       {"drag_data", 5, drag_data}, {"scroll", 3, scroll},        {"scroll_item", 2, scroll_item},
       {"key", 1, key},             {"type", 1, type},            {"wait", 0, wait},
       {"sleep", 1, sleep},         {"wait_idle", 0, wait_until}, {"wait_export", 0, wait_until},
-      {"screenshot", 1, screenshot}, {"open", 1, open},          {"save", 0, save},
+      {"screenshot", 1, screenshot}, {"open", 1, open}, {"compare", 1, compare_file},          {"save", 0, save},
       {"new", 0, new_doc},         {"undo", 0, undo_cmd},        {"redo", 0, redo_cmd},
       {"set", 2, set},             {"presentation", 0, presentation}, {"play", 0, play},
       {"pause", 0, play},          {"seek", 1, seek},            {"ui_scale", 1, ui_scale},

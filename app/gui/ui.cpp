@@ -43,9 +43,9 @@ std::string file_label(const AppState& app) {
 
 void do_new(AppState& app) { set_document(app, default_scenario(), "", false); }
 
-void start_open(AppState& app) {
+void start_open(AppState& app, Modal m = Modal::kOpen) {
   app.path_input = app.doc.path.empty() ? (fs::current_path() / "").string() : app.doc.path;
-  app.modal = Modal::kOpen;
+  app.modal = m;
 }
 // Save as proposes a file that does not exist yet, next to the open one ("<name>-copy.json"),
 // never the open file itself: Enter alone cannot overwrite anything.
@@ -123,6 +123,8 @@ void menu(AppState& app) {
         if (ImGui::MenuItem(r.c_str())) open_file(app, r);
       ImGui::EndMenu();
     }
+    if (ImGui::MenuItem("Compare with file...")) start_open(app, Modal::kCompare);
+    track(app, "Compare with file...");
     if (ImGui::MenuItem("Save", "Ctrl+S")) save_file(app, "");
     if (ImGui::MenuItem("Save as...", "Ctrl+Shift+S")) start_save_as(app);
     ImGui::Separator();
@@ -227,7 +229,7 @@ void status_bar(AppState& app, float y, float h) {
 }
 
 // The JSON files next to the typed path (a double-click opens one), and the recent files.
-void file_list(AppState& app, bool save) {
+void file_list(AppState& app, bool save, bool compare) {
   fs::path dir = fs::path(app.path_input);
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) dir = dir.parent_path();
@@ -250,7 +252,8 @@ void file_list(AppState& app, bool save) {
         app.path_input = is_dir ? (p / "").string() : p.string();
         if (!is_dir && !save && ImGui::IsMouseDoubleClicked(0)) {
           ImGui::CloseCurrentPopup();
-          open_file(app, p.string());
+          if (compare) compare_with_file(app, p.string());
+          else open_file(app, p.string());
         }
       }
       track(app, "file:" + name);
@@ -267,7 +270,7 @@ void file_list(AppState& app, bool save) {
 }
 
 // Open / Save / Replace and Cancel; saving over an existing file takes a second, deliberate press.
-void dialog_buttons(AppState& app, bool save, bool enter) {
+void dialog_buttons(AppState& app, bool save, bool compare, bool enter) {
   std::error_code ec;
   bool go = enter;
   const bool replaces = save && fs::is_regular_file(app.path_input, ec);
@@ -279,7 +282,7 @@ void dialog_buttons(AppState& app, bool save, bool enter) {
                            : "Replace overwrites it after a second press.");
     ImGui::PopStyleColor();
   }
-  if (ui::button(app, save ? (replaces ? "Replace##dlg" : "Save##dlg") : "Open##dlg",
+  if (ui::button(app, save ? (replaces ? "Replace##dlg" : "Save##dlg") : compare ? "Compare##dlg" : "Open##dlg",
                  ImVec2(120 * app.ui_scale, 0)))
     go = true;
   if (go && replaces && app.replace_armed != app.path_input) {
@@ -294,10 +297,11 @@ void dialog_buttons(AppState& app, bool save, bool enter) {
   ImGui::CloseCurrentPopup();
   const std::string p = app.path_input;
   if (save) save_file(app, p);
+  else if (compare) compare_with_file(app, p);
   else open_file(app, p);
 }
 
-void path_dialog(AppState& app, const char* title, bool save) {
+void path_dialog(AppState& app, const char* title, bool save, bool compare = false) {
   ImGui::SetNextWindowSize(ImVec2(640 * app.ui_scale, 0), ImGuiCond_Appearing);
   if (!ImGui::BeginPopupModal(title, nullptr,
                               ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_AlwaysAutoResize))
@@ -308,8 +312,8 @@ void path_dialog(AppState& app, const char* title, bool save) {
   if (ImGui::IsWindowAppearing()) ImGui::SetKeyboardFocusHere();
   const bool enter = ImGui::InputText("##path", &app.path_input, ImGuiInputTextFlags_EnterReturnsTrue);
   track(app, "Path");
-  file_list(app, save);
-  dialog_buttons(app, save, enter);
+  file_list(app, save, compare);
+  dialog_buttons(app, save, compare, enter);
   ImGui::EndPopup();
 }
 
@@ -321,7 +325,7 @@ void modals(AppState& app) {
     else app.quit_now = true;
   }
   static const char* kTitles[] = {"", "Error", "Open scenario", "Save scenario as",
-                                  "Unsaved changes", "Recover unsaved work?"};
+                                  "Unsaved changes", "Recover unsaved work?", "Compare with scenario"};
   if (app.modal != Modal::kNone) {
     ImGui::OpenPopup(kTitles[static_cast<int>(app.modal)]);
     app.modal = Modal::kNone;
@@ -346,6 +350,8 @@ void modals(AppState& app) {
   path_dialog(app, "Open scenario", false);
   ImGui::SetNextWindowPos(centre, ImGuiCond_Appearing, ImVec2(0.5f, 0.5f));
   path_dialog(app, "Save scenario as", true);
+  ImGui::SetNextWindowPos(centre, ImGuiCond_Appearing, ImVec2(0.5f, 0.5f));
+  path_dialog(app, "Compare with scenario", false, true);
   ImGui::SetNextWindowPos(centre, ImGuiCond_Appearing, ImVec2(0.5f, 0.5f));
   if (ImGui::BeginPopupModal("Unsaved changes", nullptr,
                              ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoSavedSettings)) {

@@ -305,6 +305,7 @@ void view_metrics(AppState& app) {
   const render::MetricTable t =
       app.pin.active ? compared_metrics(d->metrics, app.pin.a.metrics) : d->metrics;
   ImGui::Text("%s", d->description.c_str());
+  if (app.pin.active) ImGui::Text("A: %s (%s)", app.pin.source.c_str(), app.pin.a.scenario.c_str());
   if (ImGui::BeginTable("##metrics", 1 + static_cast<int>(t.columns.size()),
                         ImGuiTableFlags_Borders | ImGuiTableFlags_RowBg)) {
     ImGui::TableSetupColumn("metric");
