@@ -9,24 +9,13 @@
 #include <string>
 #include <vector>
 
-#include "app_state.hpp"
-#include "gui.hpp"
-#include "merge/scenario/scenario_io.hpp"
+#include "script_fixture.hpp"
 
 namespace fs = std::filesystem;
 using namespace merge;
+using merge_test::kSource;
 
 namespace {
-
-const std::string kSource = MERGE_SOURCE_DIR;
-
-std::string temp_dir() {
-  std::string t = "/tmp/merge_gui_traffic_XXXXXX";
-  std::vector<char> b(t.begin(), t.end());
-  b.push_back('\0');
-  const char* d = mkdtemp(b.data());
-  return d != nullptr ? std::string(d) : std::string("/tmp");
-}
 
 /// The paper's scenario 1 with a shorter horizon and run, so that a SUMO run takes seconds.
 std::string write_light_scenario1(const std::string& dir) {
@@ -38,15 +27,11 @@ std::string write_light_scenario1(const std::string& dir) {
   return p;
 }
 
+// The traffic panel is tall: a 1280x900 window shows all of it.
 int run_script(const std::string& script, const std::string& state,
                const std::function<void(gui::AppState&)>& on_exit) {
-  gui::GuiOptions o;
-  o.offscreen = true;
-  o.script = script;
-  o.width = 1280;
+  gui::GuiOptions o = merge_test::script_options(script, state);
   o.height = 900;
-  o.state_dir = state;
-  o.autosave_interval_s = 1000;
   return gui::run_offscreen(o, on_exit);
 }
 
@@ -56,7 +41,7 @@ TEST(GuiTraffic, SwitchToSumoEditFlowAndSeedUndoRunAndSave) {
 #ifndef MERGE_TEST_WITH_SUMO
   GTEST_SKIP() << "built without SUMO (install sumo and sumo-tools, then configure again)";
 #endif
-  const std::string dir = temp_dir();
+  const std::string dir = merge_test::temp_dir("traffic");
   const std::string scn = write_light_scenario1(dir), out = dir + "/saved.json";
   const std::string script = dir + "/traffic.script";
   std::ofstream(script)
