@@ -368,10 +368,17 @@ RoadFrame road_frame(AppState& app, const scenario::Road& road, ImDrawList* dl, 
   f.x0_m = l_ego_m - f.span_m * 0.45;
   const float W = b.x - a.x, H = b.y - a.y;
   f.ppm = W / f.span_m;
+  // Lanes to scale where the view allows, else about 22 px. The target lane's top sits where the
+  // vehicles' labels (in the upper lane) clear the readout above, and the ramp, its gap and the
+  // ruler fit below; where both cannot hold, the lanes get thinner (down to 10 px).
+  const float overlay_bottom = a.y + 12 + f.fpx * 1.2f * static_cast<float>(readout_lines);
+  const float below_h = 3.0f * f.fpx;
+  const float fit = (b.y - overlay_bottom - below_h - 0.5f * f.fpx) / 3.1f;
   f.lane = std::max(static_cast<float>(3.5 * f.ppm), std::min(22.0f * f.sc, H * 0.16f));
+  f.lane = std::max(10.0f * f.sc, std::min(f.lane, fit));
   f.y_top = a.y + H * 0.5f - f.lane;
-  const float below_readout = a.y + 12 + f.fpx * 1.2f * static_cast<float>(readout_lines + 1);
-  const float lowest = b.y - 2.6f * f.lane - 3.0f * f.fpx;  // ramp, its gap and the ruler fit
+  const float below_readout = overlay_bottom + 0.5f * f.lane + 0.5f * f.fpx;
+  const float lowest = b.y - 2.6f * f.lane - below_h;  // ramp, its gap and the ruler fit
   f.y_top = std::max(f.y_top, std::min(below_readout, lowest));
   f.y_ramp = f.y_top + f.lane;
   f.merge_start_m = road.merge_start_m;
@@ -492,8 +499,10 @@ void draw_vehicles(AppState& app, const RoadFrame& f, const render::FigureData& 
     f.dl->AddRect(p, q, IM_COL32(20, 20, 20, 255), 2, 0, (selected ? 4.0f : 1.5f) * f.sc);
     app.birdseye.cars.push_back({v.id, p, q});  // for selecting and dragging (birdseye_edit.cpp)
     app.items["car:" + v.id] = {p, q, app.frame};
-    f.dl->AddText(f.font, f.fpx, ImVec2(p.x, f.y_top - f.lane * 0.5f - f.fpx * 0.5f),
-                  IM_COL32(255, 255, 255, 255), v.id.c_str());
+    const ImVec2 at(p.x, f.y_top - f.lane * 0.5f - f.fpx * 0.5f);
+    f.dl->AddText(f.font, f.fpx, at, IM_COL32(255, 255, 255, 255), v.id.c_str());
+    const ImVec2 ts = text_size(f, v.id.c_str());
+    app.items["birdseye:label:" + v.id] = {at, ImVec2(at.x + ts.x, at.y + ts.y), app.frame};
   }
 }
 

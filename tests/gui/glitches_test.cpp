@@ -166,32 +166,36 @@ TEST(GuiGlitches, SpeedLimitCanvasKeepsClearOfTheScrollbars) {
   }
 }
 
-// At UI scales 1 and 1.5, in the editor and in presentation mode: every car is wider than tall,
-// and the readout and the zone legend cover neither each other nor the markers and the ruler.
+// At UI scales 1 and 1.5 (1600x900), in the editor and in presentation mode: every car is wider
+// than tall, and the readout and the zone legend cover neither each other nor the vehicles'
+// labels, the markers and the ruler.
 TEST(GuiGlitches, BirdseyeCarsAreLandscapeAndOverlaysLeaveTheLabelsFree) {
   for (const char* scale : {"1", "1.5"}) {
     for (const char* mode : {"", "presentation on\nwait 3\n"}) {
       const std::string dir = temp_dir("overlays");
-      const std::string body = "open " + write_light(dir) + "\nwait_idle 300\nui_scale " + scale +
-                               "\nwait 3\n" + mode + "seek 6\nwait 3\n";
+      write_text(dir + "/t.script", "open " + write_light(dir) + "\nwait_idle 300\nui_scale " + scale +
+                                        "\nwait 3\n" + mode + "seek 6\nwait 3\n");
+      merge::gui::GuiOptions o = script_options(dir + "/t.script", dir + "/state");
+      o.width = 1600;
+      o.height = 900;
       std::vector<merge::gui::BirdseyeState::Car> cars;
       std::map<std::string, Rect> r;
-      ASSERT_EQ(run_script_text(dir, body, [&](merge::gui::AppState& app) {
+      ASSERT_EQ(merge::gui::run_offscreen(o, [&](merge::gui::AppState& app) {
                   cars = app.birdseye.cars;
-                  for (const char* k : {"birdseye:readout", "birdseye:legend", "birdseye:markers",
-                                        "birdseye:ruler"})
-                    r[k] = app.items[k];
+                  for (const auto& [k, v] : app.items)
+                    if (k.rfind("birdseye:", 0) == 0 && v.frame == app.frame) r[k] = v;
                 }),
                 0);
       const std::string what = std::string("scale ") + scale + (*mode ? ", presentation" : "");
       ASSERT_FALSE(cars.empty()) << what;
       for (const auto& c : cars) EXPECT_GT(c.max.x - c.min.x, c.max.y - c.min.y) << what << " " << c.id;
-      for (const char* k : {"birdseye:readout", "birdseye:legend", "birdseye:markers", "birdseye:ruler"})
-        ASSERT_GT(r[k].max.x, r[k].min.x) << what << " " << k;
+      std::vector<std::string> covered = {"birdseye:markers", "birdseye:ruler"};
+      for (const auto& c : cars) covered.push_back("birdseye:label:" + c.id);
+      for (const auto& k : covered) ASSERT_TRUE(r.count(k)) << what << " " << k;
+      for (const char* k : {"birdseye:readout", "birdseye:legend"}) ASSERT_TRUE(r.count(k)) << what << " " << k;
       EXPECT_FALSE(overlap(r["birdseye:readout"], r["birdseye:legend"])) << what;
-      for (const char* o : {"birdseye:readout", "birdseye:legend"})
-        for (const char* l : {"birdseye:markers", "birdseye:ruler"})
-          EXPECT_FALSE(overlap(r[o], r[l])) << what << ": " << o << " over " << l;
+      for (const char* o2 : {"birdseye:readout", "birdseye:legend"})
+        for (const auto& l : covered) EXPECT_FALSE(overlap(r[o2], r[l])) << what << ": " << o2 << " over " << l;
       fs::remove_all(dir);
     }
   }
