@@ -38,6 +38,18 @@ std::string unit_of(const std::string& pointer) {
   return "";
 }
 
+// How a field is shown: speeds (m/s in the file) in the UI's speed unit, the rest in the file's.
+struct ShownUnit {
+  double factor;     // shown = file value * factor
+  std::string unit;  // " [km/h]"
+};
+ShownUnit shown_unit(const AppState& app, const std::string& pointer) {
+  const std::string u = unit_of(pointer);
+  if (u != " [m/s]") return {1.0, u};
+  const SpeedUnit su = speed_unit(app);
+  return {su.factor, std::string(" [") + su.name + "]"};
+}
+
 // The field to sweep, from a list of every numeric field; choosing one proposes its value
 // -/+ 50 % as the range.
 void field_choice(AppState& app, const std::vector<FieldChoice>& fields) {
@@ -62,13 +74,17 @@ void field_choice(AppState& app, const std::vector<FieldChoice>& fields) {
 void range_and_run(AppState& app) {
   SweepSpec& sp = app.sweep_spec;
   const float w = ImGui::GetContentRegionAvail().x * 0.28f;
+  const ShownUnit u = shown_unit(app, sp.pointer);  // typed in the unit shown, kept in the file's
+  double from = sp.from * u.factor, to = sp.to * u.factor;
   ImGui::SetNextItemWidth(w);
-  typed_number(app, "from##sweep", &sp.from, "%.3f");
+  if (typed_number(app, "from##sweep", &from, "%.3f")) sp.from = from / u.factor;
   track(app, "Sweep from");
   ImGui::SameLine();
   ImGui::SetNextItemWidth(w);
-  typed_number(app, "to##sweep", &sp.to, "%.3f");
+  if (typed_number(app, "to##sweep", &to, "%.3f")) sp.to = to / u.factor;
   track(app, "Sweep to");
+  ImGui::SameLine();
+  ImGui::TextUnformatted(u.unit.c_str());
   int_field(app, "Values", &sp.count, 2, kMaxSweepPoints);
   const bool running = app.sweep && !app.sweep->done();
   ImGui::BeginDisabled(sp.pointer.empty() && !running);
@@ -94,15 +110,16 @@ void sweep_plot(AppState& app, const std::vector<SweepPoint>& pts, const SweepMe
   render::PlotStyle st = plot_style(app, false);
   render::PlotCanvas c(ImGui::GetWindowDrawList(), p0, ImVec2(p0.x + size.x, p0.y + size.y), st);
   const std::string& label = app.sweep->spec().label;  // labels with a unit keep theirs
-  c.set_x_label(label + (label.find('[') == std::string::npos ? unit_of(app.sweep->spec().pointer) : ""));
+  const ShownUnit u = shown_unit(app, app.sweep->spec().pointer);
+  c.set_x_label(label + (label.find('[') == std::string::npos ? u.unit : ""));
   c.set_y_label(std::string("DMDP ") + m.name);
   std::vector<double> xs, ys;
   render::DataBounds b;
   for (const auto& p : pts)
     if (p.error.empty() && std::isfinite(m.of(p))) {
-      xs.push_back(p.value);
+      xs.push_back(p.value * u.factor);
       ys.push_back(m.of(p));
-      b.add(p.value, m.of(p));
+      b.add(p.value * u.factor, m.of(p));
     }
   c.begin(b.fit(std::nullopt, std::nullopt, 0.05, 0.1));
   render::SeriesStyle line = st.ego_dmdp;
@@ -112,24 +129,24 @@ void sweep_plot(AppState& app, const std::vector<SweepPoint>& pts, const SweepMe
     c.marker(xs[i], ys[i], render::Marker::kCircle, st.ego_dmdp.colour, 5.0f);
   for (const auto& p : pts)
     if (p.unsafe && std::isfinite(m.of(p)))
-      c.marker(p.value, m.of(p), st.unsafe.marker, st.unsafe.colour, st.unsafe.marker_px);
+      c.marker(p.value * u.factor, m.of(p), st.unsafe.marker, st.unsafe.colour, st.unsafe.marker_px);
   const render::AxisMap map = c.map();
   c.end();
   app.plots["sweep"] = map;
   for (std::size_t i = 0; i < pts.size(); ++i) {  // each point, for scripts: "sweep point:I"
     if (!std::isfinite(m.of(pts[i]))) continue;
-    const ImVec2 q = map.to_pixel(pts[i].value, m.of(pts[i]));
+    const ImVec2 q = map.to_pixel(pts[i].value * u.factor, m.of(pts[i]));
     app.items["sweep point:" + std::to_string(i)] = {ImVec2(q.x - 2, q.y - 2), ImVec2(q.x + 2, q.y + 2),
                                                     app.frame};
   }
   if (!clicked) return;
   for (const auto& p : pts) {  // the variant nearest the click, within 12 px
-    const ImVec2 q = map.to_pixel(p.value, m.of(p));
+    const ImVec2 q = map.to_pixel(p.value * u.factor, m.of(p));
     const ImVec2 mp = ImGui::GetIO().MousePos;
     if (!std::isfinite(m.of(p)) || std::hypot(q.x - mp.x, q.y - mp.y) > 12 * app.ui_scale) continue;
     const scenario::Scenario v = sweep_variant(app.doc.scenario, app.sweep->spec().pointer, p.value);
     apply_edit(app, [&](scenario::Scenario& s) { s = v; });
-    app.status = "Opened the variant " + app.sweep->spec().label + " = " + fmt("%.4g", p.value);
+    app.status = "Opened the variant " + app.sweep->spec().label + " = " + fmt("%.4g", p.value * u.factor) + u.unit;
     break;
   }
 }
@@ -149,8 +166,10 @@ void panel_sweep(AppState& app) {
   if (!app.sweep) return;
   const std::vector<SweepPoint> pts = app.sweep->points();
   sweep_plot(app, pts, kMetrics[static_cast<std::size_t>(std::clamp(app.sweep_metric, 0, 4))]);
+  const ShownUnit u = shown_unit(app, app.sweep->spec().pointer);
   for (const auto& p : pts)
-    if (!p.error.empty()) ImGui::TextWrapped("%.4g: %s", p.value, p.error.c_str());
+    if (!p.error.empty())
+      ImGui::TextWrapped("%.4g%s: %s", p.value * u.factor, u.unit.c_str(), p.error.c_str());
 }
 
 }  // namespace merge::gui::ui

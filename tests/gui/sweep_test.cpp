@@ -30,29 +30,30 @@ TEST(GuiSweep, SweepInTheGuiMatchesRunsOfTheVariantsAndOpensOne) {
   auto typed = [](const std::string& item, const std::string& text) {
     return type_into(item, text) + "key enter\n";
   };
-  // Two values of the ego speed (the light scenario is at 20 m/s), then a click on the second
-  // point opens that variant.
+  // Two values of the ego speed (the light scenario is at 20 m/s), typed in the UI's unit (km/h:
+  // 57.6 and 86.4 are 16 and 24 m/s), then a click on the second point opens that variant.
   const std::string body = "open " + write_light(dir) + "\nwait_idle 300\n"
                            "click_item tab:Sweep\nwait 2\n"
                            "click_item \"sweep field:/ego/v_mps\"\nwait 2\n" +
-                           typed("Sweep from", "16") + typed("Sweep to", "24") +
+                           typed("Sweep from", "57.6") + typed("Sweep to", "86.4") +
                            typed("Values/input", "2") +
                            "click_item \"Run sweep\"\nwait 2\n"
                            "wait_idle 600\n"
                            "assert_state sweep_points == 2\n"
                            "assert_state undo == 0\n"  // a sweep edits nothing
                            "wait 2\nclick_item \"sweep point:1\"\nwait 2\n"
-                           "assert_model /ego/v_mps == 24\n"
-                           "assert_state undo == 1\n";
+                           "assert_model /ego/v_mps ~ 24 1e-9\n"
+                           "assert_state undo == 1\n"
+                           "assert_state status contains \"= 86.4 [km/h]\"\n";
   std::vector<gui::SweepPoint> pts;
   ASSERT_EQ(run_script_text(dir, body, [&](gui::AppState& app) { pts = app.sweep->points(); }), 0);
   ASSERT_EQ(pts.size(), 2u);
-  EXPECT_DOUBLE_EQ(pts[0].value, 16.0);
-  EXPECT_DOUBLE_EQ(pts[1].value, 24.0);
+  EXPECT_NEAR(pts[0].value, 16.0, 1e-9);  // the file's unit, m/s
+  EXPECT_NEAR(pts[1].value, 24.0, 1e-9);
   const scenario::Scenario base = light_scenario();
   for (const auto& p : pts) {  // each point is the closed loop of its variant
     scenario::Scenario v = base;
-    v.ego.v_mps = p.value;
+    v.ego.v_mps = p.value;  // the variant the GUI ran
     const sim::Run run = study::run_planner(v, study::planner_of(v));
     const sim::Metrics m = sim::compute_metrics(run, v);
     EXPECT_EQ(p.merged, m.merged) << p.value;
