@@ -102,12 +102,13 @@ void seed_and_time(AppState& app, scenario::TrafficSpec& t) {
 void speeds(AppState& app, scenario::TrafficSpec& t) {
   auto& sp = t.speed;
   const bool a = speed(app, "Mean speed", &sp.mean_mps, 50);
-  const bool b = num(app, "Speed dev. [m/s]", &sp.dev_mps, 0, 10, "%.2f");
+  const bool b = speed(app, "Speed dev.", &sp.dev_mps, 10);  // in the UI's speed unit too
   if (a || b) {
     sp.min_mps = std::max(0.0, sp.mean_mps - 3.0 * sp.dev_mps);
     sp.max_mps = sp.mean_mps + 3.0 * sp.dev_mps;
   }
-  ImGui::TextDisabled("   cut to [%.1f, %.1f] m/s", sp.min_mps, sp.max_mps);
+  const SpeedUnit u = speed_unit(app);
+  ImGui::TextDisabled("   cut to [%.1f, %.1f] %s", sp.min_mps * u.factor, sp.max_mps * u.factor, u.name);
 }
 
 void car_following(AppState& app, scenario::TrafficSpec& t) {
