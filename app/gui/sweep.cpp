@@ -29,12 +29,16 @@ scenario::Scenario sweep_variant(const scenario::Scenario& base, const std::stri
 
 namespace {
 
-SweepPoint run_variant(const scenario::Scenario& base, const std::string& pointer, double value) {
+// One variant's DMDP closed loop, planned with `planner` (kept from point to point: no warm-up).
+SweepPoint run_variant(const scenario::Scenario& base, const std::string& pointer, double value,
+                       dmdp::Planner& planner) {
   SweepPoint pt;
   pt.value = value;
   try {
     const scenario::Scenario s = sweep_variant(base, pointer, value);
-    const sim::Run run = study::run_planner(s, study::planner_of(s));
+    sim::SimOptions o;
+    o.dmdp_planner = &planner;
+    const sim::Run run = study::run_planner(s, study::planner_of(s), o);
     if (!run.error.empty()) pt.error = run.error;
     const sim::Metrics m = sim::compute_metrics(run, s);
     pt.merged = m.merged;
@@ -65,9 +69,10 @@ std::vector<SweepPoint> SweepJob::points() const {
 }
 
 void SweepJob::run() {
+  dmdp::Planner planner;
   for (double v : sweep_values(spec_)) {
     if (cancel_.load()) break;
-    SweepPoint pt = run_variant(base_, spec_.pointer, v);
+    SweepPoint pt = run_variant(base_, spec_.pointer, v, planner);
     std::lock_guard<std::mutex> lock(mu_);
     points_.push_back(std::move(pt));
   }

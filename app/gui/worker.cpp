@@ -151,6 +151,7 @@ std::vector<sim::Run> JobRunner::closed_loops() {
   std::optional<sim::Run> idm_run;
   auto last = Clock::now();
   sim::SimOptions hooks;
+  hooks.dmdp_planner = &w.planner_;  // its buffers stay allocated from job to job: no warm-up
   hooks.on_plan = [&](const sim::StepRecord& r, const dmdp::Problem&, const dmdp::PlanResult&) {
     check();
     w.set_progress("closed loops", r.t_s, r.states);

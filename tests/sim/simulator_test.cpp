@@ -298,3 +298,28 @@ TEST(Simulator, ReusedPlannerEqualsFreshPlannersOverAClosedLoop) {
     EXPECT_EQ(differ, 0) << "of " << plans / 2 << " re-plans compared";
   }
 }
+
+// A planner shared by successive runs (the editor's re-runs) plans exactly what a run's own
+// planner does, whatever it planned before: every step's state and decision bit for bit, for
+// the safe and the paper models.
+TEST(Simulator, ASharedPlannerGivesTheSameRunsAsAFreshOne) {
+  dmdp::Planner shared;
+  for (const char* model : {"safe", "paper"}) {
+    for (const char* name : {"paper_scenario2.json", "paper_scenario1.json"}) {
+      scenario::Scenario s = load(name);
+      s.planner.model = std::string(model) == "safe" ? scenario::PlannerModel::kSafe
+                                                     : scenario::PlannerModel::kPaper;
+      sim::SimOptions with_shared;
+      with_shared.dmdp_planner = &shared;
+      const sim::Run a = sim::simulate(s, with_shared), b = sim::simulate(s);
+      ASSERT_EQ(a.steps.size(), b.steps.size()) << model << " " << name;
+      for (std::size_t i = 0; i < a.steps.size(); ++i) {
+        EXPECT_EQ(a.steps[i].l_m, b.steps[i].l_m) << model << " " << name << " step " << i;
+        EXPECT_EQ(a.steps[i].v_mps, b.steps[i].v_mps) << model << " " << name << " step " << i;
+        EXPECT_EQ(a.steps[i].j_mps3, b.steps[i].j_mps3) << model << " " << name << " step " << i;
+        EXPECT_EQ(a.steps[i].decision, b.steps[i].decision) << model << " " << name << " step " << i;
+      }
+      EXPECT_EQ(a.end, b.end);
+    }
+  }
+}

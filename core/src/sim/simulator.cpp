@@ -182,7 +182,8 @@ struct Choice {
 /// The DMDP ego of the safe model.
 class SafeDmdp {
  public:
-  explicit SafeDmdp(const scenario::Scenario& s) : s_(s) {}
+  SafeDmdp(const scenario::Scenario& s, dmdp::Planner* shared)
+      : s_(s), planner_(shared != nullptr ? *shared : own_) {}
 
   // Plans, chooses the motion to execute (docs/simulation.md, "Which motion is executed") and
   // returns the state one period later; nullopt: the planner refused (run.error says why).
@@ -210,7 +211,8 @@ class SafeDmdp {
                 const std::vector<PredictedVehicle>& pred);
 
   const scenario::Scenario& s_;
-  dmdp::Planner planner_;
+  dmdp::Planner own_;         // unused when a shared planner is given
+  dmdp::Planner& planner_;
   std::optional<CommittedMotion> committed_;
 };
 
@@ -539,9 +541,11 @@ Run simulate(const scenario::Scenario& s, World& world, const SimOptions& option
   st.ego = obs.ego;
   View view(s);
   view.update(world.vehicles(), obs.vehicles);
-  SafeDmdp safe(view.scenario());
-  dmdp::Planner paper_planner;
-  warm_up(view.scenario(), view, st.ego, options.planner, safe, paper_planner);
+  SafeDmdp safe(view.scenario(), options.dmdp_planner);
+  dmdp::Planner own_paper_planner;
+  dmdp::Planner& paper_planner = options.dmdp_planner != nullptr ? *options.dmdp_planner : own_paper_planner;
+  if (options.dmdp_planner == nullptr)
+    warm_up(view.scenario(), view, st.ego, options.planner, safe, paper_planner);
   const long max_steps = static_cast<long>(std::ceil(s.sim.duration_s / T - 1e-9));
 
   for (long k = 0;; ++k) {

@@ -122,6 +122,10 @@ struct SimOptions {
   /// Called after every recorded step with the run so far (valid only during the call; its
   /// last step is the one just recorded). An exception it throws ends the call to simulate.
   std::function<void(const Run&)> on_step;
+  /// The DMDP planner to plan with, whose buffers earlier runs have allocated (an editor's
+  /// re-runs): the run plans no warm-up problems then. nullptr: a planner of the run's own,
+  /// warmed up before the first step. The plans are the same either way; one run at a time.
+  dmdp::Planner* dmdp_planner = nullptr;
 };
 
 /// Every vehicle's state at t = 0, from its behaviour (scenario order): what the planner is
