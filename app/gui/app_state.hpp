@@ -186,6 +186,8 @@ struct VehicleDrag {
   ImVec2 press{0, 0};       // [px] where the button went down
   double value0 = 0;        // what the drag changes, at the press (position [m] or speed [m/s])
   bool moving = false;      // the mouse has left the click slop
+  int speed_change = -1;    // a speed drag: the scripted change whose target speed it sets, or
+                            // -1 the initial speed (the speed that governs the line where pressed)
 };
 
 /// The vehicles drawn in the bird's-eye view in the last frame, and a vehicle being dragged.

@@ -31,11 +31,13 @@ TEST(GuiFigureEdit, ClickSelectsDragMovesAndElsewherePans) {
   fs::remove_all(dir);
 }
 
-TEST(GuiFigureEdit, DraggingAVehiclesVelocityLineChangesItsSpeed) {
+TEST(GuiFigureEdit, DraggingAVehiclesVelocityLineChangesTheSpeedThatGovernsIt) {
   const std::string dir = temp_dir("figspeed");
-  // light.json: v2 starts at 22.22 m/s and is at 26.39 m/s from t = 3.8 s on (1.5 m/s^2 from
-  // t = 1 s); v1 and v3 stay at 22.22 m/s. Dragged up by 2 m/s: its start speed is 24.22 m/s,
-  // in whole km/h (the UI's unit) 87 km/h = 24.17 m/s.
+  // light.json: v2 starts at 22.22 m/s and, by its scripted change from t = 1 s, holds 26.39 m/s
+  // from t = 3.8 s on; v1 and v3 keep 22.22 m/s. Dragged up by 2 m/s at t = 8 s, v2's change
+  // targets 28.39 m/s, in whole km/h (the UI's unit) 102 km/h = 28.33 m/s; its start speed stays.
+  // At t = 5 s v1's and v3's lines coincide: the one drawn last, on top, is taken (v3); its
+  // initial speed, 24.22 m/s -> 87 km/h = 24.17 m/s.
   const std::string body = "open " + write_light(dir) + "\nwait_idle 300\n"
                            "click_item tab:Velocity\nwait 3\n"
                            "click_data figure:velocity 8 26.39\nwait 2\n"
@@ -43,12 +45,17 @@ TEST(GuiFigureEdit, DraggingAVehiclesVelocityLineChangesItsSpeed) {
                            "assert_state undo == 0\n"
                            "drag_data figure:velocity 8 26.39 8 28.39 10\nwait 2\n"
                            "assert_state undo == 1\n"
-                           "assert_model /vehicles/1/v_mps > 23.6\n"
-                           "assert_model /vehicles/1/v_mps < 24.8\n"
-                           "assert_model /vehicles/0/v_mps ~ 22.2222222 1e-6\n"
-                           "assert_model /vehicles/2/v_mps ~ 22.2222222 1e-6\n"
+                           "assert_model /vehicles/1/behaviour/changes/0/v_mps > 27.8\n"
+                           "assert_model /vehicles/1/behaviour/changes/0/v_mps < 28.9\n"
+                           "assert_model /vehicles/1/v_mps ~ 22.2222222 1e-6\n"
                            "key ctrl+z\n"
-                           "assert_model /vehicles/1/v_mps ~ 22.2222222 1e-6\n";
+                           "assert_model /vehicles/1/behaviour/changes/0/v_mps ~ 26.3888889 1e-6\n"
+                           "wait_idle 300\n"
+                           "drag_data figure:velocity 5 22.22 5 24.22 10\nwait 2\n"
+                           "assert_state selected_vehicle == 2\n"
+                           "assert_model /vehicles/2/v_mps > 23.6\n"
+                           "assert_model /vehicles/2/v_mps < 24.8\n"
+                           "assert_model /vehicles/0/v_mps ~ 22.2222222 1e-6\n";
   EXPECT_EQ(run_script_text(dir, body), 0);
   fs::remove_all(dir);
 }
