@@ -182,8 +182,7 @@ struct Choice {
 /// The DMDP ego of the safe model.
 class SafeDmdp {
  public:
-  SafeDmdp(const scenario::Scenario& s, dmdp::Planner* shared)
-      : s_(s), planner_(shared != nullptr ? *shared : own_) {}
+  SafeDmdp(const scenario::Scenario& s, dmdp::Planner& planner) : s_(s), planner_(planner) {}
 
   // Plans, chooses the motion to execute (docs/simulation.md, "Which motion is executed") and
   // returns the state one period later; nullopt: the planner refused (run.error says why).
@@ -211,7 +210,6 @@ class SafeDmdp {
                 const std::vector<PredictedVehicle>& pred);
 
   const scenario::Scenario& s_;
-  dmdp::Planner own_;         // unused when a shared planner is given
   dmdp::Planner& planner_;
   std::optional<CommittedMotion> committed_;
 };
@@ -541,11 +539,12 @@ Run simulate(const scenario::Scenario& s, World& world, const SimOptions& option
   st.ego = obs.ego;
   View view(s);
   view.update(world.vehicles(), obs.vehicles);
-  SafeDmdp safe(view.scenario(), options.dmdp_planner);
-  dmdp::Planner own_paper_planner;
-  dmdp::Planner& paper_planner = options.dmdp_planner != nullptr ? *options.dmdp_planner : own_paper_planner;
+  // One planner for the run's DMDP model (safe or paper): the options' or the run's own.
+  dmdp::Planner own_planner;
+  dmdp::Planner& planner = options.dmdp_planner != nullptr ? *options.dmdp_planner : own_planner;
+  SafeDmdp safe(view.scenario(), planner);
   if (options.dmdp_planner == nullptr)
-    warm_up(view.scenario(), view, st.ego, options.planner, safe, paper_planner);
+    warm_up(view.scenario(), view, st.ego, options.planner, safe, planner);
   const long max_steps = static_cast<long>(std::ceil(s.sim.duration_s / T - 1e-9));
 
   for (long k = 0;; ++k) {
@@ -568,7 +567,7 @@ Run simulate(const scenario::Scenario& s, World& world, const SimOptions& option
     r.planned = true;
     std::optional<EgoKinematics> next = st.ego;
     if (world_driver) r.decision = Decision::kWorldDriver;
-    else next = decide(view.scenario(), k, max_steps, r, st, run, options, safe, paper_planner);
+    else next = decide(view.scenario(), k, max_steps, r, st, run, options, safe, planner);
     r.vehicles = obs.vehicles;  // the record holds every vehicle of the world, in its order
     if (!next) {
       run.end = EndReason::kPlannerError;
