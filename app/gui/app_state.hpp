@@ -338,6 +338,11 @@ void request_plan(AppState& app);
 void poll_worker(AppState& app);
 /// The worker is idle and the accepted result is of the current generation (or its job was
 /// cancelled).
+/// [s] the steady clock the UI times itself with (redraws, script waits).
+inline double steady_now_s() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
 bool plan_idle(const AppState& app);
 /// Stops the running job; the last complete result stays, marked cancelled.
 void cancel_plan(AppState& app);

@@ -61,10 +61,6 @@ int prepare_script(ScriptRunner& script, const GuiOptions& o, AppState& app) {
   return 0;
 }
 
-double steady_now_s() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
-
 // One frame at 30 frames/s of simulated time; returns false when the script has finished. The
 // frame is rasterised only when the redraw gate asks for it (the buffer keeps the last one).
 bool run_frame(AppState& app, ScriptRunner& script, int W, int H,

@@ -8,7 +8,6 @@
 #include <imgui_impl_opengl3.h>
 
 #include <algorithm>
-#include <chrono>
 #include <filesystem>
 #include <iostream>
 #include <string>
@@ -138,10 +137,6 @@ void handle_events(GLFWwindow* window, AppState& app, const ScriptRunner& script
     glfwSetWindowShouldClose(window, GLFW_FALSE);
     app.quit_requested = true;
   }
-}
-
-double steady_now_s() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
 // One frame: the script's input, the UI, GL drawing and the buffer swap when the redraw gate

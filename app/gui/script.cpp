@@ -2,7 +2,6 @@
 #include "script.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <fstream>
 #include <iostream>
@@ -15,10 +14,6 @@
 namespace merge::gui {
 
 namespace {
-
-double now_s() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
 
 std::vector<std::string> tokenize(const std::string& line) {
   std::vector<std::string> t;
@@ -364,9 +359,9 @@ struct ScriptCommands {
     for (int i = 0, n = arg_int_or(t, 1, 1); i < n; ++i) r.frames_.push_back(Frame{});
   }
   static void sleep(ScriptRunner& r, AppState&, const Tokens& t) {
-    const double until = now_s() + to_num(t[1]);
+    const double until = steady_now_s() + to_num(t[1]);
     Frame w;
-    w.until = [until](AppState&) { return now_s() >= until; };
+    w.until = [until](AppState&) { return steady_now_s() >= until; };
     w.timeout_s = to_num(t[1]) + 60;
     w.what = "sleep";
     r.frames_.push_back(w);
@@ -501,7 +496,8 @@ const std::vector<ScriptCommands::Entry>& ScriptCommands::table() {
       {"drag_data", 5, drag_data}, {"scroll", 3, scroll},        {"scroll_item", 2, scroll_item},
       {"key", 1, key},             {"type", 1, type},            {"wait", 0, wait},
       {"sleep", 1, sleep},         {"wait_idle", 0, wait_until}, {"wait_export", 0, wait_until},
-      {"screenshot", 1, screenshot}, {"open", 1, open}, {"compare", 1, compare_file},          {"save", 0, save},
+      {"screenshot", 1, screenshot}, {"open", 1, open},          {"save", 0, save},
+      {"compare", 1, compare_file},
       {"new", 0, new_doc},         {"undo", 0, undo_cmd},        {"redo", 0, redo_cmd},
       {"set", 2, set},             {"presentation", 0, presentation}, {"play", 0, play},
       {"pause", 0, play},          {"seek", 1, seek},            {"ui_scale", 1, ui_scale},
@@ -542,7 +538,7 @@ void ScriptRunner::before_frame(AppState& app, ImGuiIO& io) {
       current_ = std::move(frames_.front());
       frames_.pop_front();
       has_current_ = true;
-      wait_started_ = now_s();
+      wait_started_ = steady_now_s();
     }
   }
   // Keys of the previous frame are released.
@@ -584,7 +580,7 @@ void ScriptRunner::after_frame(AppState& app) {
     }
   }
   if (f.until && !f.until(app)) {
-    if (now_s() - wait_started_ > f.timeout_s) {
+    if (steady_now_s() - wait_started_ > f.timeout_s) {
       has_current_ = false;
       fail(f.what + ": timed out after " + std::to_string(f.timeout_s) + " s");
     }
