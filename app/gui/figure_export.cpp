@@ -51,9 +51,8 @@ void export_figure(AppState& app, render::FigureKind k, const std::string& item)
   const auto it = app.items.find(item);
   if (it == app.items.end()) return;
   const ImVec2 size(it->second.max.x - it->second.min.x, it->second.max.y - it->second.min.y);
-  const render::FigureData* shown = display_figures(app);
-  const std::string svg = render::figure_svg(k, shown != nullptr ? *shown : *d, ui::plot_style(app, false),
-                                             app.views[item], size);
+  const std::string svg = render::figure_svg(k, *display_figures(app), ui::plot_style(app, false),
+                                             app.views[item], size);  // what the figure draws
   if (!write_atomic(stem + ".svg", svg, &err)) {
     app.status = "Export failed: " + err;
     return;

@@ -30,10 +30,6 @@ std::string delta_text(const std::string& now, const std::string& a) {
   return b;
 }
 
-}  // namespace
-
-namespace {
-
 void pin_figures(AppState& app, const render::FigureData& d, const std::string& source) {
   app.pin.a = d;
   app.pin.a.value_map = {};  // not drawn for A: a plan's map is not a comparison
@@ -60,8 +56,7 @@ void unpin(AppState& app) {
 
 bool compare_with_file(AppState& app, const std::string& path) {
   try {
-    const scenario::Scenario s = scenario::load_scenario(path);
-    scenario::validate_scenario(s, path);
+    const scenario::Scenario s = scenario::load_scenario(path);  // read and validated
     app.compare_worker = std::make_unique<PlanWorker>();
     app.compare_worker->submit(s, 1, /*value_map=*/false);
     app.compare_path = path;

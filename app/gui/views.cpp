@@ -498,11 +498,11 @@ void draw_vehicles(AppState& app, const RoadFrame& f, const render::FigureData& 
     f.dl->AddRectFilled(p, q, IM_COL32(235, 235, 235, 255), 2);
     f.dl->AddRect(p, q, IM_COL32(20, 20, 20, 255), 2, 0, (selected ? 4.0f : 1.5f) * f.sc);
     app.birdseye.cars.push_back({v.id, p, q});  // for selecting and dragging (birdseye_edit.cpp)
-    app.items["car:" + v.id] = {p, q, app.frame};
+    record_rect(app, "car:" + v.id, p, q);
     const ImVec2 at(p.x, f.y_top - f.lane * 0.5f - f.fpx * 0.5f);
     f.dl->AddText(f.font, f.fpx, at, IM_COL32(255, 255, 255, 255), v.id.c_str());
     const ImVec2 ts = text_size(f, v.id.c_str());
-    app.items["birdseye:label:" + v.id] = {at, ImVec2(at.x + ts.x, at.y + ts.y), app.frame};
+    record_rect(app, "birdseye:label:" + v.id, at, ImVec2(at.x + ts.x, at.y + ts.y));
   }
 }
 
@@ -544,17 +544,17 @@ void draw_egos(AppState& app, const RoadFrame& f, const scenario::Scenario& s,
 // colours at the bottom right.
 void draw_readout_and_legend(AppState& app, const RoadFrame& f, const render::FigureData& d,
                              double t) {
+  const SpeedUnit u = speed_unit(app);
   std::string text = fmt("t = %.1f s", t);
   for (const auto& eg : d.egos)
     text += "\n" + eg.planner + fmt(": l = %.1f m", interp(eg.t_s, eg.l_m, t)) +
-            fmt(", v = %.1f ", interp(eg.t_s, eg.v_mps, t) * speed_unit(app).factor) +
-            speed_unit(app).name +
+            fmt(", v = %.1f ", interp(eg.t_s, eg.v_mps, t) * u.factor) + u.name +
             (eg.merged && t >= eg.merge_t_s ? ", merged" : "") +
             (eg.safety_note.empty() ? "" : "\n  UNSAFE: " + eg.safety_note);
   const ImVec2 ts = text_size(f, text.c_str());
-  f.dl->AddRectFilled(ImVec2(f.a.x + 6, f.a.y + 6), ImVec2(f.a.x + 14 + ts.x, f.a.y + 12 + ts.y),
-                      IM_COL32(255, 255, 255, 220), 3);
-  record_rect(app, "birdseye:readout", ImVec2(f.a.x + 6, f.a.y + 6), ImVec2(f.a.x + 14 + ts.x, f.a.y + 12 + ts.y));
+  const ImVec2 box_min(f.a.x + 6, f.a.y + 6), box_max(f.a.x + 14 + ts.x, f.a.y + 12 + ts.y);
+  f.dl->AddRectFilled(box_min, box_max, IM_COL32(255, 255, 255, 220), 3);
+  record_rect(app, "birdseye:readout", box_min, box_max);
   f.dl->AddText(f.font, f.fpx, ImVec2(f.a.x + 10, f.a.y + 9), IM_COL32(20, 20, 20, 255),
                 text.c_str());
   // "zones (ego front bounds): [swatch] caution [swatch] prohibited"
@@ -568,9 +568,9 @@ void draw_readout_and_legend(AppState& app, const RoadFrame& f, const render::Fi
   // Top right, in the grass beside the readout; under it when the view is too narrow for both.
   ImVec2 p(f.b.x - width - 16, f.a.y + 9);
   if (p.x < f.a.x + 24 + ts.x) p = ImVec2(f.a.x + 10, f.a.y + 18 + ts.y);
-  f.dl->AddRectFilled(ImVec2(p.x - 4, p.y - 3), ImVec2(f.b.x - 6, p.y + f.fpx + 3),
-                      IM_COL32(255, 255, 255, 220), 3);
-  record_rect(app, "birdseye:legend", ImVec2(p.x - 4, p.y - 3), ImVec2(f.b.x - 6, p.y + f.fpx + 3));
+  const ImVec2 legend_min(p.x - 4, p.y - 3), legend_max(f.b.x - 6, p.y + f.fpx + 3);
+  f.dl->AddRectFilled(legend_min, legend_max, IM_COL32(255, 255, 255, 220), 3);
+  record_rect(app, "birdseye:legend", legend_min, legend_max);
   f.dl->AddText(f.font, f.fpx, p, IM_COL32(20, 20, 20, 255), title);
   p.x += text_size(f, title).x;
   for (const auto& [name, colour] : items) {
