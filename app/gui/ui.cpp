@@ -228,8 +228,19 @@ void status_bar(AppState& app, float y, float h) {
   ImGui::End();
 }
 
-// The JSON files next to the typed path (a double-click opens one), and the recent files.
-void file_list(AppState& app, bool save, bool compare) {
+// What a path dialog does with the file chosen.
+enum class PathAction { kOpen, kSave, kCompare };
+
+// Opens the file (kOpen) or pins its result as A (kCompare).
+void take_file(AppState& app, PathAction action, const std::string& path) {
+  if (action == PathAction::kCompare) compare_with_file(app, path);
+  else open_file(app, path);
+}
+
+// The JSON files next to the typed path (a double-click takes one, except when saving), and the
+// recent files.
+void file_list(AppState& app, PathAction action) {
+  const bool save = action == PathAction::kSave;
   fs::path dir = fs::path(app.path_input);
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) dir = dir.parent_path();
@@ -252,8 +263,7 @@ void file_list(AppState& app, bool save, bool compare) {
         app.path_input = is_dir ? (p / "").string() : p.string();
         if (!is_dir && !save && ImGui::IsMouseDoubleClicked(0)) {
           ImGui::CloseCurrentPopup();
-          if (compare) compare_with_file(app, p.string());
-          else open_file(app, p.string());
+          take_file(app, action, p.string());
         }
       }
       track(app, "file:" + name);
@@ -270,7 +280,8 @@ void file_list(AppState& app, bool save, bool compare) {
 }
 
 // Open / Save / Replace and Cancel; saving over an existing file takes a second, deliberate press.
-void dialog_buttons(AppState& app, bool save, bool compare, bool enter) {
+void dialog_buttons(AppState& app, PathAction action, bool enter) {
+  const bool save = action == PathAction::kSave;
   std::error_code ec;
   bool go = enter;
   const bool replaces = save && fs::is_regular_file(app.path_input, ec);
@@ -282,8 +293,9 @@ void dialog_buttons(AppState& app, bool save, bool compare, bool enter) {
                            : "Replace overwrites it after a second press.");
     ImGui::PopStyleColor();
   }
-  if (ui::button(app, save ? (replaces ? "Replace##dlg" : "Save##dlg") : compare ? "Compare##dlg" : "Open##dlg",
-                 ImVec2(120 * app.ui_scale, 0)))
+  const char* go_label = save ? (replaces ? "Replace##dlg" : "Save##dlg")
+                         : action == PathAction::kCompare ? "Compare##dlg" : "Open##dlg";
+  if (ui::button(app, go_label, ImVec2(120 * app.ui_scale, 0)))
     go = true;
   if (go && replaces && app.replace_armed != app.path_input) {
     app.replace_armed = app.path_input;
@@ -297,11 +309,10 @@ void dialog_buttons(AppState& app, bool save, bool compare, bool enter) {
   ImGui::CloseCurrentPopup();
   const std::string p = app.path_input;
   if (save) save_file(app, p);
-  else if (compare) compare_with_file(app, p);
-  else open_file(app, p);
+  else take_file(app, action, p);
 }
 
-void path_dialog(AppState& app, const char* title, bool save, bool compare = false) {
+void path_dialog(AppState& app, const char* title, PathAction action) {
   ImGui::SetNextWindowSize(ImVec2(640 * app.ui_scale, 0), ImGuiCond_Appearing);
   if (!ImGui::BeginPopupModal(title, nullptr,
                               ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_AlwaysAutoResize))
@@ -312,8 +323,8 @@ void path_dialog(AppState& app, const char* title, bool save, bool compare = fal
   if (ImGui::IsWindowAppearing()) ImGui::SetKeyboardFocusHere();
   const bool enter = ImGui::InputText("##path", &app.path_input, ImGuiInputTextFlags_EnterReturnsTrue);
   track(app, "Path");
-  file_list(app, save, compare);
-  dialog_buttons(app, save, compare, enter);
+  file_list(app, action);
+  dialog_buttons(app, action, enter);
   ImGui::EndPopup();
 }
 
@@ -347,11 +358,11 @@ void modals(AppState& app) {
     ImGui::EndPopup();
   }
   ImGui::SetNextWindowPos(centre, ImGuiCond_Appearing, ImVec2(0.5f, 0.5f));
-  path_dialog(app, "Open scenario", false);
+  path_dialog(app, "Open scenario", PathAction::kOpen);
   ImGui::SetNextWindowPos(centre, ImGuiCond_Appearing, ImVec2(0.5f, 0.5f));
-  path_dialog(app, "Save scenario as", true);
+  path_dialog(app, "Save scenario as", PathAction::kSave);
   ImGui::SetNextWindowPos(centre, ImGuiCond_Appearing, ImVec2(0.5f, 0.5f));
-  path_dialog(app, "Compare with scenario", false, true);
+  path_dialog(app, "Compare with scenario", PathAction::kCompare);
   ImGui::SetNextWindowPos(centre, ImGuiCond_Appearing, ImVec2(0.5f, 0.5f));
   if (ImGui::BeginPopupModal("Unsaved changes", nullptr,
                              ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoSavedSettings)) {
