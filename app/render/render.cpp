@@ -20,6 +20,19 @@ Image render_figure(OffscreenContext& ctx, FigureKind kind, const FigureData& da
   });
 }
 
+namespace {
+// <scenario>_<figure><extension>, "figure_..." for data without a scenario name.
+std::string figure_file_name(const FigureData& data, FigureKind k, const char* extension) {
+  return (data.scenario.empty() ? std::string("figure") : data.scenario) + "_" + figure_name(k) + extension;
+}
+
+// `kinds`, or every figure when it is empty.
+std::vector<FigureKind> kinds_or_all(const std::vector<FigureKind>& kinds) {
+  if (!kinds.empty()) return kinds;
+  return {std::begin(kAllFigures), std::end(kAllFigures)};
+}
+}  // namespace
+
 bool render_to_files(OffscreenContext& ctx, const FigureData& data,
                      const std::vector<FigureKind>& kinds, const std::string& dir,
                      std::vector<RenderedFigure>* out, std::string* error) {
@@ -29,8 +42,7 @@ bool render_to_files(OffscreenContext& ctx, const FigureData& data,
     if (error != nullptr) *error = "cannot create " + dir + ": " + ec.message();
     return false;
   }
-  std::vector<FigureKind> list = kinds;
-  if (list.empty()) list.assign(std::begin(kAllFigures), std::end(kAllFigures));
+  const std::vector<FigureKind> list = kinds_or_all(kinds);
   // GL rendering stays on this thread (the context is current here); the PNG encoding of each
   // image, which costs about as much as its rendering, runs in the background meanwhile.
   struct Pending {
@@ -42,9 +54,7 @@ bool render_to_files(OffscreenContext& ctx, const FigureData& data,
     if (!figure_available(k, data)) continue;
     const auto t0 = std::chrono::steady_clock::now();
     auto img = std::make_shared<Image>(render_figure(ctx, k, data));
-    RenderedFigure f{k, (data.scenario.empty() ? std::string("figure") : data.scenario) + "_" +
-                            figure_name(k) + ".png",
-                     0.0};
+    RenderedFigure f{k, figure_file_name(data, k, ".png"), 0.0};
     f.render_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     const std::string path = (std::filesystem::path(dir) / f.file).string();
     pending.push_back({f, std::async(std::launch::async, [img, path] {
@@ -67,15 +77,13 @@ bool render_to_files(OffscreenContext& ctx, const FigureData& data,
 
 bool render_svg_files(OffscreenContext& ctx, const FigureData& data,
                       const std::vector<FigureKind>& kinds, const std::string& dir, std::string* error) {
-  std::vector<FigureKind> list = kinds;
-  if (list.empty()) list.assign(std::begin(kAllFigures), std::end(kAllFigures));
+  const std::vector<FigureKind> list = kinds_or_all(kinds);
   const PlotStyle style = make_style(ctx);
-  const std::string stem = data.scenario.empty() ? std::string("figure") : data.scenario;
   for (FigureKind k : list) {
     if (!figure_available(k, data)) continue;
     std::string svg;
     ctx.render([&](ImDrawList*, float w, float h) { svg = figure_svg(k, data, style, {}, ImVec2(w, h)); });
-    const auto path = std::filesystem::path(dir) / (stem + "_" + figure_name(k) + ".svg");
+    const auto path = std::filesystem::path(dir) / figure_file_name(data, k, ".svg");
     if (!write_text_atomically(path, svg, error)) return false;
   }
   return true;
