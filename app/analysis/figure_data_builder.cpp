@@ -139,6 +139,8 @@ void fill_road(const scenario::Scenario& s, FigureData* d) {
 EgoTrack ego_track(const scenario::Scenario& s, const sim::Run& run) {
   EgoTrack e;
   e.planner = planner_label(run.planner);
+  e.plan_threads = run.plan_threads;
+  e.planned_ahead = run.planned_ahead;
   for (const auto& st : run.steps) {
     e.t_s.push_back(st.t_s);
     e.l_m.push_back(st.l_m);

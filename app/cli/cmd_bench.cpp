@@ -7,6 +7,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "cli/bench_plan_ahead.hpp"
 #include "cli/command.hpp"
 #include "cli/common.hpp"
 #include "merge/dmdp/naive_sweep.hpp"
@@ -15,13 +16,14 @@
 #include "merge/sim/metrics.hpp"
 #include "merge/sim/problem_builder.hpp"
 #include "merge/sim/simulator.hpp"
+#include "merge/study/scenario_generator.hpp"
 
 namespace merge::cli {
 namespace {
 
 const char* kHelp =
     "usage: merge-studio bench [--scenarios DIR] [--grids R1,R0|none] [--naive N] [--json FILE]\n"
-    "                          [--scaling] [--thinning] [--threads N]\n"
+    "                          [--scaling] [--thinning] [--plan-ahead] [--threads N]\n"
     "\n"
     "Per-plan calculation time of the DMDP planner over every re-plan of closed-loop runs of\n"
     "paper_scenario1, paper_scenario2 and empty_road (from DIR, default ./scenarios), on the\n"
@@ -40,6 +42,9 @@ const char* kHelp =
     "               plan of a Planner is timed), against dt^-7 dj^-4\n"
     "  --thinning   also: what 0.5 m cells cost against the exact lattice (dj 0.5): value and\n"
     "               trajectory of the first plan, and the closed-loop merge gaps\n"
+    "  --plan-ahead also: each run's whole closed loop timed planning every step in turn and\n"
+    "               planning ahead on a second thread (merge/sim/plan_ahead.hpp), 3 rounds in\n"
+    "               turn, and a check that both give the same run (exit 1 if not)\n"
     "  --threads N  threads of the sweep (default 2)\n"
     "  --json FILE  also write every figure as JSON (for tables and plots)\n"
     "\n"
@@ -48,19 +53,7 @@ const char* kHelp =
 
 using dmdp::LatticeParams;
 
-LatticeParams reference_grid(const std::string& name, int threads) {
-  LatticeParams p;
-  p.dt_s = 0.5;
-  p.dj_mps3 = name == "R0" ? 1.0 : 0.5;
-  p.j_max_mps3 = 2.0;
-  p.a_max_mps2 = 2.0;
-  p.v_cap_mps = 35.0;
-  p.horizon_steps = 20;
-  p.gamma = 0.95;
-  p.thinning = name == "R0" ? dmdp::Thinning{1, 0.0} : dmdp::Thinning{1, 0.5};
-  p.threads = threads;
-  return p;
-}
+using study::reference_grid;
 
 struct PlanSample {
   dmdp::Problem problem;
@@ -239,7 +232,7 @@ nlohmann::json thinning(const std::vector<scenario::Scenario>& scenarios, int th
 
 int run_bench(const std::vector<std::string>& args) {
   const ParsedArgs p = parse_args(args, {"scenarios", "grids", "naive", "json", "threads"},
-                                  {"scaling", "thinning"});
+                                  {"scaling", "thinning", "plan-ahead"});
   if (!p.positional.empty()) throw UsageError("bench takes no positional argument");
   const std::filesystem::path dir = p.get("scenarios").value_or("scenarios");
   std::vector<std::string> grids;
@@ -288,9 +281,14 @@ int run_bench(const std::vector<std::string>& args) {
   }
   if (p.get("scaling").has_value()) out["scaling"] = scaling(threads);
   if (p.get("thinning").has_value()) out["thinning"] = thinning(scenarios, threads);
+  if (p.get("plan-ahead").has_value()) {
+    out["plan_ahead"] = bench_plan_ahead(scenarios, grids, threads, 3);
+    for (const auto& row : out["plan_ahead"]) all_equal = all_equal && row["same"].get<bool>();
+  }
   if (auto j = p.get("json")) write_output(*j, out.dump(2) + "\n");
   if (!all_equal) {
-    std::cerr << "bench: the naive sweep and the planner disagree on a value\n";
+    std::cerr << "bench: the naive sweep and the planner disagree on a value, or planning ahead "
+                 "changed a run\n";
     return kExitFailed;
   }
   return kExitOk;

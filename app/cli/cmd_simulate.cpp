@@ -16,7 +16,7 @@ namespace {
 
 const char* kHelp =
     "usage: merge-studio simulate FILE [--planner dmdp|idm|sumo] [--out run.json|run.csv]\n"
-    "                                  [--replay RUN.json] [--set key=value ...]\n"
+    "                                  [--replay RUN.json] [--plan-ahead] [--set key=value ...]\n"
     "\n"
     "A closed-loop run (docs/simulation.md): the ego re-plans every control period and the\n"
     "other vehicles follow their behaviour, or with traffic.engine=sumo SUMO's reactive traffic\n"
@@ -30,6 +30,8 @@ const char* kHelp =
     "  --replay RUN     run in the traffic of RUN, a run file of this scenario (--out\n"
     "                   run.json): its vehicles move exactly as recorded, without SUMO, and do\n"
     "                   not react to the ego; the run ends by the recording's end\n"
+    "  --plan-ahead     plan the next steps' problems ahead on a second thread (the same run,\n"
+    "                   sooner on two cores; each plan on one thread; docs/simulation.md)\n"
     "  --set key=value  override a scenario field first (repeatable)\n"
     "\n"
     "Exit status: 0 the run completed, 1 the run failed (the ego reached the lane end unmerged,\n"
@@ -37,21 +39,21 @@ const char* kHelp =
 
 // The run in the scenario's world, or in the traffic of the run file `replay`.
 sim::Run run_in_world(const scenario::Scenario& file, const study::PlannerConfig& planner,
-                      const std::optional<std::string>& replay) {
-  if (!replay) return study::run_planner(file, planner);
+                      const std::optional<std::string>& replay, const sim::SimOptions& options) {
+  if (!replay) return study::run_planner(file, planner, options);
   if (planner.kind == sim::PlannerKind::kWorldDriver)
     throw UsageError("--replay runs without SUMO: --planner sumo (SUMO's own driver) needs SUMO");
   const sim::Run recorded =
       sim::recorded_traffic_from_json(scenario::load_scenario_json(*replay), file, *replay);
   try {
-    return study::run_replay(file, planner, recorded);
+    return study::run_replay(file, planner, recorded, options);
   } catch (const std::invalid_argument& e) {  // the recording does not fit the scenario
     throw scenario::ScenarioError(*replay, "", e.what());
   }
 }
 
 int run_simulate(const std::vector<std::string>& args) {
-  const ParsedArgs p = parse_args(args, {"planner", "out", "replay", "set"});
+  const ParsedArgs p = parse_args(args, {"planner", "out", "replay", "set"}, {"plan-ahead"});
   if (p.positional.size() != 1) throw UsageError("simulate wants exactly one scenario FILE");
   study::PlannerConfig planner;
   if (auto pl = p.get("planner")) {
@@ -69,7 +71,10 @@ int run_simulate(const std::vector<std::string>& args) {
     planner.prediction = file.planner.prediction;
   }
   const scenario::Scenario s = study::configured(file, planner);
-  const sim::Run run = run_in_world(file, planner, p.get("replay"));
+  std::optional<sim::PlanAhead> ahead;  // (its thread only when asked for)
+  sim::SimOptions options;
+  if (p.get("plan-ahead").has_value()) options.plan_ahead = &ahead.emplace();
+  const sim::Run run = run_in_world(file, planner, p.get("replay"), options);
   const sim::Metrics m = sim::compute_metrics(run, s);
   if (!out.empty())
     write_output(out, csv ? sim::run_to_csv(run, s) : sim::run_to_json(run, s, m).dump(1) + "\n");

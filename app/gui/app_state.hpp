@@ -45,7 +45,7 @@ struct StageTimes {
   double estimate_ms = 0;     // validation and Planner::estimate
   double first_plan_ms = 0;   // the first DMDP plan (the preview)
   double dmdp_loop_ms = 0;    // the DMDP closed loop (its plans and the partial outcomes included)
-  double dmdp_plans_ms = 0;   // the planner's time in it (StepRecord::plan_ms summed)
+  double dmdp_plans_ms = 0;   // its plans' times (StepRecord::plan_ms summed over both threads)
   int dmdp_plans = 0;         // its planned steps
   double partials_ms = 0;     // building the partial outcomes during the loop
   double idm_loop_ms = 0;     // the IDM closed loop (in parallel with the DMDP one)
@@ -133,6 +133,7 @@ class PlanWorker {
   std::optional<PlanOutcome> done_, partial_, estimate_;
   PlanProgress progress_;
   dmdp::Planner planner_;  // the estimate and the first plan, reused across jobs
+  sim::PlanAhead ahead_;   // the closed loop's plans of the next steps, on a second thread
   std::thread thread_;
 };
 

@@ -174,8 +174,9 @@ void print_tables(const std::vector<Row>& rows) {
     std::cout << "| " << r.scenario << " | " << r.edit << " | " << num(r.first_ms, 0) << " | "
               << num(r.full_ms, 0) << " | " << (r.drag ? num(r.updates_per_s, 1) : "-") << " |\n";
   std::cout << "\nWhere the time of each complete result went [ms] (the IDM loop runs beside the "
-               "DMDP loop):\n\n"
-               "| scenario | edit | estimate | first plan | DMDP loop | its plans (n) | its partials | IDM loop "
+               "DMDP loop; the DMDP loop's plans are made on two threads, the next steps' planned "
+               "ahead, so their times add up to more than the loop's):\n\n"
+               "| scenario | edit | estimate | first plan | DMDP loop | its plans, both threads (n) | its partials | IDM loop "
                "| figures | value map |\n"
                "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   for (const Row& r : rows) {

@@ -29,15 +29,17 @@ scenario::Scenario sweep_variant(const scenario::Scenario& base, const std::stri
 
 namespace {
 
-// One variant's DMDP closed loop, planned with `planner` (kept from point to point: no warm-up).
+// One variant's DMDP closed loop, planned with `planner` and `ahead` (kept from point to point: no
+// warm-up).
 SweepPoint run_variant(const scenario::Scenario& base, const std::string& pointer, double value,
-                       dmdp::Planner& planner) {
+                       dmdp::Planner& planner, sim::PlanAhead& ahead) {
   SweepPoint pt;
   pt.value = value;
   try {
     const scenario::Scenario s = sweep_variant(base, pointer, value);
     sim::SimOptions o;
     o.dmdp_planner = &planner;
+    o.plan_ahead = &ahead;
     const sim::Run run = study::run_planner(s, study::planner_of(s), o);
     if (!run.error.empty()) pt.error = run.error;
     const sim::Metrics m = sim::compute_metrics(run, s);
@@ -70,9 +72,10 @@ std::vector<SweepPoint> SweepJob::points() const {
 
 void SweepJob::run() {
   dmdp::Planner planner;
+  sim::PlanAhead ahead;
   for (double v : sweep_values(spec_)) {
     if (cancel_.load()) break;
-    SweepPoint pt = run_variant(base_, spec_.pointer, v, planner);
+    SweepPoint pt = run_variant(base_, spec_.pointer, v, planner, ahead);
     std::lock_guard<std::mutex> lock(mu_);
     points_.push_back(std::move(pt));
   }

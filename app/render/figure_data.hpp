@@ -20,6 +20,8 @@ struct EgoTrack {
   std::vector<double> t_s, l_m, v_mps, a_mps2, j_mps3;  // one sample per control step
   std::vector<double> v_max_mps;                        // the limit at the ego's position
   std::vector<double> plan_t_s, plan_ms;                // calculation time of each re-plan
+  int plan_threads = 0;       // threads each re-plan ran on (0: not a DMDP run)
+  bool planned_ahead = false;  // the re-plans were made two at a time (sim::PlanAhead)
   bool merged = false;                                  // the merge happened
   double merge_t_s = kNaN, merge_l_m = kNaN;            // where and when
   std::vector<double> unsafe_t_s, unsafe_l_m;           // the unsafe steps (a prohibited zone

@@ -8,6 +8,17 @@ namespace merge::render {
 
 using detail::ego_style;
 
+namespace {
+
+// How the run's plans were computed, for its statistics line.
+std::string threads_note(const EgoTrack& e) {
+  if (e.plan_threads <= 0) return "";
+  if (e.planned_ahead) return " (1 thread a plan, two at a time)";
+  return " (" + std::to_string(e.plan_threads) + (e.plan_threads == 1 ? " thread)" : " threads)");
+}
+
+}  // namespace
+
 FigureLayout plot_calc_time(ImDrawList* dl, ImVec2 min, ImVec2 max, const FigureData& d,
                             const PlotStyle& st, const FigureView& view) {
   PlotCanvas c(dl, min, max, st);
@@ -24,7 +35,7 @@ FigureLayout plot_calc_time(ImDrawList* dl, ImVec2 min, ImVec2 max, const Figure
     const double mean =
         std::accumulate(e.plan_ms.begin(), e.plan_ms.end(), 0.0) / static_cast<double>(e.plan_ms.size());
     const int dec = *hi < 1.0 ? 3 : 1;
-    stats.push_back(e.planner + ": min " + detail::fmt(*lo, dec) + "  mean " + detail::fmt(mean, dec) +
+    stats.push_back(e.planner + threads_note(e) + ": min " + detail::fmt(*lo, dec) + "  mean " + detail::fmt(mean, dec) +
                     "  max " + detail::fmt(*hi, dec) + " ms  (" + std::to_string(e.plan_ms.size()) +
                     " plans)");
     b.add(e.plan_t_s, e.plan_ms);

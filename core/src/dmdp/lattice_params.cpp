@@ -1,5 +1,6 @@
 #include "merge/dmdp/lattice_params.hpp"
 
+#include <bit>
 #include <cmath>
 #include <sstream>
 #include "quanta.hpp"
@@ -80,6 +81,17 @@ Quanta quanta_of(const LatticeParams& p) {
     q.thinning = std::max(1, static_cast<int>(std::lround(p.thinning.cell_m / q.ql_m)));
   }
   return q;
+}
+
+bool identical(const LatticeParams& a, const LatticeParams& b) {
+  auto same = [](double x, double y) {
+    return std::bit_cast<std::uint64_t>(x) == std::bit_cast<std::uint64_t>(y);
+  };
+  return same(a.dt_s, b.dt_s) && same(a.dj_mps3, b.dj_mps3) && same(a.j_max_mps3, b.j_max_mps3) &&
+         same(a.a_max_mps2, b.a_max_mps2) && same(a.v_cap_mps, b.v_cap_mps) &&
+         a.horizon_steps == b.horizon_steps && same(a.gamma, b.gamma) &&
+         a.thinning.factor == b.thinning.factor && same(a.thinning.cell_m, b.thinning.cell_m) &&
+         a.memory_budget_bytes == b.memory_budget_bytes && a.origin == b.origin;
 }
 
 }  // namespace merge::dmdp

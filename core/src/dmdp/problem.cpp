@@ -1,6 +1,8 @@
 #include "merge/dmdp/problem.hpp"
 
 #include <algorithm>
+#include <bit>
+#include <cstdint>
 #include <cmath>
 #include <iterator>
 #include <sstream>
@@ -105,6 +107,47 @@ Status validate(const Problem& problem, int horizon_steps, double v_cap_mps) {
     }
   }
   return Status::Ok();
+}
+
+namespace {
+
+bool same_bits(double a, double b) {
+  return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b);
+}
+
+bool same_zone(const ZoneBounds& a, const ZoneBounds& b) {
+  return same_bits(a.cr_m, b.cr_m) && same_bits(a.pr_m, b.pr_m) && same_bits(a.pf_m, b.pf_m) &&
+         same_bits(a.cf_m, b.cf_m);
+}
+
+bool same_interval(const PositionInterval& a, const PositionInterval& b) {
+  return same_bits(a.lo_m, b.lo_m) && same_bits(a.hi_m, b.hi_m);
+}
+
+bool same_point(const SpeedLimitPoint& a, const SpeedLimitPoint& b) {
+  return same_bits(a.l_m, b.l_m) && same_bits(a.v_mps, b.v_mps);
+}
+
+bool same_obstacle(const Obstacle& a, const Obstacle& b) {
+  return std::equal(a.at_step.begin(), a.at_step.end(), b.at_step.begin(), b.at_step.end(), same_zone);
+}
+
+bool same_row(const std::vector<PositionInterval>& a, const std::vector<PositionInterval>& b) {
+  return std::equal(a.begin(), a.end(), b.begin(), b.end(), same_interval);
+}
+
+}  // namespace
+
+bool identical(const Problem& a, const Problem& b) {
+  return same_bits(a.ego.a_mps2, b.ego.a_mps2) && same_bits(a.ego.v_mps, b.ego.v_mps) &&
+         same_bits(a.ego.l_m, b.ego.l_m) && same_bits(a.zones_from_m, b.zones_from_m) &&
+         std::equal(a.speed_limit.points.begin(), a.speed_limit.points.end(),
+                    b.speed_limit.points.begin(), b.speed_limit.points.end(), same_point) &&
+         std::equal(a.obstacles.begin(), a.obstacles.end(), b.obstacles.begin(), b.obstacles.end(),
+                    same_obstacle) &&
+         same_bits(a.terminal.speed_step_mps, b.terminal.speed_step_mps) &&
+         std::equal(a.terminal.forbidden.begin(), a.terminal.forbidden.end(),
+                    b.terminal.forbidden.begin(), b.terminal.forbidden.end(), same_row);
 }
 
 }  // namespace merge::dmdp

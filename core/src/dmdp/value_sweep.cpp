@@ -205,6 +205,39 @@ void finish_row(const PlanContext& ctx, WorkLayer& L, const RowSpan& r, int g, s
   }
 }
 
+// The first cell c in [lo, hi] with V[c] > 0, or hi + 1. Reads up to kBlock - 1 cells past hi:
+// the zeros finish_row writes after a row's computed cells. Near the vehicles most cells of a
+// computed row can be zero, so the scan goes a vector at a time.
+std::int64_t first_positive(const double* V, std::int64_t lo, std::int64_t hi) {
+#if defined(__AVX512F__)
+  const __m512d zero = _mm512_setzero_pd();
+  for (; lo <= hi; lo += kBlock) {
+    const __mmask8 positive = _mm512_cmp_pd_mask(_mm512_loadu_pd(V + lo), zero, _CMP_GT_OQ);
+    if (positive != 0) return std::min(hi + 1, lo + __builtin_ctz(positive));
+  }
+  return hi + 1;
+#else
+  while (lo <= hi && !(V[lo] > 0.0)) ++lo;
+  return lo;
+#endif
+}
+
+// The last cell c in [lo, hi] with V[c] > 0, or lo - 1. Reads up to kBlock - 1 cells before lo:
+// zeros (or cells before the first positive one, which first_positive found not positive).
+std::int64_t last_positive(const double* V, std::int64_t lo, std::int64_t hi) {
+#if defined(__AVX512F__)
+  const __m512d zero = _mm512_setzero_pd();
+  for (; hi >= lo; hi -= kBlock) {
+    const __mmask8 positive = _mm512_cmp_pd_mask(_mm512_loadu_pd(V + hi - (kBlock - 1)), zero, _CMP_GT_OQ);
+    if (positive != 0) return std::max(lo - 1, hi - (kBlock - 1) + (31 - __builtin_clz(positive)));
+  }
+  return lo - 1;
+#else
+  while (hi >= lo && !(V[hi] > 0.0)) --hi;
+  return hi;
+#endif
+}
+
 // The V and W of a uniform row (value `best` before the table factors, see finish_row), kept in
 // its RowValue.
 void finish_uniform_row(const PlanContext& ctx, WorkLayer& L, const RowSpan& r, int g, std::int64_t v,
@@ -449,9 +482,8 @@ struct LayerSweep {
     double* W = L.W + r.offset;
     for (const auto& [c0, c1] : excluded)
       for (std::int64_t c = c0; c <= c1; ++c) V[c] = W[c] = 0.0;  // (W unused if computed)
-    std::int64_t lo = row.h0, hi = row.h1;
-    while (lo <= hi && !(V[lo] > 0.0)) ++lo;
-    while (hi >= lo && !(V[hi] > 0.0)) --hi;
+    const std::int64_t lo = first_positive(V, row.h0, row.h1);
+    const std::int64_t hi = last_positive(V, lo, row.h1);
     if (lo > hi) {
       set_zero_row(L, r);
     } else {

@@ -64,6 +64,11 @@ class ReplayWorld final : public World {
     return observe();
   }
   const std::vector<scenario::Vehicle>& vehicles() const override { return vehicles_; }
+  std::optional<std::vector<VehicleSample>> foresee(int periods) const override {
+    const std::size_t k = k_ + static_cast<std::size_t>(periods);
+    if (periods < 1 || k >= samples_.size()) return std::nullopt;
+    return samples_[k];
+  }
 
  private:
   Observation observe() const {

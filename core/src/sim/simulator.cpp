@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <optional>
 #include <utility>
@@ -179,10 +180,15 @@ struct Choice {
   }
 };
 
+/// The other vehicles' samples some control periods ahead (World::foresee), when the planners
+/// will then see the same vehicles as now; nullopt otherwise.
+using Foresight = std::function<std::optional<std::vector<VehicleSample>>(int periods)>;
+
 /// The DMDP ego of the safe model.
 class SafeDmdp {
  public:
-  SafeDmdp(const scenario::Scenario& s, dmdp::Planner& planner) : s_(s), planner_(planner) {}
+  SafeDmdp(const scenario::Scenario& s, dmdp::Planner& planner, PlanAhead* ahead, Foresight foresee)
+      : s_(s), planner_(planner), ahead_(ahead), foresee_(std::move(foresee)) {}
 
   // Plans, chooses the motion to execute (docs/simulation.md, "Which motion is executed") and
   // returns the state one period later; nullopt: the planner refused (run.error says why).
@@ -208,9 +214,12 @@ class SafeDmdp {
                                  const std::vector<PredictedVehicle>& pred) const;
   Choice choose(const dmdp::PlanResult& plan, long k, long k_end, const LoopState& st,
                 const std::vector<PredictedVehicle>& pred);
+  void plan_ahead(long k, const EgoKinematics& next, bool merged);
 
   const scenario::Scenario& s_;
   dmdp::Planner& planner_;
+  PlanAhead* ahead_;  // nullptr: no planning ahead
+  Foresight foresee_;
   std::optional<CommittedMotion> committed_;
 };
 
@@ -311,7 +320,8 @@ std::optional<EgoKinematics> SafeDmdp::decide(long k, long k_end, StepRecord& r,
   const auto& lat = s_.planner.lattice;
   const std::vector<PredictedVehicle> pred = predict(s_, r.vehicles);
   const dmdp::Problem problem = make_problem(s_, st.ego, pred, st.merged, r.t_s);
-  const dmdp::PlanResult res = planner_.plan(problem, lat);
+  const dmdp::PlanResult res =
+      ahead_ != nullptr ? ahead_->plan(k, problem, lat, planner_) : planner_.plan(problem, lat);
   if (!record_plan(problem, res, r, run, opt)) return std::nullopt;
   const Choice c = choose(res, k, k_end, st, pred);
   r.decision = c.decision;
@@ -327,7 +337,25 @@ std::optional<EgoKinematics> SafeDmdp::decide(long k, long k_end, StepRecord& r,
   double j = 0.0;
   const EgoKinematics next = motion_step(*committed_, st.ego, k, s_.planner.control_period_s, lat, &j);
   r.j_mps3 = j;
+  if (ahead_ != nullptr) plan_ahead(k, next, st.merged);
   return next;
+}
+
+// Submits the problems of the next two steps as far as they can be told now: the next one from
+// the state the chosen motion reaches, the one after as if the ego kept to that motion (it
+// usually does: a new plan mostly goes on with the jerk of the last). Built exactly as decide
+// will build them, so that an identical problem is recognised.
+void SafeDmdp::plan_ahead(long k, const EgoKinematics& next, bool merged) {
+  const auto& lat = s_.planner.lattice;
+  const double T = s_.planner.control_period_s;
+  EgoKinematics ego = next;
+  for (int periods = 1; periods <= 2; ++periods) {
+    const std::optional<std::vector<VehicleSample>> seen = foresee_(periods);
+    if (!seen) return;
+    const long step = k + periods;
+    ahead_->submit(step, make_problem(s_, ego, predict(s_, *seen), merged, static_cast<double>(step) * T), lat);
+    ego = motion_step(*committed_, ego, step, T, lat);
+  }
 }
 
 /// The DMDP ego of the paper model: the new plan whenever it is feasible, else the firmest
@@ -403,6 +431,10 @@ class InternalWorld final : public World {
     return observe();
   }
   const std::vector<scenario::Vehicle>& vehicles() const override { return vehicles_; }
+  std::optional<std::vector<VehicleSample>> foresee(int periods) const override {
+    if (periods < 1) return std::nullopt;
+    return samples_at(motions_, static_cast<double>(k_ + periods) * T_);  // as observe() then
+  }
 
  private:
   Observation observe() const {
@@ -542,7 +574,30 @@ Run simulate(const scenario::Scenario& s, World& world, const SimOptions& option
   // One planner for the run's DMDP model (safe or paper): the options' or the run's own.
   dmdp::Planner own_planner;
   dmdp::Planner& planner = options.dmdp_planner != nullptr ? *options.dmdp_planner : own_planner;
-  SafeDmdp safe(view.scenario(), planner);
+  // Planning ahead needs to know the vehicles later: the world's foresight, while the same
+  // vehicles stay on the road (the planners' view unchanged).
+  Foresight foresee = [&](int periods) -> std::optional<std::vector<VehicleSample>> {
+    std::optional<std::vector<VehicleSample>> seen = world.foresee(periods);
+    if (!seen || seen->size() != view.samples().size()) return std::nullopt;
+    if (!std::all_of(seen->begin(), seen->end(), on_road)) return std::nullopt;
+    return seen;
+  };
+  const bool dmdp = options.planner == PlannerKind::kDmdp;
+  // Only the safe model plans ahead, and only in a world that can tell its traffic's future.
+  PlanAhead* ahead = dmdp && s.planner.model == scenario::PlannerModel::kSafe && world.foresee(1)
+                         ? options.plan_ahead
+                         : nullptr;
+  run.planned_ahead = ahead != nullptr;
+  run.plan_threads = !dmdp ? 0 : ahead != nullptr ? 1 : s.planner.lattice.threads;
+  if (ahead != nullptr) ahead->reset();
+  // However the run ends (a hook may throw), nothing is left for the background thread to plan.
+  struct ResetOnExit {
+    PlanAhead* ahead;
+    ~ResetOnExit() {
+      if (ahead != nullptr) ahead->reset();
+    }
+  } const reset_on_exit{ahead};
+  SafeDmdp safe(view.scenario(), planner, ahead, foresee);
   if (options.dmdp_planner == nullptr)
     warm_up(view.scenario(), view, st.ego, options.planner, safe, planner);
   const long max_steps = static_cast<long>(std::ceil(s.sim.duration_s / T - 1e-9));

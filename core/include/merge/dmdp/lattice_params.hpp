@@ -44,4 +44,8 @@ struct LatticeParams {
 /// Checks every parameter; the first violated rule is returned with its own code.
 Status validate(const LatticeParams& params);
 
+/// True when a and b are equal field by field, numbers bit for bit, except `threads`, which does
+/// not change a plan's result (docs/model.md §4.4).
+bool identical(const LatticeParams& a, const LatticeParams& b);
+
 }  // namespace merge::dmdp

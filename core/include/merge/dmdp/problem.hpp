@@ -107,4 +107,8 @@ struct Problem {
 /// Checks the problem against the parameters (initial state, speed limit, obstacle bounds).
 Status validate(const Problem& problem, int horizon_steps, double v_cap_mps);
 
+/// True when a and b hold the same numbers, bit for bit, in lists of the same sizes. The planner
+/// is deterministic, so identical problems (with identical parameters) get identical results.
+bool identical(const Problem& a, const Problem& b);
+
 }  // namespace merge::dmdp

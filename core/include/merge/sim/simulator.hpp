@@ -23,6 +23,7 @@
 #include "merge/sim/behaviour.hpp"
 #include "merge/sim/kinematics.hpp"
 #include "merge/sim/merge_rule.hpp"
+#include "merge/sim/plan_ahead.hpp"
 #include "merge/sim/prediction.hpp"
 #include "merge/sim/world.hpp"
 
@@ -109,6 +110,8 @@ struct Run {
   int nominal_steps = 0;           // bounded prediction: steps verified at constant speed only
   int unverified_steps = 0;        // steps where nothing verified
   int braking_steps = 0;           // paper model: steps of the firmest braking
+  int plan_threads = 0;            // threads each recorded DMDP plan ran on (0: no DMDP run)
+  bool planned_ahead = false;      // its plans were made two at a time (SimOptions::plan_ahead)
   bool failed() const {
     return end == EndReason::kPlannerError || end == EndReason::kLaneEnd ||
            end == EndReason::kCollision || end == EndReason::kWorldError;
@@ -126,6 +129,11 @@ struct SimOptions {
   /// re-runs): the run plans no warm-up problems then. nullptr: a planner of the run's own,
   /// warmed up before the first step. The plans are the same either way; one run at a time.
   dmdp::Planner* dmdp_planner = nullptr;
+  /// Plans the safe model's problems of the next steps ahead on a background thread while the
+  /// loop plans the current one (merge/sim/plan_ahead.hpp): the same run, sooner on two cores;
+  /// a world that cannot foresee its vehicles (SUMO) plans nothing ahead. nullptr: every plan in
+  /// turn on the run's planner, `planner.lattice.threads` threads each.
+  PlanAhead* plan_ahead = nullptr;
 };
 
 /// Every vehicle's state at t = 0, from its behaviour (scenario order): what the planner is

@@ -13,6 +13,7 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "merge/scenario/scenario.hpp"
@@ -57,6 +58,14 @@ class World {
   virtual const std::vector<scenario::Vehicle>& vehicles() const = 0;
   /// True when the world's own driver drives the ego (the commands are ignored).
   virtual bool drives_ego() const { return false; }
+  /// The other vehicles' samples `periods` (>= 1) control periods after the current state, as
+  /// the next calls of advance will measure them whatever the ego does; nullopt when they may
+  /// depend on the ego (reactive traffic) or are not known. The loop plans ahead with them
+  /// (merge/sim/plan_ahead.hpp).
+  virtual std::optional<std::vector<VehicleSample>> foresee(int periods) const {
+    (void)periods;
+    return std::nullopt;
+  }
 };
 
 /// The project's own world: the scenario's listed vehicles follow their behaviours exactly, the
