@@ -108,6 +108,9 @@ class PlanWorker {
   PlanProgress progress() const;
   /// A job is pending or running.
   bool busy() const;
+  /// Whether the closed loops plan the next steps ahead on a second thread (the default; the
+  /// runs are the same either way, docs/simulation.md).
+  void set_plan_ahead(bool on) { plan_ahead_.store(on); }
 
   /// [ms] the minimum time between two partial outcomes of the closed loops.
   static constexpr double kPartialPeriodMs = 100;
@@ -134,6 +137,7 @@ class PlanWorker {
   PlanProgress progress_;
   dmdp::Planner planner_;  // the estimate and the first plan, reused across jobs
   sim::PlanAhead ahead_;   // the closed loop's plans of the next steps, on a second thread
+  std::atomic<bool> plan_ahead_{true};
   std::thread thread_;
 };
 

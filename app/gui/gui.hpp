@@ -19,6 +19,7 @@ struct GuiOptions {
   double autosave_interval_s = -1;  // < 0 = $MERGE_STUDIO_AUTOSAVE_S or 10 s
   bool presentation = false;
   bool draw_every_frame = false;  // rasterise every frame, even one identical to the last
+  bool plan_ahead = true;  // the closed loops plan the next steps ahead on a second thread
 };
 
 /// The GUI as `merge-studio [gui] [OPTIONS] [FILE.json]` starts it (args after the program name

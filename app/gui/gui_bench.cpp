@@ -35,9 +35,10 @@ const char* kBenchHelp =
     "vehicle. Prints a Markdown table: first plan ms (from the frame of the edit to the frame\n"
     "that draws its first plan), full result ms (from the frame of the last change to the frame\n"
     "that accepts the complete result), updates/s while dragging; then where the time of each\n"
-    "complete result went. Each scenario runs twice, first with every frame drawn, then with\n"
-    "the redraw gate (a frame is drawn when it changed), and both are printed. Exit 1 when an\n"
-    "edit produced no complete result.\n";
+    "complete result went. Each scenario runs three times: with every frame drawn; with the\n"
+    "redraw gate (a frame is drawn when it changed) and the closed loop's plans in turn; with\n"
+    "the gate and the next steps planned ahead (the default). Exit 1 when an edit produced no\n"
+    "complete result.\n";
 
 struct Row {
   std::string scenario, edit;
@@ -174,8 +175,8 @@ void print_tables(const std::vector<Row>& rows) {
     std::cout << "| " << r.scenario << " | " << r.edit << " | " << num(r.first_ms, 0) << " | "
               << num(r.full_ms, 0) << " | " << (r.drag ? num(r.updates_per_s, 1) : "-") << " |\n";
   std::cout << "\nWhere the time of each complete result went [ms] (the IDM loop runs beside the "
-               "DMDP loop; the DMDP loop's plans are made on two threads, the next steps' planned "
-               "ahead, so their times add up to more than the loop's):\n\n"
+               "DMDP loop; planning ahead, its plans are made two at a time, so their times add up "
+               "to more than the loop's):\n\n"
                "| scenario | edit | estimate | first plan | DMDP loop | its plans, both threads (n) | its partials | IDM loop "
                "| figures | value map |\n"
                "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|\n";
@@ -215,20 +216,32 @@ int run_gui_bench(const std::vector<std::string>& args) {
   o.state_dir = state;
   o.autosave_interval_s = 1e9;
   std::cout << "load average before: " << load_average() << "\n\n";
-  // Each scenario with every frame drawn (as without the redraw gate), then with the gate.
-  std::vector<Row> rows[2];
+  // Each scenario in three set-ups, one after the other: every frame drawn (as without the redraw
+  // gate), frames drawn when they change with the closed loop's plans in turn, and the default:
+  // frames drawn when they change, the next steps planned ahead.
+  struct Mode {
+    const char* title;
+    bool every_frame, plan_ahead;
+  };
+  const Mode modes[] = {
+      {"Every frame drawn (without the redraw gate), planning ahead:", true, true},
+      {"Frames drawn only when they change, the closed loop's plans in turn (2 threads each):", false, false},
+      {"Frames drawn only when they change, planning ahead (the default; docs/gui.md):", false, true}};
+  constexpr int kModes = 3;
+  std::vector<Row> rows[kModes];
   std::size_t expected = 0;
-  std::string frame_notes[2];
+  std::string frame_notes[kModes];
   for (const char* name : {"paper_scenario1", "paper_scenario2"}) {
     o.scenario = (fs::path(dir) / (std::string(name) + ".json")).string();
     const std::vector<Edit> edits = edits_for(scenario::load_scenario(o.scenario));
     expected += edits.size();
     o.script = std::string(state) + "/bench.script";
     std::ofstream(o.script) << script_for(edits);
-    for (int gated = 0; gated < 2; ++gated) {
-      o.draw_every_frame = gated == 0;
+    for (int m = 0; m < kModes; ++m) {
+      o.draw_every_frame = modes[m].every_frame;
+      o.plan_ahead = modes[m].plan_ahead;
       Probe probe;
-      probe.rows = &rows[gated];
+      probe.rows = &rows[m];
       probe.scenario = name;
       probe.edits = &edits;
       int drawn = 0;
@@ -236,23 +249,23 @@ int run_gui_bench(const std::vector<std::string>& args) {
         probe.on_frame(app);
         drawn = app.redraw.frames_drawn;
       });
-      frame_notes[gated] += "- " + std::string(name) + ": " + std::to_string(probe.frames) +
+      frame_notes[m] += "- " + std::string(name) + ": " + std::to_string(probe.frames) +
                             " frames built, " + std::to_string(drawn) + " drawn, " +
                             num(probe.frame_ms / std::max(1, probe.frames), 1) +
                             " ms a frame (UI built, drawn by OSMesa when it changed)\n";
     }
   }
-  const char* titles[2] = {"Every frame drawn (without the redraw gate):",
-                           "Frames drawn only when they change (docs/gui.md, redraw):"};
-  for (int gated = 0; gated < 2; ++gated) {
-    std::cout << "## " << titles[gated] << "\n\n";
-    print_tables(rows[gated]);
-    std::cout << "\n" << frame_notes[gated] << "\n";
+  bool all_rows = true;
+  for (int m = 0; m < kModes; ++m) {
+    std::cout << "## " << modes[m].title << "\n\n";
+    print_tables(rows[m]);
+    std::cout << "\n" << frame_notes[m] << "\n";
+    all_rows = all_rows && rows[m].size() == expected;
   }
   std::cout << "load average after: " << load_average() << "\n";
   std::error_code ec;
   fs::remove_all(state, ec);
-  return rows[0].size() == expected && rows[1].size() == expected ? 0 : 1;
+  return all_rows ? 0 : 1;
 }
 
 }  // namespace merge::gui

@@ -76,6 +76,7 @@ void init_app(AppState& app, const GuiOptions& o) {
   app.presentation = o.presentation;
   app.want_fullscreen = o.presentation;
   app.redraw.every_frame = o.draw_every_frame;
+  app.worker->set_plan_ahead(o.plan_ahead);
   set_document(app, default_scenario(), "", false);
   load_state(app);  // may ask to recover an autosave
   if (!o.scenario.empty()) open_file(app, o.scenario);

@@ -152,7 +152,7 @@ std::vector<sim::Run> JobRunner::closed_loops() {
   auto last = Clock::now();
   sim::SimOptions hooks;
   hooks.dmdp_planner = &w.planner_;  // its buffers stay allocated from job to job: no warm-up
-  hooks.plan_ahead = &w.ahead_;  // the same run, sooner: the next steps planned on the other core
+  if (w.plan_ahead_.load()) hooks.plan_ahead = &w.ahead_;  // the same run: next steps on the other core
   hooks.on_plan = [&](const sim::StepRecord& r, const dmdp::Problem&, const dmdp::PlanResult&) {
     check();
     w.set_progress("closed loops", r.t_s, r.states);
