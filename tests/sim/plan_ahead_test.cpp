@@ -92,6 +92,7 @@ dmdp::LatticeParams small_params() {
 // depends on the threads' timing, not what).
 TEST(PlanAhead, ShippedScenariosRunAsWithoutIt) {
   sim::PlanAhead ahead;
+  EXPECT_FALSE(ahead.warmed_up());  // the first run warms its planner up, outside the counts
   for (const char* name : {"paper_scenario2.json", "paper_scenario1.json", "empty_road.json"}) {
     scenario::Scenario s = load(name);
     if (std::string(name) != "paper_scenario2.json") s.planner.lattice.dj_mps3 = 1.0;
@@ -99,6 +100,7 @@ TEST(PlanAhead, ShippedScenariosRunAsWithoutIt) {
     const sim::PlanAhead::Counts before = ahead.counts();
     const sim::Run fast = run_ahead(s, ahead);
     expect_same_run(plain, fast, name);
+    EXPECT_TRUE(ahead.warmed_up());
     EXPECT_TRUE(fast.planned_ahead);
     EXPECT_EQ(fast.plan_threads, 1);
     EXPECT_EQ(plain.plan_threads, 2);

@@ -50,6 +50,7 @@ struct PlanAhead::Impl {
   std::condition_variable changed;  // a job submitted or done, or stopping
   std::vector<std::shared_ptr<Job>> jobs;  // in submission order
   bool stopping = false;
+  bool warmed_up = false;
   Counts counts;
   dmdp::Planner planner;  // the background thread's
   std::thread thread;
@@ -154,6 +155,25 @@ void PlanAhead::submit(long step, dmdp::Problem problem, const dmdp::LatticePara
 void PlanAhead::reset() {
   std::lock_guard<std::mutex> lock(impl_->mutex);
   impl_->drop_before(std::numeric_limits<long>::max());
+}
+
+void PlanAhead::warm_up(const dmdp::Problem& problem, const dmdp::LatticeParams& params) {
+  Impl& m = *impl_;
+  auto job = std::make_shared<Job>();
+  job->step = std::numeric_limits<long>::min();
+  job->problem = problem;
+  job->params = one_thread(params);
+  std::unique_lock<std::mutex> lock(m.mutex);
+  m.jobs.push_back(job);
+  m.changed.notify_all();
+  m.changed.wait(lock, [&] { return job->state == Job::State::kDone; });
+  m.jobs.erase(std::find(m.jobs.begin(), m.jobs.end(), job));
+  m.warmed_up = true;
+}
+
+bool PlanAhead::warmed_up() const {
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  return impl_->warmed_up;
 }
 
 void PlanAhead::wait() {

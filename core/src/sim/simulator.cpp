@@ -201,12 +201,12 @@ class SafeDmdp {
   // planner's memory is allocated and touched before the first control period, as a vehicle's
   // planner would at start-up, and no later plan is charged with the page faults of fresh memory.
   void warm_up(const std::vector<VehicleSample>& at0, const EgoKinematics& ego) {
-    const auto pred = predict(s_, at0);
-    const auto& lat = s_.planner.lattice;
-    const EgoKinematics mid{0.0, 0.5 * lat.v_cap_mps, ego.l_m};
-    planner_.plan(make_problem(s_, mid, {}, true, 0.0), lat);
-    planner_.plan(make_problem(s_, ego, pred, true, 0.0), lat);
-    planner_.plan(make_problem(s_, ego, pred, false, 0.0), lat);
+    for (const dmdp::Problem& p : warm_up_problems(at0, ego)) planner_.plan(p, s_.planner.lattice);
+  }
+  // The same for the background thread of planning ahead, once in its life.
+  void warm_up_ahead(const std::vector<VehicleSample>& at0, const EgoKinematics& ego) {
+    if (ahead_ == nullptr || ahead_->warmed_up()) return;
+    for (const dmdp::Problem& p : warm_up_problems(at0, ego)) ahead_->warm_up(p, s_.planner.lattice);
   }
 
  private:
@@ -215,6 +215,13 @@ class SafeDmdp {
   Choice choose(const dmdp::PlanResult& plan, long k, long k_end, const LoopState& st,
                 const std::vector<PredictedVehicle>& pred);
   void plan_ahead(long k, const EgoKinematics& next, bool merged);
+  std::vector<dmdp::Problem> warm_up_problems(const std::vector<VehicleSample>& at0,
+                                              const EgoKinematics& ego) const {
+    const auto pred = predict(s_, at0);
+    const EgoKinematics mid{0.0, 0.5 * s_.planner.lattice.v_cap_mps, ego.l_m};
+    return {make_problem(s_, mid, {}, true, 0.0), make_problem(s_, ego, pred, true, 0.0),
+            make_problem(s_, ego, pred, false, 0.0)};
+  }
 
   const scenario::Scenario& s_;
   dmdp::Planner& planner_;
@@ -598,6 +605,7 @@ Run simulate(const scenario::Scenario& s, World& world, const SimOptions& option
     }
   } const reset_on_exit{ahead};
   SafeDmdp safe(view.scenario(), planner, ahead, foresee);
+  safe.warm_up_ahead(view.samples(), st.ego);
   if (options.dmdp_planner == nullptr)
     warm_up(view.scenario(), view, st.ego, options.planner, safe, planner);
   const long max_steps = static_cast<long>(std::ceil(s.sim.duration_s / T - 1e-9));

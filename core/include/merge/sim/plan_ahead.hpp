@@ -58,6 +58,13 @@ class PlanAhead {
   /// Returns once the background thread has planned every problem queued.
   void wait();
 
+  /// Plans `problem` on the background thread's planner and waits for it, untimed and unused:
+  /// its buffers are then allocated, and no plan of a run pays the page faults of fresh memory
+  /// (some milliseconds a plan). The loop warms a PlanAhead up once, at its first run.
+  void warm_up(const dmdp::Problem& problem, const dmdp::LatticeParams& params);
+  /// A run has warmed it up.
+  bool warmed_up() const;
+
   Counts counts() const;
 
  private:
