@@ -353,37 +353,40 @@ struct RoadFrame {
   }
 };
 
-// `readout_lines`: the lines of the readout in the top-left corner; the road goes below them
-// (and below the vehicles' labels) where the view is tall enough.
-RoadFrame road_frame(AppState& app, const scenario::Road& road, ImDrawList* dl, ImVec2 a,
-                     ImVec2 b, bool large, double l_ego_m, int readout_lines) {
-  RoadFrame f;
+// The view's corners, scale and font; the road is placed by place_road.
+RoadFrame frame_of_view(const AppState& app, ImDrawList* dl, ImVec2 a, ImVec2 b, bool large) {
+  RoadFrame f{};
   f.dl = dl;
   f.a = a;
   f.b = b;
   f.sc = large ? 1.7f * app.ui_scale : app.ui_scale;
   f.font = large ? app.fonts.plot_large.tick : app.fonts.plot.tick;
   f.fpx = large ? app.fonts.plot_large.tick_px : app.fonts.plot.tick_px;
+  return f;
+}
+
+// The road in the view around the ego, below `overlay_bottom` [px] (the readout and legend,
+// and the vehicles' labels above the target lane) where the view is tall enough.
+void place_road(const AppState& app, RoadFrame& f, const scenario::Road& road, double l_ego_m,
+                float overlay_bottom) {
   f.span_m = app.birdseye_span_m;
   f.x0_m = l_ego_m - f.span_m * 0.45;
-  const float W = b.x - a.x, H = b.y - a.y;
+  const float W = f.b.x - f.a.x, H = f.b.y - f.a.y;
   f.ppm = W / f.span_m;
   // Lanes to scale where the view allows, else about 22 px. The target lane's top sits where the
-  // vehicles' labels (in the upper lane) clear the readout above, and the ramp, its gap and the
+  // vehicles' labels (in the upper lane) clear the overlays above, and the ramp, its gap and the
   // ruler fit below; where both cannot hold, the lanes get thinner (down to 10 px).
-  const float overlay_bottom = a.y + 12 + f.fpx * 1.2f * static_cast<float>(readout_lines);
   const float below_h = 3.0f * f.fpx;
-  const float fit = (b.y - overlay_bottom - below_h - 0.5f * f.fpx) / 3.1f;
+  const float fit = (f.b.y - overlay_bottom - below_h - 0.5f * f.fpx) / 3.1f;
   f.lane = std::max(static_cast<float>(3.5 * f.ppm), std::min(22.0f * f.sc, H * 0.16f));
   f.lane = std::max(10.0f * f.sc, std::min(f.lane, fit));
-  f.y_top = a.y + H * 0.5f - f.lane;
-  const float below_readout = overlay_bottom + 0.5f * f.lane + 0.5f * f.fpx;
-  const float lowest = b.y - 2.6f * f.lane - below_h;  // ramp, its gap and the ruler fit
-  f.y_top = std::max(f.y_top, std::min(below_readout, lowest));
+  f.y_top = f.a.y + H * 0.5f - f.lane;
+  const float below_overlays = overlay_bottom + 0.5f * f.lane + 0.5f * f.fpx;
+  const float lowest = f.b.y - 2.6f * f.lane - below_h;  // ramp, its gap and the ruler fit
+  f.y_top = std::max(f.y_top, std::min(below_overlays, lowest));
   f.y_ramp = f.y_top + f.lane;
   f.merge_start_m = road.merge_start_m;
   f.lane_end_m = road.lane_end_m;
-  return f;
 }
 
 // Half the drawn width of a vehicle [px]: to scale (a car is about 0.4 times as wide as long)
@@ -540,45 +543,66 @@ void draw_egos(AppState& app, const RoadFrame& f, const scenario::Scenario& s,
   }
 }
 
-// The readout (time, each ego's position and speed) at the top left; the legend of the zone
-// colours at the bottom right.
-void draw_readout_and_legend(AppState& app, const RoadFrame& f, const render::FigureData& d,
-                             double t) {
+// The overlays of the view: the readout (time, each ego's position and speed) at the top left and
+// the legend of the zone colours at the top right, or under the readout when the view is too
+// narrow for both. Laid out before the road, which goes below them.
+struct Overlays {
+  std::string readout;
+  ImVec2 readout_min, readout_max;
+  ImVec2 legend_at;  // the legend's first text
+  ImVec2 legend_min, legend_max;
+  float bottom() const { return std::max(readout_max.y, legend_max.y); }
+};
+
+constexpr const char* kLegendTitle = "zones (ego front bounds):";
+const char* const kLegendNames[] = {"caution", "prohibited"};
+
+float legend_swatch_px(const RoadFrame& f) { return f.fpx * 1.2f; }
+float legend_gap_px(const RoadFrame& f) { return 6 * f.sc; }
+
+Overlays overlay_layout(const AppState& app, const RoadFrame& f, const render::FigureData& d,
+                        double t) {
+  Overlays o;
   const SpeedUnit u = speed_unit(app);
-  std::string text = fmt("t = %.1f s", t);
+  o.readout = fmt("t = %.1f s", t);
   for (const auto& eg : d.egos)
-    text += "\n" + eg.planner + fmt(": l = %.1f m", interp(eg.t_s, eg.l_m, t)) +
-            fmt(", v = %.1f ", interp(eg.t_s, eg.v_mps, t) * u.factor) + u.name +
-            (eg.merged && t >= eg.merge_t_s ? ", merged" : "") +
-            (eg.safety_note.empty() ? "" : "\n  UNSAFE: " + eg.safety_note);
-  const ImVec2 ts = text_size(f, text.c_str());
-  const ImVec2 box_min(f.a.x + 6, f.a.y + 6), box_max(f.a.x + 14 + ts.x, f.a.y + 12 + ts.y);
-  f.dl->AddRectFilled(box_min, box_max, IM_COL32(255, 255, 255, 220), 3);
-  record_rect(app, "birdseye:readout", box_min, box_max);
+    o.readout += "\n" + eg.planner + fmt(": l = %.1f m", interp(eg.t_s, eg.l_m, t)) +
+                 fmt(", v = %.1f ", interp(eg.t_s, eg.v_mps, t) * u.factor) + u.name +
+                 (eg.merged && t >= eg.merge_t_s ? ", merged" : "") +
+                 (eg.safety_note.empty() ? "" : "\n  UNSAFE: " + eg.safety_note);
+  const ImVec2 ts = text_size(f, o.readout.c_str());
+  o.readout_min = ImVec2(f.a.x + 6, f.a.y + 6);
+  o.readout_max = ImVec2(f.a.x + 14 + ts.x, f.a.y + 12 + ts.y);
+  float width = text_size(f, kLegendTitle).x;
+  for (const char* name : kLegendNames)
+    width += 2 * legend_gap_px(f) + legend_swatch_px(f) + text_size(f, name).x;
+  o.legend_at = ImVec2(f.b.x - width - 16, f.a.y + 9);
+  if (o.legend_at.x < f.a.x + 24 + ts.x) o.legend_at = ImVec2(f.a.x + 10, f.a.y + 18 + ts.y);
+  o.legend_min = ImVec2(o.legend_at.x - 4, o.legend_at.y - 3);
+  o.legend_max = ImVec2(f.b.x - 6, o.legend_at.y + f.fpx + 3);
+  return o;
+}
+
+void draw_overlays(AppState& app, const RoadFrame& f, const Overlays& o) {
+  f.dl->AddRectFilled(o.readout_min, o.readout_max, IM_COL32(255, 255, 255, 220), 3);
+  record_rect(app, "birdseye:readout", o.readout_min, o.readout_max);
   f.dl->AddText(f.font, f.fpx, ImVec2(f.a.x + 10, f.a.y + 9), IM_COL32(20, 20, 20, 255),
-                text.c_str());
+                o.readout.c_str());
   // "zones (ego front bounds): [swatch] caution [swatch] prohibited"
-  const char* title = "zones (ego front bounds):";
-  const std::pair<const char*, std::uint32_t> items[] = {
-      {"caution", render::with_alpha(app.theme().palette.yellow, 170)},
-      {"prohibited", render::with_alpha(app.theme().palette.reddish_purple, 210)}};
-  const float sw = f.fpx * 1.2f, gap = 6 * f.sc;
-  float width = text_size(f, title).x;
-  for (const auto& [name, colour] : items) width += 2 * gap + sw + text_size(f, name).x;
-  // Top right, in the grass beside the readout; under it when the view is too narrow for both.
-  ImVec2 p(f.b.x - width - 16, f.a.y + 9);
-  if (p.x < f.a.x + 24 + ts.x) p = ImVec2(f.a.x + 10, f.a.y + 18 + ts.y);
-  const ImVec2 legend_min(p.x - 4, p.y - 3), legend_max(f.b.x - 6, p.y + f.fpx + 3);
-  f.dl->AddRectFilled(legend_min, legend_max, IM_COL32(255, 255, 255, 220), 3);
-  record_rect(app, "birdseye:legend", legend_min, legend_max);
-  f.dl->AddText(f.font, f.fpx, p, IM_COL32(20, 20, 20, 255), title);
-  p.x += text_size(f, title).x;
-  for (const auto& [name, colour] : items) {
+  const std::uint32_t colours[] = {render::with_alpha(app.theme().palette.yellow, 170),
+                                   render::with_alpha(app.theme().palette.reddish_purple, 210)};
+  f.dl->AddRectFilled(o.legend_min, o.legend_max, IM_COL32(255, 255, 255, 220), 3);
+  record_rect(app, "birdseye:legend", o.legend_min, o.legend_max);
+  ImVec2 p = o.legend_at;
+  f.dl->AddText(f.font, f.fpx, p, IM_COL32(20, 20, 20, 255), kLegendTitle);
+  p.x += text_size(f, kLegendTitle).x;
+  const float sw = legend_swatch_px(f), gap = legend_gap_px(f);
+  for (std::size_t i = 0; i < 2; ++i) {
     p.x += 2 * gap;
-    f.dl->AddRectFilled(ImVec2(p.x, p.y + f.fpx * 0.2f), ImVec2(p.x + sw, p.y + f.fpx * 0.9f), colour);
+    f.dl->AddRectFilled(ImVec2(p.x, p.y + f.fpx * 0.2f), ImVec2(p.x + sw, p.y + f.fpx * 0.9f), colours[i]);
     p.x += sw + gap * 0.5f;
-    f.dl->AddText(f.font, f.fpx, p, IM_COL32(20, 20, 20, 255), name);
-    p.x += text_size(f, name).x - gap * 0.5f;
+    f.dl->AddText(f.font, f.fpx, p, IM_COL32(20, 20, 20, 255), kLegendNames[i]);
+    p.x += text_size(f, kLegendNames[i]).x - gap * 0.5f;
   }
 }
 
@@ -649,11 +673,9 @@ void draw_birdseye(AppState& app, ImDrawList* dl, ImVec2 a, ImVec2 b, bool large
   const double t = at_t0 ? 0.0 : app.play.t_s;
   const auto& ego0 = d->egos.front();
   const scenario::Road& road = o->scenario.road;
-  int lines = 1;  // the readout: t, then a line per ego and one per unsafe note
-  for (const auto& e : d->egos) lines += e.safety_note.empty() ? 1 : 2;
-  if (b.x - a.x < 700.0f * (large ? 1.7f : 1.0f) * app.ui_scale) ++lines;  // the legend under it
-  const RoadFrame f =
-      road_frame(app, road, dl, a, b, large, interp(ego0.t_s, ego0.l_m, t), lines);
+  RoadFrame f = frame_of_view(app, dl, a, b, large);
+  const Overlays overlays = overlay_layout(app, f, *d, t);
+  place_road(app, f, road, interp(ego0.t_s, ego0.l_m, t), overlays.bottom());
   app.birdseye.cars.clear();
   app.birdseye.px_per_m = f.ppm;
   dl->PushClipRect(a, b, true);
@@ -666,7 +688,7 @@ void draw_birdseye(AppState& app, ImDrawList* dl, ImVec2 a, ImVec2 b, bool large
   draw_speed_limit_signs(f, d->speed_limit);
   dl->Flags = saved_flags;
   dl->PopClipRect();
-  draw_readout_and_legend(app, f, *d, t);
+  draw_overlays(app, f, overlays);
   if (at_t0) draw_badge_text(dl, a, b, "no plan: the scenario at t = 0 (see the status bar)");
   else draw_badge(app, dl, a, b);
 }

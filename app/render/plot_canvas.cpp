@@ -375,7 +375,7 @@ void PlotCanvas::draw_legend_swatch(const LegendEntry& e, ImVec2 a, ImVec2 b) {
       if (e.style.marker != Marker::kNone) {
         const float hs = s(e.style.marker_px);
         const float mx = std::round((a.x + b.x) * 0.5f);
-        dl_->PushClipRectFullScreen();
+        dl_->PushClipRect(rect_min_, rect_max_, false);  // the canvas, not the plot area
         marker(map_.x_of(mx), map_.y_of(cy), e.style.marker, e.style.colour, hs / style_.scale);
         dl_->PopClipRect();
       }
@@ -619,7 +619,7 @@ float PlotCanvas::colour_bar_width(double lo, double hi, const std::string& labe
 }
 
 void PlotCanvas::colour_bar(double lo, double hi, const std::string& label) {
-  if (clipping_) dl_->PushClipRectFullScreen();
+  if (clipping_) dl_->PushClipRect(rect_min_, rect_max_, false);  // the canvas, not the plot area
   const float pad = s(style_.pad_px);
   const float x0 = map_.max.x + pad * 2, x1 = x0 + s(26.0f);
   const float y0 = map_.min.y, y1 = map_.max.y;

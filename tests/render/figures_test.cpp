@@ -1,6 +1,7 @@
 // Render tests: headless context, pixel checks against the axis mapping, determinism, goldens.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
@@ -249,6 +250,45 @@ TEST_F(RenderTest, SpeedAxesAreLabelledInTheStylesUnit) {
   ASSERT_EQ(in_kmh.panels.size(), 1u);
   EXPECT_DOUBLE_EQ(in_mps.panels[0].y.lo, in_kmh.panels[0].y.lo);
   EXPECT_DOUBLE_EQ(in_mps.panels[0].y.hi, in_kmh.panels[0].y.hi);
+}
+
+// A figure draws nothing outside its canvas, even where its legend is taller than the canvas
+// (a small view at a large UI scale): every draw command's visible part (its vertices' bounds
+// within its clip rectangle) lies inside the canvas. A legend marker once escaped it.
+TEST_F(RenderTest, FiguresDrawNothingOutsideTheirCanvas) {
+  const mr::FigureData d = mr::testing::synthetic_figure_data();
+  mr::PlotStyle st = mr::make_style(*ctx_);
+  // Shorter than the legends: a narrow canvas (legend below) and a wide one (legend beside).
+  const std::pair<ImVec2, ImVec2> canvases[] = {{ImVec2(120, 80), ImVec2(580, 280)},
+                                                {ImVec2(30, 200), ImVec2(930, 320)}};
+  for (const auto& [lo, hi] : canvases)
+  for (const mr::FigureKind k : mr::kAllFigures) {
+    if (!mr::figure_available(k, d)) continue;
+    int outside = 0, visible = 0;
+    ctx_->render([&](ImDrawList* dl, float, float) {
+      const int first = dl->CmdBuffer.Size;
+      mr::plot_figure(k, dl, lo, hi, d, st);
+      for (int c = std::max(0, first - 1); c < dl->CmdBuffer.Size; ++c) {
+        const ImDrawCmd& cmd = dl->CmdBuffer[c];
+        if (cmd.ElemCount == 0) continue;
+        ImVec2 bmin(1e9f, 1e9f), bmax(-1e9f, -1e9f);
+        for (unsigned i = 0; i < cmd.ElemCount; ++i) {
+          const ImVec2 v = dl->VtxBuffer[static_cast<int>(cmd.VtxOffset + dl->IdxBuffer[static_cast<int>(cmd.IdxOffset + i)])].pos;
+          bmin = ImVec2(std::min(bmin.x, v.x), std::min(bmin.y, v.y));
+          bmax = ImVec2(std::max(bmax.x, v.x), std::max(bmax.y, v.y));
+        }
+        // the part the clip rectangle lets through
+        bmin = ImVec2(std::max(bmin.x, cmd.ClipRect.x), std::max(bmin.y, cmd.ClipRect.y));
+        bmax = ImVec2(std::min(bmax.x, cmd.ClipRect.z), std::min(bmax.y, cmd.ClipRect.w));
+        if (bmin.x >= bmax.x || bmin.y >= bmax.y) continue;
+        ++visible;
+        // (2 px: a glyph's quad carries a transparent pixel of the font atlas's padding)
+        if (bmin.x < lo.x - 2 || bmin.y < lo.y - 2 || bmax.x > hi.x + 2 || bmax.y > hi.y + 2) ++outside;
+      }
+    }, 1);
+    EXPECT_GT(visible, 0) << mr::figure_name(k) << " in a " << hi.x - lo.x << " px wide canvas";
+    EXPECT_EQ(outside, 0) << mr::figure_name(k) << " in a " << hi.x - lo.x << " px wide canvas";
+  }
 }
 
 TEST(RenderUnits, NiceTicksAndLabels) {
