@@ -423,8 +423,11 @@ void PlotCanvas::draw_legend_beside() {
   const Fonts& f = style_.fonts;
   const float pad = s(style_.pad_px);
   const float w = legend_width_ > 0 ? legend_width_ : needed_legend_width();
-  const float row = std::max(f.tick_px * 1.45f, s(22.0f));
   const ImVec2 a(map_.max.x + reserve_right_ + pad, map_.min.y);
+  // Rows closer together where the canvas is too short for them (down to 1.1 lines of text);
+  // what still does not fit is clipped at the canvas.
+  const float fit = (rect_max_.y - a.y - pad * 1.2f) / static_cast<float>(legend_.size());
+  const float row = std::max(f.tick_px * 1.1f, std::min(std::max(f.tick_px * 1.45f, s(22.0f)), fit));
   const ImVec2 b(a.x + w, a.y + row * static_cast<float>(legend_.size()) + pad * 1.2f);
   dl_->AddRectFilled(a, b, style_.background);
   dl_->AddRect(a, b, style_.grid, 0.0f, 0, s(1.0f));

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <string>
 
+#include "render/figure_svg.hpp"
 #include "render/render.hpp"
 #include "synthetic.hpp"
 
@@ -289,6 +290,31 @@ TEST_F(RenderTest, FiguresDrawNothingOutsideTheirCanvas) {
     EXPECT_GT(visible, 0) << mr::figure_name(k) << " in a " << hi.x - lo.x << " px wide canvas";
     EXPECT_EQ(outside, 0) << mr::figure_name(k) << " in a " << hi.x - lo.x << " px wide canvas";
   }
+}
+
+// A legend beside a plot too short for its rows draws them closer together rather than cutting
+// the last ones off: in a canvas 20 % shorter than its 9 rows at their normal spacing need, every
+// entry's text lies inside the canvas.
+TEST_F(RenderTest, AShortLegendBesideThePlotKeepsEveryEntry) {
+  const mr::FigureData d = mr::testing::synthetic_figure_data();
+  const mr::PlotStyle st = mr::make_style(*ctx_);
+  const float row = std::max(st.fonts.tick_px * 1.45f, 22.0f * st.scale);
+  const float needed = row * 9.0f + st.fonts.title_px + 4 * st.pad_px * st.scale;  // 9 entries
+  const ImVec2 lo(20, 20), hi(940, 20 + std::round(needed * 0.8f));
+  std::vector<mr::SvgText> texts;
+  ctx_->render([&](ImDrawList* dl, float, float) {
+    const mr::TextRecorder rec(&texts, st.fonts.title);
+    mr::plot_figure(mr::FigureKind::kPositionTime, dl, lo, hi, d, st);
+  }, 1);
+  int entries = 0;
+  for (const char* entry : {"ego (DMDP)", "prohibited zone", "ramp end", "merge point (lane change)"})
+    for (const mr::SvgText& t : texts)
+      if (t.text == entry) {
+        ++entries;
+        EXPECT_GE(t.pos.y, lo.y) << entry;
+        EXPECT_LE(t.pos.y + t.px, std::min(hi.y, t.clip_max.y) + 1) << entry << " is cut off";
+      }
+  EXPECT_EQ(entries, 4);
 }
 
 TEST(RenderUnits, NiceTicksAndLabels) {
