@@ -360,7 +360,8 @@ void SafeDmdp::plan_ahead(long k, const EgoKinematics& next, bool merged) {
     const std::optional<std::vector<VehicleSample>> seen = foresee_(periods);
     if (!seen) return;
     const long step = k + periods;
-    ahead_->submit(step, make_problem(s_, ego, predict(s_, *seen), merged, static_cast<double>(step) * T), lat);
+    const double t_s = static_cast<double>(step) * T;
+    ahead_->submit(step, make_problem(s_, ego, predict(s_, *seen), merged, t_s), lat);
     ego = motion_step(*committed_, ego, step, T, lat);
   }
 }
@@ -545,6 +546,30 @@ void warm_up(const scenario::Scenario& s, const View& view, const EgoKinematics&
     safe.warm_up(view.samples(), ego);
 }
 
+// The world's foresight while the same vehicles stay on the road (the planners' view unchanged).
+Foresight foresight(const World& world, const View& view) {
+  return [&world, &view](int periods) -> std::optional<std::vector<VehicleSample>> {
+    std::optional<std::vector<VehicleSample>> seen = world.foresee(periods);
+    if (!seen || seen->size() != view.samples().size()) return std::nullopt;
+    if (!std::all_of(seen->begin(), seen->end(), on_road)) return std::nullopt;
+    return seen;
+  };
+}
+
+// The run's PlanAhead, reset: the options' for the safe model in a world that can tell its
+// traffic's future, else nullptr. The run records how its plans are made.
+PlanAhead* plan_ahead_of(const scenario::Scenario& s, const World& world, const SimOptions& o,
+                         Run& run) {
+  const bool dmdp = o.planner == PlannerKind::kDmdp;
+  PlanAhead* ahead = dmdp && s.planner.model == scenario::PlannerModel::kSafe && world.foresee(1)
+                         ? o.plan_ahead
+                         : nullptr;
+  run.planned_ahead = ahead != nullptr;
+  run.plan_threads = !dmdp ? 0 : ahead != nullptr ? 1 : s.planner.lattice.threads;
+  if (ahead != nullptr) ahead->reset();
+  return ahead;
+}
+
 // Every step has one sample a vehicle of the run (those that appeared after it: absent).
 void pad_vehicles(Run& run) {
   for (StepRecord& r : run.steps) r.vehicles.resize(run.vehicles.size(), absent_sample());
@@ -581,22 +606,7 @@ Run simulate(const scenario::Scenario& s, World& world, const SimOptions& option
   // One planner for the run's DMDP model (safe or paper): the options' or the run's own.
   dmdp::Planner own_planner;
   dmdp::Planner& planner = options.dmdp_planner != nullptr ? *options.dmdp_planner : own_planner;
-  // Planning ahead needs to know the vehicles later: the world's foresight, while the same
-  // vehicles stay on the road (the planners' view unchanged).
-  Foresight foresee = [&](int periods) -> std::optional<std::vector<VehicleSample>> {
-    std::optional<std::vector<VehicleSample>> seen = world.foresee(periods);
-    if (!seen || seen->size() != view.samples().size()) return std::nullopt;
-    if (!std::all_of(seen->begin(), seen->end(), on_road)) return std::nullopt;
-    return seen;
-  };
-  const bool dmdp = options.planner == PlannerKind::kDmdp;
-  // Only the safe model plans ahead, and only in a world that can tell its traffic's future.
-  PlanAhead* ahead = dmdp && s.planner.model == scenario::PlannerModel::kSafe && world.foresee(1)
-                         ? options.plan_ahead
-                         : nullptr;
-  run.planned_ahead = ahead != nullptr;
-  run.plan_threads = !dmdp ? 0 : ahead != nullptr ? 1 : s.planner.lattice.threads;
-  if (ahead != nullptr) ahead->reset();
+  PlanAhead* ahead = plan_ahead_of(s, world, options, run);
   // However the run ends (a hook may throw), nothing is left for the background thread to plan.
   struct ResetOnExit {
     PlanAhead* ahead;
@@ -604,7 +614,7 @@ Run simulate(const scenario::Scenario& s, World& world, const SimOptions& option
       if (ahead != nullptr) ahead->reset();
     }
   } const reset_on_exit{ahead};
-  SafeDmdp safe(view.scenario(), planner, ahead, foresee);
+  SafeDmdp safe(view.scenario(), planner, ahead, foresight(world, view));
   safe.warm_up_ahead(view.samples(), st.ego);
   if (options.dmdp_planner == nullptr)
     warm_up(view.scenario(), view, st.ego, options.planner, safe, planner);
