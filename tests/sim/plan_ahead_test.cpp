@@ -17,33 +17,15 @@
 #include "merge/sim/replay_world.hpp"
 #include "merge/sim/simulator.hpp"
 #include "merge/study/scenario_generator.hpp"
+#include "same_run.hpp"
 
 using namespace merge;
+using merge::testing::expect_same_run;
 
 namespace {
 
 scenario::Scenario load(const std::string& name) {
   return scenario::load_scenario(std::string(MERGE_SOURCE_DIR) + "/scenarios/" + name);
-}
-
-// Every step of b is the step of a: the ego's state and jerk, the decision, the plan's size.
-void expect_same_run(const sim::Run& a, const sim::Run& b, const std::string& what) {
-  ASSERT_EQ(a.steps.size(), b.steps.size()) << what;
-  EXPECT_EQ(a.end, b.end) << what;
-  EXPECT_EQ(a.merge.merged, b.merge.merged) << what;
-  EXPECT_EQ(a.merge.step, b.merge.step) << what;
-  EXPECT_EQ(a.fallbacks, b.fallbacks) << what;
-  for (std::size_t i = 0; i < a.steps.size(); ++i) {
-    const sim::StepRecord &x = a.steps[i], &y = b.steps[i];
-    const std::string at = what + " step " + std::to_string(i);
-    ASSERT_EQ(x.a_mps2, y.a_mps2) << at;
-    ASSERT_EQ(x.v_mps, y.v_mps) << at;
-    ASSERT_EQ(x.l_m, y.l_m) << at;
-    ASSERT_EQ(x.j_mps3, y.j_mps3) << at;
-    ASSERT_EQ(x.decision, y.decision) << at;
-    ASSERT_EQ(x.feasible, y.feasible) << at;
-    ASSERT_EQ(x.states, y.states) << at;
-  }
 }
 
 long planned_steps(const sim::Run& r) {

@@ -12,8 +12,11 @@
 #include "merge/scenario/scenario_io.hpp"
 #include "merge/sim/replay_world.hpp"
 #include "merge/sim/simulator.hpp"
+#include "same_run.hpp"
 
 using namespace merge;
+using merge::testing::expect_same_run;
+using merge::testing::expect_same_sample;
 
 namespace {
 
@@ -21,40 +24,6 @@ scenario::Scenario load(const std::string& name) {
   auto s = scenario::load_scenario(std::string(MERGE_SOURCE_DIR) + "/scenarios/" + name);
   s.planner.lattice.dj_mps3 = 1.0;  // the coarse jerk step keeps the closed loops short
   return s;
-}
-
-// Equal as recorded: both absent, or the same bits.
-void expect_same_sample(const sim::VehicleSample& a, const sim::VehicleSample& b,
-                        const std::string& where) {
-  ASSERT_EQ(sim::on_road(a), sim::on_road(b)) << where;
-  if (!sim::on_road(a)) return;
-  EXPECT_EQ(a.l_m, b.l_m) << where;
-  EXPECT_EQ(a.v_mps, b.v_mps) << where;
-  EXPECT_EQ(a.a_mps2, b.a_mps2) << where;
-}
-
-// Every step of `b` is the step of `a`: the ego's state, the decision, every vehicle's sample.
-void expect_same_run(const sim::Run& a, const sim::Run& b) {
-  ASSERT_EQ(a.steps.size(), b.steps.size());
-  EXPECT_EQ(a.end, b.end);
-  EXPECT_EQ(a.merge.merged, b.merge.merged);
-  EXPECT_EQ(a.merge.step, b.merge.step);
-  ASSERT_EQ(a.vehicles.size(), b.vehicles.size());
-  for (std::size_t k = 0; k < a.steps.size(); ++k) {
-    const sim::StepRecord& r = a.steps[k];
-    const sim::StepRecord& q = b.steps[k];
-    const std::string at = "step " + std::to_string(k);
-    ASSERT_EQ(r.t_s, q.t_s) << at;
-    ASSERT_EQ(r.a_mps2, q.a_mps2) << at;
-    ASSERT_EQ(r.v_mps, q.v_mps) << at;
-    ASSERT_EQ(r.l_m, q.l_m) << at;
-    ASSERT_EQ(r.j_mps3, q.j_mps3) << at;
-    ASSERT_EQ(r.decision, q.decision) << at;
-    ASSERT_EQ(r.merged, q.merged) << at;
-    ASSERT_EQ(r.vehicles.size(), q.vehicles.size()) << at;
-    for (std::size_t i = 0; i < r.vehicles.size(); ++i)
-      expect_same_sample(r.vehicles[i], q.vehicles[i], at + ", vehicle " + std::to_string(i));
-  }
 }
 
 void expect_replay_reproduces(const std::string& file, sim::PlannerKind planner) {
