@@ -8,6 +8,7 @@
 #include "merge/sim/metrics.hpp"
 #include "merge/sim/problem_builder.hpp"
 #include "merge/sim/simulator.hpp"
+#include "same_run.hpp"
 
 using namespace merge;
 
@@ -312,14 +313,7 @@ TEST(Simulator, ASharedPlannerGivesTheSameRunsAsAFreshOne) {
       sim::SimOptions with_shared;
       with_shared.dmdp_planner = &shared;
       const sim::Run a = sim::simulate(s, with_shared), b = sim::simulate(s);
-      ASSERT_EQ(a.steps.size(), b.steps.size()) << model << " " << name;
-      for (std::size_t i = 0; i < a.steps.size(); ++i) {
-        EXPECT_EQ(a.steps[i].l_m, b.steps[i].l_m) << model << " " << name << " step " << i;
-        EXPECT_EQ(a.steps[i].v_mps, b.steps[i].v_mps) << model << " " << name << " step " << i;
-        EXPECT_EQ(a.steps[i].j_mps3, b.steps[i].j_mps3) << model << " " << name << " step " << i;
-        EXPECT_EQ(a.steps[i].decision, b.steps[i].decision) << model << " " << name << " step " << i;
-      }
-      EXPECT_EQ(a.end, b.end);
+      merge::testing::expect_same_run(a, b, std::string(model) + " " + name);
     }
   }
 }
