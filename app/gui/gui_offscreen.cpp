@@ -61,10 +61,15 @@ int prepare_script(ScriptRunner& script, const GuiOptions& o, AppState& app) {
   return 0;
 }
 
+// While the script waits, frames start at most every kWaitFramePeriod, as a display's would: a
+// frame that took longer starts the next at once (a fixed sleep would add to every slow frame).
+constexpr auto kWaitFramePeriod = std::chrono::milliseconds(15);
+
 // One frame at 30 frames/s of simulated time; returns false when the script has finished. The
 // frame is rasterised only when the redraw gate asks for it (the buffer keeps the last one).
 bool run_frame(AppState& app, ScriptRunner& script, int W, int H,
-               const std::function<void(AppState&)>& on_frame) {
+               const std::function<void(AppState&)>& on_frame,
+               std::chrono::steady_clock::time_point* last_start) {
   RedrawGate& gate = app.redraw;
   ImGuiIO& io = ImGui::GetIO();
   rebuild_fonts_if_needed(app);
@@ -74,7 +79,8 @@ bool run_frame(AppState& app, ScriptRunner& script, int W, int H,
   app.frame_dt = io.DeltaTime;
   script.before_frame(app, io);
   if (script.finished()) return false;
-  if (script.waiting()) std::this_thread::sleep_for(std::chrono::milliseconds(15));
+  if (script.waiting()) std::this_thread::sleep_until(*last_start + kWaitFramePeriod);
+  *last_start = std::chrono::steady_clock::now();
   FrameCause cause;
   cause.input = input_changed(gate, io);
   ImGui_ImplOpenGL3_NewFrame();
@@ -108,7 +114,8 @@ int run_app(const GuiOptions& o, render::PlotAssets assets,
   app.capture = [W, H] { return render::gl_read_image(W, H); };
   ScriptRunner script;
   int rc = prepare_script(script, o, app);
-  while (!app.quit_now && run_frame(app, script, W, H, on_frame)) {
+  auto last_start = std::chrono::steady_clock::now();
+  while (!app.quit_now && run_frame(app, script, W, H, on_frame, &last_start)) {
   }
   if (script.failed()) rc = 1;
   if (app.ffmpeg.joinable()) app.ffmpeg.join();
