@@ -212,6 +212,7 @@ struct PinnedResult {
   bool active = false;
   render::FigureData a;         // the pinned figure data (no value map)
   std::string source;           // what A is: "the current result" or a file's name
+  bool side_by_side = false;    // A and the current result in two panes instead of overlaid
   render::FigureData shown;     // the current result with A's egos appended as ghosts (cached)
   std::uint64_t shown_key = 0;  // what `shown` was built from
 };
@@ -418,9 +419,12 @@ render::MetricTable compared_metrics(const render::MetricTable& now, const rende
 
 // ---- Figure export (figure_export.cpp) ---------------------------------------------------------
 
-/// Writes the figure's data as <folder>/<scenario>_<figure>.csv and asks for its PNG (the item
-/// `item` as on screen), written by write_figure_png after the frame is rendered.
-void export_figure(AppState& app, render::FigureKind k, const std::string& item);
+/// Writes the figure's data as <folder>/<scenario>_<figure>.csv, the figure of the item `item`
+/// as .svg (its size and view, A overlaid when pinned), and asks for the PNG of the item
+/// `png_item` as on screen (both panes side by side), written by write_figure_png after the
+/// frame is rendered.
+void export_figure(AppState& app, render::FigureKind k, const std::string& item,
+                   const std::string& png_item);
 void write_figure_png(AppState& app);
 
 }  // namespace merge::gui

@@ -39,7 +39,8 @@ render::Image crop(const render::Image& img, ImVec2 min, ImVec2 max) {
 
 }  // namespace
 
-void export_figure(AppState& app, render::FigureKind k, const std::string& item) {
+void export_figure(AppState& app, render::FigureKind k, const std::string& item,
+                   const std::string& png_item) {
   const render::FigureData* d = ui::figures(app);
   const std::string stem = export_stem(app, k);
   const std::string csv = d != nullptr ? render::figure_csv(k, *d) : "";
@@ -57,7 +58,9 @@ void export_figure(AppState& app, render::FigureKind k, const std::string& item)
     app.status = "Export failed: " + err;
     return;
   }
-  app.figure_png = {stem + ".png", it->second.min, it->second.max, true};
+  const auto png = app.items.find(png_item);
+  const AppState::Rect& shot = png != app.items.end() ? png->second : it->second;
+  app.figure_png = {stem + ".png", shot.min, shot.max, true};
   app.status = "Exported " + stem + ".csv and .svg";
 }
 

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 
 #include "analysis/figure_data_builder.hpp"
 #include "merge/sim/simulator.hpp"
@@ -11,6 +12,8 @@
 #include "ui_internal.hpp"
 
 namespace merge::gui::ui {
+
+namespace fs = std::filesystem;
 
 double interp(const std::vector<double>& ts, const std::vector<double>& ys, double t) {
   if (ts.empty() || ys.size() != ts.size()) return render::kNaN;
@@ -134,17 +137,16 @@ void draw_badge(const AppState& app, ImDrawList* dl, ImVec2 p0, ImVec2 p1) {
   if (!msg.empty()) draw_badge_text(dl, p0, p1, msg);
 }
 
-// The playback time as a vertical line in every panel; a badge when the result is stale.
-void draw_time_and_badge(AppState& app, FigureKind k, ImDrawList* dl, ImVec2 p0, ImVec2 p1,
-                         const render::FigureLayout& layout, const render::PlotStyle& st) {
-  if (time_axis(k))
-    for (const auto& m : layout.panels) {
-      const float x = m.to_pixel(app.play.t_s, 0).x;
-      if (x >= m.min.x && x <= m.max.x)
-        dl->AddLine(ImVec2(x, m.min.y), ImVec2(x, m.max.y),
-                    render::with_alpha(st.palette.bluish_green, 200), 2.0f * st.scale);
-    }
-  draw_badge(app, dl, p0, p1);
+// The playback time as a vertical line in every panel.
+void draw_time_line(const AppState& app, FigureKind k, ImDrawList* dl,
+                    const render::FigureLayout& layout, const render::PlotStyle& st) {
+  if (!time_axis(k)) return;
+  for (const auto& m : layout.panels) {
+    const float x = m.to_pixel(app.play.t_s, 0).x;
+    if (x >= m.min.x && x <= m.max.x)
+      dl->AddLine(ImVec2(x, m.min.y), ImVec2(x, m.max.y),
+                  render::with_alpha(st.palette.bluish_green, 200), 2.0f * st.scale);
+  }
 }
 
 // The value map's V at (t since the plan, l): the best over acceleration and speed in that cell.
@@ -214,46 +216,133 @@ void pan(const render::AxisMap& m, std::size_t panel, render::FigureView& view) 
 
 }  // namespace
 
-void interactive_figure(AppState& app, FigureKind k, const std::string& id, ImVec2 size,
-                        bool large) {
-  const render::FigureData* d = display_figures(app);
+namespace {
+
+// One figure: data d drawn at the limits `drawn` (the user's view, or limits two panes share),
+// hover, zoom and pan written to the view app.views[id]; `pane` names the drawn item (scripts,
+// app.plots). `editable`: a press on a vehicle's line edits the document (the editor's own
+// position-time and velocity figures).
+void figure_pane(AppState& app, FigureKind k, const std::string& id, const std::string& pane,
+                 ImVec2 size, bool large, const render::FigureData* d,
+                 const render::FigureView& drawn, bool editable) {
   const ImVec2 p0 = ImGui::GetCursorScreenPos();
-  ImGui::InvisibleButton(id.c_str(), size);
-  track(app, id);
+  ImGui::InvisibleButton(pane.c_str(), size);
+  track(app, pane);
   const bool hovered = ImGui::IsItemHovered(), active = ImGui::IsItemActive();
   const bool pressed = ImGui::IsItemClicked(ImGuiMouseButton_Left);
   ImDrawList* dl = ImGui::GetWindowDrawList();
   const ImVec2 p1(p0.x + size.x, p0.y + size.y);
   if (d == nullptr || !render::figure_available(k, *d)) {
-    const bool computing = d != nullptr && k == FigureKind::kValueMap && shown(app)->value_map_pending;
+    const bool computing = d != nullptr && editable && k == FigureKind::kValueMap &&
+                           shown(app) != nullptr && shown(app)->value_map_pending;
     placeholder(dl, p0, p1, d == nullptr ? "No plan yet: see the status bar"
                             : computing  ? "Computing the value map..."
                                          : "Not available for this run");
     return;
   }
   const render::PlotStyle st = plot_style(app, large);
-  render::FigureView& view = app.views[id];
   dl->AddRectFilled(p0, p1, st.background);
-  const render::FigureLayout layout = render::plot_figure(k, dl, p0, p1, *d, st, view);
+  const render::FigureLayout layout = render::plot_figure(k, dl, p0, p1, *d, st, drawn);
   if (layout.panels.empty()) return;
-  app.plots[id] = layout.panels[0];
+  app.plots[pane] = layout.panels[0];
   for (std::size_t i = 1; i < layout.panels.size(); ++i)
-    app.plots[id + "/" + std::to_string(i)] = layout.panels[i];
-  draw_time_and_badge(app, k, dl, p0, p1, layout, st);
+    app.plots[pane + "/" + std::to_string(i)] = layout.panels[i];
+  draw_time_line(app, k, dl, layout, st);
+  if (editable) draw_badge(app, dl, p0, p1);  // the badge is about the current result
   // Which panel the mouse is over.
   std::size_t pi = layout.panels.size();
   for (std::size_t i = 0; i < layout.panels.size(); ++i)
     if (layout.panels[i].inside(ImGui::GetIO().MousePos)) pi = i;
+  render::FigureView& view = app.views[id];
   if (view.panels.size() < layout.panels.size()) view.panels.resize(layout.panels.size());
   if (pi >= layout.panels.size()) return;
   if (hovered) app.hover_text = hover_and_zoom(k, *d, layout.panels[pi], pi, view, speed_unit(app));
   // In the editor's position-time and velocity figures a press on a vehicle's line edits it.
   bool moves = false;
-  if (!large && (k == FigureKind::kPositionTime || k == FigureKind::kVelocityTime))
+  if (editable && !large && (k == FigureKind::kPositionTime || k == FigureKind::kVelocityTime))
     moves = edit_vehicle_figure(app, *d, layout.panels[pi], view, pressed, active,
                                 k == FigureKind::kPositionTime ? TrackQuantity::kPosition
                                                                : TrackQuantity::kSpeed);
   if (active && !moves) pan(layout.panels[pi], pi, view);
+}
+
+// The figure data of both panes in one, to fit axes that show both: the current data with A's
+// egos and vehicles added.
+render::FigureData both_results(const render::FigureData& now, const render::FigureData& a) {
+  render::FigureData u = now;
+  u.egos.insert(u.egos.end(), a.egos.begin(), a.egos.end());
+  u.vehicles.insert(u.vehicles.end(), a.vehicles.begin(), a.vehicles.end());
+  return u;
+}
+
+// The figure laid out unseen (a scratch draw list): its panels' limits and pixels.
+render::FigureLayout layout_unseen(const AppState& app, FigureKind k, const render::FigureData& d,
+                                   ImVec2 size, const render::FigureView& view) {
+  ImDrawList scratch(ImGui::GetDrawListSharedData());
+  scratch._ResetForNewFrame();
+  scratch.PushClipRectFullScreen();
+  scratch.PushTextureID(ImGui::GetIO().Fonts->TexID);
+  return render::plot_figure(k, &scratch, ImVec2(0, 0), size, d, plot_style(app, false), view);
+}
+
+// The limits both panes draw at: the user's view where set, else what fits both results.
+render::FigureView shared_limits(const AppState& app, FigureKind k, const render::FigureData& now,
+                                 const render::FigureData& a, ImVec2 size,
+                                 const render::FigureView& view) {
+  const render::FigureLayout fit = layout_unseen(app, k, both_results(now, a), size, view);
+  render::FigureView limits = view;
+  limits.panels.resize(fit.panels.size());
+  for (std::size_t i = 0; i < fit.panels.size(); ++i)
+    limits.panels[i] = {fit.panels[i].x, fit.panels[i].y};
+  return limits;
+}
+
+// [px] from the top of a figure's first panel to the bottom of its last.
+float panels_height(const render::FigureLayout& l) {
+  return l.panels.empty() ? 0.0f : l.panels.back().max.y - l.panels.front().min.y;
+}
+
+// Side by side: A (pinned) on the left, the current result on the right, on the same axes and
+// plot areas of the same size (the pane whose legend is shorter is made shorter by as much); one
+// view (zoom and pan in either pane move both).
+void side_by_side_figure(AppState& app, FigureKind k, const std::string& id, ImVec2 avail) {
+  const render::FigureData* now = figures(app);
+  const render::FigureData& a = app.pin.a;
+  const float gap = 8.0f * app.ui_scale;
+  const float title_h = ImGui::GetTextLineHeightWithSpacing();
+  const ImVec2 size(std::max(1.0f, (avail.x - gap) / 2), std::max(1.0f, avail.y - title_h));
+  render::FigureView limits = app.views[id];
+  ImVec2 size_a = size, size_now = size;
+  if (now != nullptr && render::figure_available(k, *now) && render::figure_available(k, a)) {
+    limits = shared_limits(app, k, *now, a, size, app.views[id]);
+    const float h_a = panels_height(layout_unseen(app, k, a, size, limits));
+    const float h_now = panels_height(layout_unseen(app, k, *now, size, limits));
+    const float h = std::min(h_a, h_now);
+    size_a.y -= h_a - h;
+    size_now.y -= h_now - h;
+  }
+  const ImVec2 top = ImGui::GetCursorScreenPos();
+  ImGui::BeginGroup();
+  ImGui::Text("A: %s", app.pin.source.c_str());
+  figure_pane(app, k, id, id + ":A", size_a, false, &a, limits, false);
+  ImGui::EndGroup();
+  ImGui::SameLine(0, gap);
+  ImGui::BeginGroup();
+  const std::string name = app.doc.path.empty() ? "untitled" : fs::path(app.doc.path).filename().string();
+  ImGui::Text("Current: %s", name.c_str());
+  figure_pane(app, k, id, id, size_now, false, now, limits, true);
+  ImGui::EndGroup();
+  auto& both = app.items[id + ":panes"];  // what Export PNG writes
+  both.min = top;
+  both.max = ImVec2(top.x + avail.x, top.y + avail.y);
+  both.frame = app.frame;
+}
+
+}  // namespace
+
+void interactive_figure(AppState& app, FigureKind k, const std::string& id, ImVec2 size,
+                        bool large) {
+  figure_pane(app, k, id, id, size, large, display_figures(app), app.views[id], true);
 }
 
 void view_figures(AppState& app) {
@@ -281,14 +370,24 @@ void view_figures(AppState& app) {
         }
         if (button(app, "Reset view")) app.views[id] = {};
         ImGui::SameLine();
-        if (button(app, "Export PNG, SVG + CSV")) export_figure(app, render::kAllFigures[i], id);
+        const bool panes = app.pin.active && app.pin.side_by_side;
+        if (button(app, "Export PNG, SVG + CSV"))
+          export_figure(app, render::kAllFigures[i], id, panes ? id + ":panes" : id);
         ImGui::SameLine();
         if (app.pin.active ? button(app, "Unpin A") : button(app, "Pin as A"))
           app.pin.active ? unpin(app) : pin_result(app);
+        if (app.pin.active) {
+          ImGui::SameLine();
+          ImGui::Checkbox("Side by side", &app.pin.side_by_side);
+          track(app, "Side by side");
+        }
         ImGui::SameLine();
         ImGui::TextDisabled("hover: values   wheel: zoom (shift: x, ctrl: y)   drag: pan");
         const ImVec2 avail = ImGui::GetContentRegionAvail();
-        interactive_figure(app, render::kAllFigures[i], id, avail, false);
+        if (app.pin.active && app.pin.side_by_side)
+          side_by_side_figure(app, render::kAllFigures[i], id, avail);
+        else
+          interactive_figure(app, render::kAllFigures[i], id, avail, false);
       }
       ImGui::EndTabItem();
     }

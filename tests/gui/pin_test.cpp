@@ -7,6 +7,7 @@
 #include <filesystem>
 
 #include "merge/study/planner_pair.hpp"
+#include "render/image.hpp"
 #include "script_fixture.hpp"
 
 namespace fs = std::filesystem;
@@ -82,5 +83,58 @@ TEST(GuiPin, AnotherFileIsPinnedAsAWithItsOwnRun) {
     EXPECT_DOUBLE_EQ(a_t[i], run.steps[i].t_s);
     EXPECT_DOUBLE_EQ(a_l[i], run.steps[i].l_m);
   }
+  fs::remove_all(dir);
+}
+
+// Side by side: A's figure in a pane of its own left of the current one, both on the same axes
+// and plot areas (ranges that hold both results' data), a drag on A's pane edits nothing, the
+// same drag on the current pane moves the vehicle, and Export PNG writes both panes.
+TEST(GuiPin, SideBySidePanesShareTheirAxesAndOnlyTheCurrentOneEdits) {
+  const std::string dir = temp_dir("sidebyside");
+  scenario::Scenario other = light_scenario();
+  other.ego.v_mps = 12;  // slower than anything in the open file
+  other.name = "other";
+  scenario::save_scenario(other, dir + "/other.json");
+  // light.json: v3 starts at -110 m at 22.22 m/s: at t = 5 s it is at 1.1 m (in both files).
+  const std::string body = "open " + write_light(dir) + "\nwait_idle 300\n"
+                           "compare " + dir + "/other.json\nwait_idle 300\n"
+                           "click_item \"Side by side\"\nwait 3\n"
+                           "drag_data figure:position:A 5 1.1 5 31.1 10\nwait 2\n"
+                           "assert_state undo == 0\n"
+                           "drag_data figure:position 5 1.1 5 31.1 10\nwait 2\n"
+                           "assert_state undo == 1\n"
+                           "assert_model /vehicles/2/l_m > -100\n"
+                           "key ctrl+z\nwait_idle 300\n"
+                           "click_item \"tab:Velocity\"\nwait 3\n"
+                           "click_item \"Export PNG, SVG + CSV\"\nwait 3\n"
+                           "assert_state status contains \"paper_scenario2_velocity.png\"\n";
+  render::AxisMap pane_a, pane_now;
+  gui::AppState::Rect both{};
+  double v_lo = 1e9, v_hi = -1e9;
+  ASSERT_EQ(run_script_text(dir, body, [&](gui::AppState& app) {
+              pane_a = app.plots.at("figure:velocity:A");
+              pane_now = app.plots.at("figure:velocity");
+              both = app.items.at("figure:velocity:panes");
+              for (const render::FigureData* d : {&app.pin.a, &app.result->figures})
+                for (const auto& e : d->egos)
+                  for (double v : e.v_mps) v_lo = std::min(v_lo, v), v_hi = std::max(v_hi, v);
+            }),
+            0);
+  EXPECT_LT(pane_a.max.x, pane_now.min.x);  // A on the left
+  EXPECT_EQ(pane_a.x.lo, pane_now.x.lo);    // the same axes...
+  EXPECT_EQ(pane_a.x.hi, pane_now.x.hi);
+  EXPECT_EQ(pane_a.y.lo, pane_now.y.lo);
+  EXPECT_EQ(pane_a.y.hi, pane_now.y.hi);
+  EXPECT_FLOAT_EQ(pane_a.min.y, pane_now.min.y);  // ...on plot areas of the same size
+  EXPECT_FLOAT_EQ(pane_a.max.y, pane_now.max.y);
+  EXPECT_NEAR(pane_a.max.x - pane_a.min.x, pane_now.max.x - pane_now.min.x, 1.0f);
+  EXPECT_LE(pane_a.y.lo, v_lo);  // holding both results (A's ego is the slowest)
+  EXPECT_GE(pane_a.y.hi, v_hi);
+  EXPECT_LT(v_lo, 12.5);
+  render::Image png;
+  std::string err;
+  ASSERT_TRUE(render::read_png(dir + "/paper_scenario2_velocity.png", &png, &err)) << err;
+  EXPECT_NEAR(png.width, both.max.x - both.min.x, 1.0);  // both panes
+  EXPECT_GT(png.width, 2 * (pane_now.max.x - pane_now.min.x));
   fs::remove_all(dir);
 }
