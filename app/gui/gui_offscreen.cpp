@@ -3,7 +3,6 @@
 #include <imgui.h>
 #include <imgui_impl_opengl3.h>
 
-#include <algorithm>
 #include <chrono>
 #include <iostream>
 #include <thread>
@@ -91,8 +90,14 @@ bool run_frame(AppState& app, ScriptRunner& script, int W, int H,
   cause.must_draw = script.wants_capture() || frame_is_captured(app);
   if (should_draw(gate, *ImGui::GetDrawData(), cause, steady_now_s())) {
     render::gl_viewport(0, 0, W, H);
-    render::gl_clear_color(0.94f, 0.94f, 0.94f, 1.0f);
+    {  // the window background's colour: the main window draws none of its own (ui.cpp)
+      const ImVec4 bg = ImGui::GetStyle().Colors[ImGuiCol_WindowBg];
+      render::gl_clear_color(bg.x, bg.y, bg.z, 1.0f);
+    }
     ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+    // The frame ends when its pixels exist, as at a display's buffer swap: llvmpipe rasterises
+    // on threads of its own, so without this a frame's cost would fall on the next frames.
+    render::gl_finish();
   }
   after_render(app);
   script.after_frame(app);

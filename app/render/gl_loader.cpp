@@ -23,13 +23,20 @@ static_assert(sizeof(imgl3wProcs.ptr) == sizeof(imgl3wProcs.gl),
 
 namespace merge::render {
 
+namespace {
+GlProc gl_finish_proc = nullptr;  // glFinish: not in the ImGui backend's loader
+}  // namespace
+
 bool load_gl(GlGetProcAddress get) {
   if (get == nullptr) return false;
   // gl3w's own types: GL3WglProc is void(*)(void), the same as GlProc.
   if (imgl3wInit2(reinterpret_cast<GL3WGetProcAddressProc>(get)) != GL3W_OK) return false;
+  gl_finish_proc = get("glFinish");
   return glClear != nullptr && glReadPixels != nullptr && glViewport != nullptr &&
-         glClearColor != nullptr && glGetString != nullptr;
+         glClearColor != nullptr && glGetString != nullptr && gl_finish_proc != nullptr;
 }
+
+void gl_finish() { gl_finish_proc(); }
 
 void gl_viewport(int x, int y, int w, int h) { glViewport(x, y, w, h); }
 

@@ -18,6 +18,8 @@ bool load_gl(GlGetProcAddress get);
 /// Thin wrappers over the loaded pointers (call load_gl first).
 void gl_viewport(int x, int y, int w, int h);
 void gl_clear_color(float r, float g, float b, float a);
+/// Waits until every GL command issued so far has finished (its pixels are in the framebuffer).
+void gl_finish();
 /// Reads the RGBA8 pixels of the current framebuffer, bottom row first (OpenGL order).
 void gl_read_rgba(int w, int h, unsigned char* out);
 /// The current framebuffer's w x h pixels as an opaque image, top row first.
