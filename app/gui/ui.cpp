@@ -407,9 +407,22 @@ void main_layout(AppState& app) {
   const float status_h = ImGui::GetFrameHeightWithSpacing() + 8;
   ImGui::SetNextWindowPos(ImVec2(0, menu_h));
   ImGui::SetNextWindowSize(ImVec2(io.DisplaySize.x, io.DisplaySize.y - menu_h - status_h));
+  // No background of its own: every frame is first cleared to the window background's colour,
+  // and on a software rasteriser a window-sized fill is about a third of a frame's pixels.
   ImGui::Begin("##main", nullptr,
                ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoMove |
-                   ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoBringToFrontOnFocus);
+                   ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoBringToFrontOnFocus |
+                   ImGuiWindowFlags_NoBackground);
+  {  // the border ImGui draws with the background
+    const ImGuiStyle& st = ImGui::GetStyle();
+    const ImVec2 p0 = ImGui::GetWindowPos(), size = ImGui::GetWindowSize();
+    const ImVec2 p1(p0.x + size.x, p0.y + size.y);
+    ImDrawList* dl = ImGui::GetWindowDrawList();
+    dl->PushClipRect(p0, p1, false);
+    if (st.WindowBorderSize > 0)
+      dl->AddRect(p0, p1, ImGui::GetColorU32(ImGuiCol_Border), st.WindowRounding, 0, st.WindowBorderSize);
+    dl->PopClipRect();
+  }
   const float left_w = std::min(470.0f * app.ui_scale, io.DisplaySize.x * 0.4f);
   ImGui::BeginChild("##editor", ImVec2(left_w, 0), true);
   if (ImGui::BeginTabBar("##editor_tabs")) {

@@ -241,7 +241,6 @@ void figure_pane(AppState& app, FigureKind k, const std::string& id, const std::
     return;
   }
   const render::PlotStyle st = plot_style(app, large);
-  dl->AddRectFilled(p0, p1, st.background);
   const render::FigureLayout layout = render::plot_figure(k, dl, p0, p1, *d, st, drawn);
   if (layout.panels.empty()) return;
   app.plots[pane] = layout.panels[0];

@@ -239,7 +239,9 @@ float PlotCanvas::needed_left_margin(const Range& y) const {
 void PlotCanvas::begin(const DataBounds::Fitted& limits) {
   place_plot_area(limits);
   dl_->AddRectFilled(rect_min_, rect_max_, style_.background);
-  dl_->AddRectFilled(map_.min, map_.max, style_.plot_background);
+  const bool opaque = (style_.background >> IM_COL32_A_SHIFT & 0xFF) == 0xFF;
+  if (style_.plot_background != style_.background || !opaque)  // (an opaque fill over itself: no change)
+    dl_->AddRectFilled(map_.min, map_.max, style_.plot_background);
   draw_grid();
   draw_axis_labels(draw_ticks());
   dl_->PushClipRect(map_.min, map_.max, true);
