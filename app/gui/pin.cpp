@@ -34,6 +34,7 @@ void pin_figures(AppState& app, const render::FigureData& d, const std::string& 
   app.pin.a = d;
   app.pin.a.value_map = {};  // not drawn for A: a plan's map is not a comparison
   app.pin.a.has_value_map = false;
+  for (render::EgoTrack& e : app.pin.a.egos) e.planner = "A: " + e.planner;  // in every figure
   app.pin.active = true;
   app.pin.source = source;
   ++app.pin.serial;
@@ -92,7 +93,6 @@ const render::FigureData* display_figures(AppState& app) {
   if (p.shown_key != key || p.shown.egos.empty()) {
     p.shown = *d;
     for (render::EgoTrack e : p.a.egos) {
-      e.planner = "A: " + e.planner;
       e.ghost = true;
       e.unsafe_t_s.clear();  // A's flags are in its own banner; here only its path
       e.unsafe_l_m.clear();

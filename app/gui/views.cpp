@@ -296,14 +296,18 @@ render::FigureView shared_limits(const AppState& app, FigureKind k, const render
   return limits;
 }
 
-// [px] from the top of a figure's first panel to the bottom of its last.
-float panels_height(const render::FigureLayout& l) {
-  return l.panels.empty() ? 0.0f : l.panels.back().max.y - l.panels.front().min.y;
+// [px] the size of a figure's panels together: the widest, from the top of the first to the
+// bottom of the last.
+ImVec2 panels_size(const render::FigureLayout& l) {
+  if (l.panels.empty()) return ImVec2(0, 0);
+  float w = 0;
+  for (const auto& m : l.panels) w = std::max(w, m.max.x - m.min.x);
+  return ImVec2(w, l.panels.back().max.y - l.panels.front().min.y);
 }
 
 // Side by side: A (pinned) on the left, the current result on the right, on the same axes and
-// plot areas of the same size (the pane whose legend is shorter is made shorter by as much); one
-// view (zoom and pan in either pane move both).
+// plot areas of the same size (the pane whose legend takes less room is made smaller by as
+// much); one view (zoom and pan in either pane move both).
 void side_by_side_figure(AppState& app, FigureKind k, const std::string& id, ImVec2 avail) {
   const render::FigureData* now = figures(app);
   const render::FigureData& a = app.pin.a;
@@ -314,11 +318,11 @@ void side_by_side_figure(AppState& app, FigureKind k, const std::string& id, ImV
   ImVec2 size_a = size, size_now = size;
   if (now != nullptr && render::figure_available(k, *now) && render::figure_available(k, a)) {
     limits = shared_limits(app, k, *now, a, size, app.views[id]);
-    const float h_a = panels_height(layout_unseen(app, k, a, size, limits));
-    const float h_now = panels_height(layout_unseen(app, k, *now, size, limits));
-    const float h = std::min(h_a, h_now);
-    size_a.y -= h_a - h;
-    size_now.y -= h_now - h;
+    const ImVec2 pa = panels_size(layout_unseen(app, k, a, size, limits));
+    const ImVec2 pn = panels_size(layout_unseen(app, k, *now, size, limits));
+    const ImVec2 common(std::min(pa.x, pn.x), std::min(pa.y, pn.y));
+    size_a = ImVec2(size.x - (pa.x - common.x), size.y - (pa.y - common.y));
+    size_now = ImVec2(size.x - (pn.x - common.x), size.y - (pn.y - common.y));
   }
   const ImVec2 top = ImGui::GetCursorScreenPos();
   ImGui::BeginGroup();

@@ -87,8 +87,9 @@ TEST(GuiPin, AnotherFileIsPinnedAsAWithItsOwnRun) {
 }
 
 // Side by side: A's figure in a pane of its own left of the current one, both on the same axes
-// and plot areas (ranges that hold both results' data), a drag on A's pane edits nothing, the
-// same drag on the current pane moves the vehicle, and Export PNG writes both panes.
+// and plot areas (ranges that hold both results' data), a drag on A's pane edits nothing, its
+// readout names A's egos, the same drag on the current pane moves the vehicle, and Export PNG
+// writes both panes.
 TEST(GuiPin, SideBySidePanesShareTheirAxesAndOnlyTheCurrentOneEdits) {
   const std::string dir = temp_dir("sidebyside");
   scenario::Scenario other = light_scenario();
@@ -101,6 +102,8 @@ TEST(GuiPin, SideBySidePanesShareTheirAxesAndOnlyTheCurrentOneEdits) {
                            "click_item \"Side by side\"\nwait 3\n"
                            "drag_data figure:position:A 5 1.1 5 31.1 10\nwait 2\n"
                            "assert_state undo == 0\n"
+                           "hover_data figure:position:A 5 100\nwait 2\n"
+                           "assert_state hover contains \"A: DMDP at t = \"\n"
                            "drag_data figure:position 5 1.1 5 31.1 10\nwait 2\n"
                            "assert_state undo == 1\n"
                            "assert_model /vehicles/2/l_m > -100\n"
