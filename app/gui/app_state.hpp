@@ -391,6 +391,9 @@ std::string default_state_dir();
 
 /// Draws one frame of the whole UI (between ImGui::NewFrame and ImGui::Render).
 void draw_ui(AppState& app);
+/// The colour a drawn frame is cleared to before the UI is rendered: the window background's
+/// (the main window draws no background of its own).
+ImVec4 frame_clear_colour();
 /// After the frame was rendered into the framebuffer: export frames.
 void after_render(AppState& app);
 /// Loads the fonts of assets/fonts.json (or ImGui's built-in font when none is installed) at the

@@ -90,10 +90,8 @@ bool run_frame(AppState& app, ScriptRunner& script, int W, int H,
   cause.must_draw = script.wants_capture() || frame_is_captured(app);
   if (should_draw(gate, *ImGui::GetDrawData(), cause, steady_now_s())) {
     render::gl_viewport(0, 0, W, H);
-    {  // the window background's colour: the main window draws none of its own (ui.cpp)
-      const ImVec4 bg = ImGui::GetStyle().Colors[ImGuiCol_WindowBg];
-      render::gl_clear_color(bg.x, bg.y, bg.z, 1.0f);
-    }
+    const ImVec4 bg = frame_clear_colour();
+    render::gl_clear_color(bg.x, bg.y, bg.z, bg.w);
     ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
     // The frame ends when its pixels exist, as at a display's buffer swap: llvmpipe rasterises
     // on threads of its own, so without this a frame's cost would fall on the next frames.

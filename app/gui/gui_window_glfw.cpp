@@ -166,10 +166,8 @@ bool run_frame(GLFWwindow* window, AppState& app, ScriptRunner& script, int* fw,
   if (*drawn) {
     g_window_damaged = false;
     render::gl_viewport(0, 0, *fw, *fh);
-    {  // the window background's colour: the main window draws none of its own (ui.cpp)
-      const ImVec4 bg = ImGui::GetStyle().Colors[ImGuiCol_WindowBg];
-      render::gl_clear_color(bg.x, bg.y, bg.z, 1.0f);
-    }
+    const ImVec4 bg = frame_clear_colour();
+    render::gl_clear_color(bg.x, bg.y, bg.z, bg.w);
     ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
   }
   after_render(app);

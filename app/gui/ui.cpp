@@ -407,7 +407,7 @@ void main_layout(AppState& app) {
   const float status_h = ImGui::GetFrameHeightWithSpacing() + 8;
   ImGui::SetNextWindowPos(ImVec2(0, menu_h));
   ImGui::SetNextWindowSize(ImVec2(io.DisplaySize.x, io.DisplaySize.y - menu_h - status_h));
-  // No background of its own: every frame is first cleared to the window background's colour,
+  // No background of its own: every frame is first cleared to its colour (frame_clear_colour),
   // and on a software rasteriser a window-sized fill is about a third of a frame's pixels.
   ImGui::Begin("##main", nullptr,
                ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoMove |
@@ -479,6 +479,12 @@ void draw_ui(AppState& app) {
   }
   maybe_autosave(app);
   commit_edits(app, ImGui::IsAnyItemActive());
+}
+
+ImVec4 frame_clear_colour() {
+  ImVec4 c = ImGui::GetStyle().Colors[ImGuiCol_WindowBg];
+  c.w = 1.0f;
+  return c;
 }
 
 void after_render(AppState& app) {
