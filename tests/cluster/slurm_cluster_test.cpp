@@ -172,6 +172,12 @@ class SlurmCluster : public ::testing::Test {
     if (at == std::string::npos) return "";
     return r.out.substr(at + id.size(), r.out.find('\n', at) - at - id.size());
   }
+  static bool is_final(const std::string& state) {
+    for (const char* f : {"COMPLETED", "FAILED", "CANCELLED", "TIMEOUT", "OUT_OF_MEMORY", "NODE_FAIL",
+                          "PREEMPTED", "BOOT_FAIL", "DEADLINE"})
+      if (state == f) return true;
+    return false;
+  }
   static void expect_local_summary(const std::string& csv) {
     const auto want = untimed_rows(local_csv_), got = untimed_rows(csv);
     ASSERT_EQ(got.size(), 41u) << "a header and 40 runs";
@@ -282,7 +288,10 @@ TEST_F(SlurmCluster, AKilledShardResubmittedAloneGivesTheSameSummary) {
     ASSERT_TRUE(wait_until([&] { return (state = task_state(job, k)) != "PENDING"; }, 60, 0.05));
     if (state != "RUNNING") continue;
     sh("scancel --full --signal=KILL " + job + "_" + std::to_string(k));
-    wait_until([&] { return task_state(job, k) != "RUNNING"; }, 20);
+    // The signal is delivered asynchronously and the task may write its part in the meantime:
+    // look for the part only once Slurm has the task in a final state ("" is an squeue that did
+    // not answer, COMPLETING a task whose processes are still ending).
+    if (!wait_until([&] { return is_final(task_state(job, k)); }, 30, 0.1)) continue;
     if (!fs::exists(sweep / "parts" / ("shard-" + std::to_string(k) + "-of-4.json"))) killed = k;
   }
   ASSERT_NE(killed, 0u) << "every task finished before it could be killed";
