@@ -422,10 +422,10 @@ render::MetricTable compared_metrics(const render::MetricTable& now, const rende
 
 // ---- Figure export (figure_export.cpp) ---------------------------------------------------------
 
-/// Writes the figure's data as <folder>/<scenario>_<figure>.csv, the figure of the item `item`
-/// as .svg (its size and view, A overlaid when pinned), and asks for the PNG of the item
-/// `png_item` as on screen (both panes side by side), written by write_figure_png after the
-/// frame is rendered.
+/// Writes the figure's data as <folder>/<scenario>_<figure>.csv and the figure as .svg, and asks
+/// for the PNG, written by write_figure_png after the frame is rendered: each what the item
+/// `png_item` shows, the figure `item` (whose view it draws) or, when they differ, its two panes
+/// side by side.
 void export_figure(AppState& app, render::FigureKind k, const std::string& item,
                    const std::string& png_item);
 void write_figure_png(AppState& app);

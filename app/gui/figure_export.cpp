@@ -1,12 +1,12 @@
 // Export of the figure on screen: its data as CSV and the figure as SVG (the same drawing, view
-// and size, as vectors; without the editor's playback line and badge) at once, and its pixels as
-// PNG once the frame is rendered (what the user sees: the zoom and pan, the playback line, the
-// stale badge).
+// and size as vectors, the playback line and the stale badge, both panes when side by side) at
+// once, and its pixels as PNG once the frame is rendered.
 #include <filesystem>
 #include <fstream>
 
 #include "render/figure_csv.hpp"
 #include "render/figure_svg.hpp"
+#include "render/plot_canvas.hpp"
 #include "ui_internal.hpp"
 
 namespace fs = std::filesystem;
@@ -37,6 +37,45 @@ render::Image crop(const render::Image& img, ImVec2 min, ImVec2 max) {
   return out;
 }
 
+// One figure of the SVG at [p0, p0 + size], with the editor's overlays.
+void svg_pane(const AppState& app, render::FigureKind k, ImDrawList* dl, ImVec2 p0, ImVec2 size,
+              const render::FigureData& d, const render::FigureView& view, bool current) {
+  const render::PlotStyle st = ui::plot_style(app, false);
+  const ImVec2 p1(p0.x + size.x, p0.y + size.y);
+  if (!render::figure_available(k, d)) {
+    render::draw_text(dl, ImGui::GetFont(), ImGui::GetFontSize(), ImVec2(p0.x + 8, p0.y + 8),
+                      IM_COL32(90, 90, 90, 255), "Not available for this run");
+    return;
+  }
+  const render::FigureLayout layout = render::plot_figure(k, dl, p0, p1, d, st, view);
+  ui::draw_figure_overlays(app, k, dl, layout, st, p0, p1, current);
+}
+
+// The SVG of the figure as the item `item` (of `size` px) shows it: overlaid, or both panes.
+std::string shown_svg(AppState& app, render::FigureKind k, const std::string& item, ImVec2 size,
+                      bool side_by_side) {
+  const ImFont* bold = ui::plot_style(app, false).fonts.title;
+  if (!side_by_side) {
+    render::SvgDrawing svg(size, bold);
+    svg_pane(app, k, svg.draw_list(), ImVec2(0, 0), size, *display_figures(app), app.views[item], true);
+    return svg.document();
+  }
+  // laid out before the recording starts: the layout draws unseen text of its own
+  const ui::SideBySide l = ui::side_by_side_layout(app, k, item, size);
+  render::SvgDrawing svg(size, bold);
+  ImDrawList* dl = svg.draw_list();
+  const std::uint32_t text = ImGui::GetColorU32(ImGuiCol_Text);
+  const std::string title_a = ui::pane_title(app, true);
+  render::draw_text(dl, ImGui::GetFont(), ImGui::GetFontSize(), ImVec2(0, 0), text, title_a);
+  svg_pane(app, k, dl, ImVec2(0, l.title_px), l.size_a, app.pin.a, l.limits, false);
+  // the current pane's group starts after A's, as wide as its widest line
+  const float x = std::max(l.size_a.x, ImGui::CalcTextSize(title_a.c_str()).x) + l.gap_px;
+  render::draw_text(dl, ImGui::GetFont(), ImGui::GetFontSize(), ImVec2(x, 0), text,
+                    ui::pane_title(app, false));
+  svg_pane(app, k, dl, ImVec2(x, l.title_px), l.size_now, *ui::figures(app), l.limits, true);
+  return svg.document();
+}
+
 }  // namespace
 
 void export_figure(AppState& app, render::FigureKind k, const std::string& item,
@@ -49,17 +88,16 @@ void export_figure(AppState& app, render::FigureKind k, const std::string& item,
     app.status = "Export failed: " + (csv.empty() ? std::string("no data in this figure") : err);
     return;
   }
-  const auto it = app.items.find(item);
+  auto it = app.items.find(png_item);
+  const bool side_by_side = png_item != item && it != app.items.end();
+  if (it == app.items.end()) it = app.items.find(item);
   if (it == app.items.end()) return;
-  const ImVec2 size(it->second.max.x - it->second.min.x, it->second.max.y - it->second.min.y);
-  const std::string svg = render::figure_svg(k, *display_figures(app), ui::plot_style(app, false),
-                                             app.views[item], size);  // what the figure draws
-  if (!write_atomic(stem + ".svg", svg, &err)) {
+  const AppState::Rect& shot = it->second;
+  const ImVec2 size(shot.max.x - shot.min.x, shot.max.y - shot.min.y);
+  if (!write_atomic(stem + ".svg", shown_svg(app, k, item, size, side_by_side), &err)) {
     app.status = "Export failed: " + err;
     return;
   }
-  const auto png = app.items.find(png_item);
-  const AppState::Rect& shot = png != app.items.end() ? png->second : it->second;
   app.figure_png = {stem + ".png", shot.min, shot.max, true};
   app.status = "Exported " + stem + ".csv and .svg";
 }

@@ -59,6 +59,23 @@ double interp(const std::vector<double>& ts, const std::vector<double>& ys, doub
 void playback_bar(AppState& app);
 void interactive_figure(AppState& app, render::FigureKind k, const std::string& id, ImVec2 size,
                         bool large);
+/// What the editor draws over a figure laid out in [p0, p1]: the playback line and, on the
+/// current result's figure (`current`), the badge saying it is stale or partial.
+void draw_figure_overlays(const AppState& app, render::FigureKind k, ImDrawList* dl,
+                          const render::FigureLayout& layout, const render::PlotStyle& st, ImVec2 p0,
+                          ImVec2 p1, bool current);
+/// Side by side in a region of `avail` px: a title line above each pane, A's pane left of the
+/// current one, `gap_px` apart; both drawn at `limits` (the view app.views[id] where the user
+/// set one, else what holds both results), their plot areas of the same size.
+struct SideBySide {
+  render::FigureView limits;
+  ImVec2 size_a{0, 0}, size_now{0, 0};  // [px] each pane's figure, below its title line
+  float gap_px = 0, title_px = 0;       // [px]
+};
+SideBySide side_by_side_layout(const AppState& app, render::FigureKind k, const std::string& id,
+                               ImVec2 avail);
+/// The title line of A's pane (`pinned`) or of the current one.
+std::string pane_title(const AppState& app, bool pinned);
 void draw_presentation(AppState& app);
 void advance_playback(AppState& app);
 double play_end(const AppState& app);

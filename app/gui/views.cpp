@@ -129,7 +129,9 @@ void draw_badge_text(ImDrawList* dl, ImVec2 p0, ImVec2 p1, const std::string& ms
   const ImVec2 ts = ImGui::CalcTextSize(msg.c_str());
   const ImVec2 a(p1.x - ts.x - 14, p0.y + 4);
   dl->AddRectFilled(a, ImVec2(p1.x - 4, a.y + ts.y + 6), IM_COL32(255, 240, 200, 230), 3);
-  dl->AddText(ImVec2(a.x + 5, a.y + 3), IM_COL32(120, 60, 0, 255), msg.c_str());
+  // render's draw_text, so that an SVG of the figure has the badge's text too
+  render::draw_text(dl, ImGui::GetFont(), ImGui::GetFontSize(), ImVec2(a.x + 5, a.y + 3),
+                    IM_COL32(120, 60, 0, 255), msg);
 }
 
 void draw_badge(const AppState& app, ImDrawList* dl, ImVec2 p0, ImVec2 p1) {
@@ -216,6 +218,13 @@ void pan(const render::AxisMap& m, std::size_t panel, render::FigureView& view) 
 
 }  // namespace
 
+void draw_figure_overlays(const AppState& app, FigureKind k, ImDrawList* dl,
+                          const render::FigureLayout& layout, const render::PlotStyle& st, ImVec2 p0,
+                          ImVec2 p1, bool current) {
+  draw_time_line(app, k, dl, layout, st);
+  if (current) draw_badge(app, dl, p0, p1);  // the badge is about the current result
+}
+
 namespace {
 
 // One figure: data d drawn at the limits `drawn` (the user's view, or limits two panes share),
@@ -246,8 +255,7 @@ void figure_pane(AppState& app, FigureKind k, const std::string& id, const std::
   app.plots[pane] = layout.panels[0];
   for (std::size_t i = 1; i < layout.panels.size(); ++i)
     app.plots[pane + "/" + std::to_string(i)] = layout.panels[i];
-  draw_time_line(app, k, dl, layout, st);
-  if (editable) draw_badge(app, dl, p0, p1);  // the badge is about the current result
+  draw_figure_overlays(app, k, dl, layout, st, p0, p1, editable);
   // Which panel the mouse is over.
   std::size_t pi = layout.panels.size();
   for (std::size_t i = 0; i < layout.panels.size(); ++i)
@@ -305,35 +313,52 @@ ImVec2 panels_size(const render::FigureLayout& l) {
   return ImVec2(w, l.panels.back().max.y - l.panels.front().min.y);
 }
 
+}  // namespace
+
+SideBySide side_by_side_layout(const AppState& app, FigureKind k, const std::string& id,
+                               ImVec2 avail) {
+  SideBySide l;
+  const auto v = app.views.find(id);
+  l.limits = v != app.views.end() ? v->second : render::FigureView{};
+  l.gap_px = 8.0f * app.ui_scale;
+  l.title_px = ImGui::GetTextLineHeightWithSpacing();
+  const ImVec2 size(std::max(1.0f, (avail.x - l.gap_px) / 2), std::max(1.0f, avail.y - l.title_px));
+  l.size_a = l.size_now = size;
+  const render::FigureData* now = figures(app);
+  const render::FigureData& a = app.pin.a;
+  if (now == nullptr || !render::figure_available(k, *now) || !render::figure_available(k, a))
+    return l;
+  l.limits = shared_limits(app, k, *now, a, size, l.limits);
+  const ImVec2 pa = panels_size(layout_unseen(app, k, a, size, l.limits));
+  const ImVec2 pn = panels_size(layout_unseen(app, k, *now, size, l.limits));
+  const ImVec2 common(std::min(pa.x, pn.x), std::min(pa.y, pn.y));
+  l.size_a = ImVec2(size.x - (pa.x - common.x), size.y - (pa.y - common.y));
+  l.size_now = ImVec2(size.x - (pn.x - common.x), size.y - (pn.y - common.y));
+  return l;
+}
+
+std::string pane_title(const AppState& app, bool pinned) {
+  if (pinned) return "A: " + app.pin.source;
+  return "Current: " + (app.doc.path.empty() ? std::string("untitled")
+                                             : fs::path(app.doc.path).filename().string());
+}
+
+namespace {
+
 // Side by side: A (pinned) on the left, the current result on the right, on the same axes and
 // plot areas of the same size (the pane whose legend takes less room is made smaller by as
 // much); one view (zoom and pan in either pane move both).
 void side_by_side_figure(AppState& app, FigureKind k, const std::string& id, ImVec2 avail) {
-  const render::FigureData* now = figures(app);
-  const render::FigureData& a = app.pin.a;
-  const float gap = 8.0f * app.ui_scale;
-  const float title_h = ImGui::GetTextLineHeightWithSpacing();
-  const ImVec2 size(std::max(1.0f, (avail.x - gap) / 2), std::max(1.0f, avail.y - title_h));
-  render::FigureView limits = app.views[id];
-  ImVec2 size_a = size, size_now = size;
-  if (now != nullptr && render::figure_available(k, *now) && render::figure_available(k, a)) {
-    limits = shared_limits(app, k, *now, a, size, app.views[id]);
-    const ImVec2 pa = panels_size(layout_unseen(app, k, a, size, limits));
-    const ImVec2 pn = panels_size(layout_unseen(app, k, *now, size, limits));
-    const ImVec2 common(std::min(pa.x, pn.x), std::min(pa.y, pn.y));
-    size_a = ImVec2(size.x - (pa.x - common.x), size.y - (pa.y - common.y));
-    size_now = ImVec2(size.x - (pn.x - common.x), size.y - (pn.y - common.y));
-  }
+  const SideBySide l = side_by_side_layout(app, k, id, avail);
   const ImVec2 top = ImGui::GetCursorScreenPos();
   ImGui::BeginGroup();
-  ImGui::Text("A: %s", app.pin.source.c_str());
-  figure_pane(app, k, id, id + ":A", size_a, false, &a, limits, false);
+  ImGui::TextUnformatted(pane_title(app, true).c_str());
+  figure_pane(app, k, id, id + ":A", l.size_a, false, &app.pin.a, l.limits, false);
   ImGui::EndGroup();
-  ImGui::SameLine(0, gap);
+  ImGui::SameLine(0, l.gap_px);
   ImGui::BeginGroup();
-  const std::string name = app.doc.path.empty() ? "untitled" : fs::path(app.doc.path).filename().string();
-  ImGui::Text("Current: %s", name.c_str());
-  figure_pane(app, k, id, id, size_now, false, now, limits, true);
+  ImGui::TextUnformatted(pane_title(app, false).c_str());
+  figure_pane(app, k, id, id, l.size_now, false, figures(app), l.limits, true);
   ImGui::EndGroup();
   auto& both = app.items[id + ":panes"];  // what Export PNG writes
   both.min = top;

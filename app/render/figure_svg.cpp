@@ -72,16 +72,33 @@ bool is_white(const ImDrawVert& v, ImVec2 white_uv) {
   return std::abs(v.uv.x - white_uv.x) < 1e-6f && std::abs(v.uv.y - white_uv.y) < 1e-6f;
 }
 
+// A triangle with two sides along the axes and the third from corner to corner: half of an
+// axis-aligned rectangle (what AddRectFilled draws).
+bool is_rectangle_half(const ImDrawVert* const v[3]) {
+  int same_x = 0, same_y = 0;
+  for (int a = 0; a < 3; ++a) {
+    const ImVec2 p = v[a]->pos, q = v[(a + 1) % 3]->pos;
+    same_x += p.x == q.x ? 1 : 0;
+    same_y += p.y == q.y ? 1 : 0;
+  }
+  return same_x == 1 && same_y == 1;
+}
+
 // The shapes of one draw command: consecutive untextured triangles of one colour, one path each.
+// A path of rectangles only (cells, bars, bands) is drawn with crisp edges: anti-aliased, two
+// cells that share an edge would each blend it with what is behind and leave a hairline seam.
 void shapes_of_command(const ImDrawList& dl, const ImDrawCmd& cmd, ImVec2 white_uv, int clip,
                        std::string& body) {
   std::string path;
   std::uint32_t colour = 0;
+  bool rectangles = true;
   auto flush = [&] {
     if (path.empty()) return;
     body += "<path clip-path=\"url(#c" + std::to_string(clip) + ")\" " + fill_attributes(colour) +
-            " d=\"" + path + "\"/>\n";
+            " d=\"" + path + "\"";
+    body += rectangles ? " shape-rendering=\"crispEdges\"/>\n" : "/>\n";
     path.clear();
+    rectangles = true;
   };
   for (unsigned i = 0; i + 2 < cmd.ElemCount; i += 3) {
     const ImDrawVert* v[3];
@@ -91,8 +108,14 @@ void shapes_of_command(const ImDrawList& dl, const ImDrawCmd& cmd, ImVec2 white_
     if ((v[0]->col >> 24) == 0) continue;  // invisible
     if (v[0]->col != colour) flush();
     colour = v[0]->col;
-    path += "M" + num(v[0]->pos.x) + " " + num(v[0]->pos.y) + "L" + num(v[1]->pos.x) + " " +
-            num(v[1]->pos.y) + "L" + num(v[2]->pos.x) + " " + num(v[2]->pos.y) + "Z";
+    rectangles = rectangles && is_rectangle_half(v);
+    for (int k = 0; k < 3; ++k) {
+      path += k == 0 ? 'M' : 'L';
+      path += num(v[k]->pos.x);
+      path += ' ';
+      path += num(v[k]->pos.y);
+    }
+    path += 'Z';
   }
   flush();
 }
@@ -157,19 +180,23 @@ std::string svg_document(const ImDrawList& dl, const std::vector<SvgText>& texts
          "\" viewBox=\"0 0 " + w + " " + h + "\">\n<defs>\n" + clips.defs + "</defs>\n" + body + "</svg>\n";
 }
 
+SvgDrawing::SvgDrawing(ImVec2 size_px, const ImFont* bold_font)
+    : dl_(ImGui::GetDrawListSharedData()), recorder_(&texts_, bold_font), size_px_(size_px) {
+  dl_._ResetForNewFrame();
+  dl_.Flags = ImDrawListFlags_None;  // no anti-aliasing fringes: every shape a flat triangle set
+  dl_.PushClipRect(ImVec2(0, 0), size_px);
+  dl_.PushTextureID(ImGui::GetIO().Fonts->TexID);
+}
+
+std::string SvgDrawing::document() const {
+  return svg_document(dl_, texts_, size_px_, ImGui::GetIO().Fonts->TexUvWhitePixel);
+}
+
 std::string figure_svg(FigureKind k, const FigureData& d, const PlotStyle& style,
                        const FigureView& view, ImVec2 size) {
-  ImDrawList dl(ImGui::GetDrawListSharedData());
-  dl._ResetForNewFrame();
-  dl.Flags = ImDrawListFlags_None;  // no anti-aliasing fringes: every shape a flat triangle set
-  dl.PushClipRect(ImVec2(0, 0), size);
-  dl.PushTextureID(ImGui::GetIO().Fonts->TexID);
-  std::vector<SvgText> texts;
-  {
-    TextRecorder rec(&texts, style.fonts.title);
-    plot_figure(k, &dl, ImVec2(0, 0), size, d, style, view);
-  }
-  return svg_document(dl, texts, size, ImGui::GetIO().Fonts->TexUvWhitePixel);
+  SvgDrawing svg(size, style.fonts.title);
+  plot_figure(k, svg.draw_list(), ImVec2(0, 0), size, d, style, view);
+  return svg.document();
 }
 
 }  // namespace merge::render

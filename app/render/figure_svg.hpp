@@ -47,6 +47,29 @@ void record_text(const ImDrawList& dl, const ImFont* font, float px, ImVec2 pos,
 std::string svg_document(const ImDrawList& dl, const std::vector<SvgText>& texts, ImVec2 size,
                          ImVec2 white_uv);
 
+/// A drawing recorded for SVG: what is drawn into draw_list() (no anti-aliasing fringes, the font
+/// atlas bound) and every text drawn meanwhile on this thread, made a document by document().
+/// For drawings of more than one figure, or a figure with overlays:
+///
+///   SvgDrawing svg(ImVec2(1200, 800), style.fonts.title);
+///   plot_figure(k, svg.draw_list(), ImVec2(0, 0), ImVec2(1200, 800), data, style, view);
+///   std::string doc = svg.document();
+class SvgDrawing {
+ public:
+  SvgDrawing(ImVec2 size_px, const ImFont* bold_font);
+  SvgDrawing(const SvgDrawing&) = delete;
+  SvgDrawing& operator=(const SvgDrawing&) = delete;
+  ImDrawList* draw_list() { return &dl_; }
+  /// The SVG document of what was drawn so far.
+  std::string document() const;
+
+ private:
+  ImDrawList dl_;
+  std::vector<SvgText> texts_;
+  TextRecorder recorder_;
+  ImVec2 size_px_;
+};
+
 /// Figure k of `d` drawn at `size` px as an SVG document (needs a current ImGui context whose
 /// fonts are those of `style`).
 std::string figure_svg(FigureKind k, const FigureData& d, const PlotStyle& style,

@@ -1,8 +1,9 @@
 // Export from a figure in the GUI: the PNG is the figure as on screen (its size), the SVG the
-// same figure as vectors at that size, the CSV holds the data the figure shows (the DMDP ego's
-// every sample).
+// same figure as vectors at that size with the playback line, the CSV holds the data the figure
+// shows (the DMDP ego's every sample).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <sstream>
@@ -14,15 +15,42 @@ namespace fs = std::filesystem;
 using namespace merge;
 using namespace merge_test;
 
+namespace {
+
+// The editor's playback line: bluish green (#009e73) at alpha 200.
+const char* const kPlaybackFill = "fill=\"#009e73\" fill-opacity=\"0.784\"";
+
+// The distinct x coordinates of the vertices of the SVG's paths filled with `fill`.
+std::vector<float> path_xs(const std::string& svg, const std::string& fill) {
+  std::vector<float> xs;
+  for (std::size_t at = svg.find(fill); at != std::string::npos; at = svg.find(fill, at + 1)) {
+    const std::size_t d = svg.find(" d=\"", at) + 4, end = svg.find('"', d);
+    std::istringstream in(svg.substr(d, end - d));
+    char op = 0;
+    float x = 0, y = 0;
+    while (in >> op) {
+      if (op == 'Z') continue;
+      if (!(in >> x >> y)) break;
+      if (std::find(xs.begin(), xs.end(), x) == xs.end()) xs.push_back(x);
+    }
+  }
+  return xs;
+}
+
+}  // namespace
+
 TEST(GuiFigureExport, PngIsTheFigureOnScreenAndCsvItsData) {
   const std::string dir = temp_dir("figexport");
   const std::string body = "open " + write_light(dir) + "\nwait_idle 300\n"
+                           "seek 5\nwait 2\n"
                            "click_item \"Export PNG, SVG + CSV\"\nwait 3\n"
                            "assert_state status contains \"paper_scenario2_position.png\"\n";
   gui::AppState::Rect fig{};
+  render::AxisMap plot;
   std::vector<double> t, l;
   ASSERT_EQ(run_script_text(dir, body, [&](gui::AppState& app) {
               fig = app.items["figure:position"];
+              plot = app.plots.at("figure:position");
               t = app.result->figures.egos.at(0).t_s;
               l = app.result->figures.egos.at(0).l_m;
             }),
@@ -40,6 +68,12 @@ TEST(GuiFigureExport, PngIsTheFigureOnScreenAndCsvItsData) {
   EXPECT_NE(svg.find("Position over time"), std::string::npos);
   EXPECT_NE(svg.find(">ego (DMDP)</text>"), std::string::npos);  // the legend
   EXPECT_EQ(svg.rfind("</svg>\n"), svg.size() - 7);
+  // The playback line (t = 5 s), as on screen.
+  const std::vector<float> line_x = path_xs(svg, kPlaybackFill);
+  ASSERT_EQ(line_x.size(), 2u) << "one vertical quad";
+  const float x5 = plot.to_pixel(5.0, 0).x - fig.min.x;
+  EXPECT_NEAR(std::abs(line_x[1] - line_x[0]), 1.5f, 0.6f);  // 2 px at the figure's scale
+  EXPECT_NEAR((line_x[0] + line_x[1]) / 2, x5, 0.6f);  // ImGui draws lines through pixel centres
   std::stringstream csv(read_text(dir + "/paper_scenario2_position.csv"));
   std::string line;
   std::getline(csv, line);

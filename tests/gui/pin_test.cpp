@@ -3,6 +3,8 @@
 // can be pinned as A.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 
@@ -139,5 +141,25 @@ TEST(GuiPin, SideBySidePanesShareTheirAxesAndOnlyTheCurrentOneEdits) {
   ASSERT_TRUE(render::read_png(dir + "/paper_scenario2_velocity.png", &png, &err)) << err;
   EXPECT_NEAR(png.width, both.max.x - both.min.x, 1.0);  // both panes
   EXPECT_GT(png.width, 2 * (pane_now.max.x - pane_now.min.x));
+  // The SVG draws both panes too: as wide, each with its title and its playback line (t = 0 s,
+  // 2 px wide).
+  const std::string svg = read_text(dir + "/paper_scenario2_velocity.svg");
+  char size[64];
+  std::snprintf(size, sizeof size, "width=\"%g\"", std::round(both.max.x - both.min.x));
+  EXPECT_NE(svg.find(size), std::string::npos) << size;
+  EXPECT_NE(svg.find(">A: other.json</text>"), std::string::npos);
+  EXPECT_NE(svg.find(">Current: "), std::string::npos);
+  std::size_t titles = 0;  // one a pane (the unseen layouts draw none)
+  for (std::size_t at = svg.find(">Velocity over time"); at != std::string::npos;
+       at = svg.find(">Velocity over time", at + 1))
+    ++titles;
+  EXPECT_EQ(titles, 2u);
+  const std::string playback = "fill=\"#009e73\" fill-opacity=\"0.784\"";
+  std::vector<double> line_x;
+  for (std::size_t at = svg.find(playback); at != std::string::npos; at = svg.find(playback, at + 1))
+    line_x.push_back(std::atof(svg.c_str() + svg.find(" d=\"M", at) + 5));
+  ASSERT_EQ(line_x.size(), 2u);
+  EXPECT_NEAR(line_x[0], pane_a.to_pixel(0, 0).x - both.min.x, 1.6);  // a 2 px line's edge
+  EXPECT_NEAR(line_x[1], pane_now.to_pixel(0, 0).x - both.min.x, 1.6);
   fs::remove_all(dir);
 }

@@ -1,6 +1,6 @@
-// SVG export: a hand-made draw list gives exactly its triangles and its text; a figure's SVG
-// holds its title (bold), axis labels (the y label rotated), the ego's colour, translucent fills
-// with their opacity, and balanced, escaped markup.
+// SVG export: a hand-made draw list gives exactly its triangles and its text (rectangles with
+// crisp edges); a figure's SVG holds its title (bold), axis labels (the y label rotated), the
+// ego's colour, translucent fills with their opacity, and balanced, escaped markup.
 #include <gtest/gtest.h>
 #include <imgui.h>
 
@@ -58,6 +58,7 @@ TEST_F(SvgTest, ADrawListGivesItsTrianglesAndTexts) {
     dl.PushTextureID(ImGui::GetIO().Fonts->TexID);
     dl.AddRectFilled(ImVec2(10, 10), ImVec2(20, 30), IM_COL32(255, 0, 0, 255));
     dl.AddRectFilled(ImVec2(40, 40), ImVec2(50, 50), IM_COL32(0, 0, 255, 128));
+    dl.AddTriangleFilled(ImVec2(60, 60), ImVec2(70, 60), ImVec2(65, 70), IM_COL32(0, 255, 0, 255));
     mr::SvgText t;
     t.text = "a<b & c";
     t.pos = ImVec2(5, 6);
@@ -71,7 +72,10 @@ TEST_F(SvgTest, ADrawListGivesItsTrianglesAndTexts) {
   EXPECT_NE(svg.find("fill=\"#ff0000\" d=\"M10 10L20 10L20 30ZM10 10L20 30L10 30Z\""), std::string::npos) << svg;
   EXPECT_NE(svg.find("fill=\"#0000ff\" fill-opacity=\"0.502\" d=\"M40 40L50 40L50 50ZM40 40L50 50L40 50Z\""),
             std::string::npos) << svg;
-  EXPECT_EQ(count(svg, "<path"), 2);
+  EXPECT_NE(svg.find("fill=\"#00ff00\" d=\"M60 60L70 60L65 70Z\"/>"), std::string::npos) << svg;
+  EXPECT_EQ(count(svg, "<path"), 3);
+  // Rectangles have crisp edges (no seam between two that touch), the triangle is anti-aliased.
+  EXPECT_EQ(count(svg, "Z\" shape-rendering=\"crispEdges\"/>"), 2) << svg;
   EXPECT_NE(svg.find("x=\"5\" y=\"14\""), std::string::npos) << svg;  // baseline = top + ascent
   EXPECT_NE(svg.find(">a&lt;b &amp; c</text>"), std::string::npos) << svg;
   EXPECT_EQ(count(svg, "<clipPath"), 1);  // the rectangles and the text share one clip
