@@ -543,6 +543,43 @@ void PlotCanvas::draw_markers(const std::vector<ImVec2>& pts, const SeriesStyle&
   }
 }
 
+namespace {
+
+// [px^2] the squared distance from p to the segment [a, b]
+float squared_distance_to_segment(ImVec2 p, ImVec2 a, ImVec2 b) {
+  const float dx = b.x - a.x, dy = b.y - a.y, len2 = dx * dx + dy * dy;
+  const float u = len2 > 0 ? std::clamp(((p.x - a.x) * dx + (p.y - a.y) * dy) / len2, 0.0f, 1.0f) : 0.0f;
+  const float ex = p.x - (a.x + u * dx), ey = p.y - (a.y + u * dy);
+  return ex * ex + ey * ey;
+}
+
+}  // namespace
+
+std::vector<std::size_t> kept_points(const std::vector<ImVec2>& a, const std::vector<ImVec2>* b,
+                                     float tolerance_px) {
+  const std::size_t n = b != nullptr ? std::min(a.size(), b->size()) : a.size();
+  std::vector<std::size_t> kept;
+  if (n == 0) return kept;
+  kept.push_back(0);
+  // A chord replaces at most this many points: each candidate chord is checked against every
+  // point it replaces, so this bounds the cost (every band of every figure, every frame).
+  constexpr std::size_t kLongestChord = 16;
+  const float tol2 = tolerance_px * tolerance_px;
+  auto within = [&](const std::vector<ImVec2>& p, std::size_t from, std::size_t to) {
+    for (std::size_t j = from + 1; j < to; ++j)
+      if (!(squared_distance_to_segment(p[j], p[from], p[to]) <= tol2)) return false;
+    return true;
+  };
+  std::size_t anchor = 0;
+  for (std::size_t i = 2; i < n; ++i) {
+    const bool replaces = i - anchor <= kLongestChord && tolerance_px > 0 && within(a, anchor, i) &&
+                          (b == nullptr || within(*b, anchor, i));
+    if (!replaces) kept.push_back(anchor = i - 1);
+  }
+  if (n > 1) kept.push_back(n - 1);
+  return kept;
+}
+
 void PlotCanvas::line(std::span<const double> xs, std::span<const double> ys,
                       const SeriesStyle& st, float marker_phase_px) {
   const std::size_t n = std::min(xs.size(), ys.size());
@@ -571,15 +608,27 @@ void PlotCanvas::line(std::span<const double> xs, std::span<const double> ys,
 void PlotCanvas::band(std::span<const double> xs, std::span<const double> lo,
                       std::span<const double> hi, std::uint32_t fill) {
   const std::size_t n = std::min({xs.size(), lo.size(), hi.size()});
-  if (n < 2) return;
   const ImDrawListFlags saved = dl_->Flags;
   dl_->Flags &= ~ImDrawListFlags_AntiAliasedFill;
-  for (std::size_t i = 0; i + 1 < n; ++i) {
-    if (!std::isfinite(xs[i] + lo[i] + hi[i] + xs[i + 1] + lo[i + 1] + hi[i + 1])) continue;
-    const ImVec2 p[4] = {map_.to_pixel(xs[i], lo[i]), map_.to_pixel(xs[i + 1], lo[i + 1]),
-                         map_.to_pixel(xs[i + 1], hi[i + 1]), map_.to_pixel(xs[i], hi[i])};
-    dl_->AddConvexPolyFilled(p, 4, fill);
+  std::vector<ImVec2> bottom, top;  // a run of finite samples, in pixels
+  auto flush = [&] {
+    const std::vector<std::size_t> k = kept_points(bottom, &top, kBandSimplifyPx);
+    for (std::size_t i = 0; i + 1 < k.size(); ++i) {
+      const ImVec2 p[4] = {bottom[k[i]], bottom[k[i + 1]], top[k[i + 1]], top[k[i]]};
+      dl_->AddConvexPolyFilled(p, 4, fill);
+    }
+    bottom.clear();
+    top.clear();
+  };
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!std::isfinite(xs[i] + lo[i] + hi[i])) {
+      flush();
+      continue;
+    }
+    bottom.push_back(map_.to_pixel(xs[i], lo[i]));
+    top.push_back(map_.to_pixel(xs[i], hi[i]));
   }
+  flush();
   dl_->Flags = saved;
 }
 

@@ -200,6 +200,19 @@ class PlotCanvas {
 
 /// Draws text with a font of the style (null = current font) at `px` size.
 ImVec2 text_size(ImFont* font, float px, const std::string& text);
+/// [px] How far a band's edge may lie from the straight edge of the quad drawn instead of it:
+/// a band (a zone over time) sampled once a control period is mostly straight on screen, and
+/// each sample dropped saves the rasteriser two triangles. (Strokes keep their samples: the
+/// software rasteriser draws a long thin diagonal triangle slower than many short ones.)
+constexpr float kBandSimplifyPx = 0.05f;
+
+/// The indices of the points a polyline `a` (and, when given, `b` of the same length, a band's
+/// other edge) cannot do without: each point dropped lies within `tolerance_px` of the segment
+/// between the kept points around it, in a and in b; a kept point is at most 16 points after
+/// the one before. The first and last points are always kept.
+std::vector<std::size_t> kept_points(const std::vector<ImVec2>& a, const std::vector<ImVec2>* b,
+                                     float tolerance_px);
+
 void draw_text(ImDrawList* dl, ImFont* font, float px, ImVec2 pos, std::uint32_t colour,
                const std::string& text);
 /// Text rotated 90 degrees counter-clockwise, centred at `centre`.
