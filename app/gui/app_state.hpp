@@ -193,6 +193,7 @@ struct VehicleDrag {
   bool moving = false;      // the mouse has left the click slop
   int speed_change = -1;    // a speed drag: the scripted change whose target speed it sets, or
                             // -1 the initial speed (the speed that governs the line where pressed)
+  render::AxisMap map;      // the panel at the press: the mouse's motion is read on its axis
 };
 
 /// The vehicles drawn in the bird's-eye view in the last frame, and a vehicle being dragged.

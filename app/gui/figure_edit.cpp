@@ -62,7 +62,7 @@ int governing_change(const scenario::Vehicle& veh, double t_s) {
 void press(AppState& app, const render::FigureData& d, const render::AxisMap& map,
            render::FigureView& view, TrackQuantity q, ImVec2 m) {
   VehicleDrag& g = app.figure_drag;
-  g = VehicleDrag{vehicle_under(app, d, map, q, m), m, 0, false, -1};
+  g = VehicleDrag{vehicle_under(app, d, map, q, m), m, 0, false, -1, map};
   const int k = vehicle_index(app.draft, g.id);
   if (k < 0) return;
   const scenario::Vehicle& veh = app.draft.vehicles[static_cast<std::size_t>(k)];
@@ -113,7 +113,7 @@ bool edit_vehicle_figure(AppState& app, const render::FigureData& d, const rende
   if (std::abs(m.y - g.press.y) > kSlopPx * app.ui_scale) g.moving = true;
   if (g.moving)
     apply_drag(app, app.draft.vehicles[static_cast<std::size_t>(k)], q, g.speed_change,
-               g.value0 + map.y_of(m.y) - map.y_of(g.press.y));
+               g.value0 + g.map.y_of(m.y) - g.map.y_of(g.press.y));
   return true;
 }
 

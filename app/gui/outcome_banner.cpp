@@ -3,6 +3,8 @@
 // planned (an invalid field, a refused lattice, a failed run).
 #include <imgui.h>
 
+#include <algorithm>
+
 #include "ui_internal.hpp"
 
 namespace merge::gui::ui {
@@ -44,16 +46,24 @@ void outcome_banner(AppState& app) {
   }
   const render::FigureData* d = figures(app);
   if (d == nullptr) return;
+  // As tall whatever it says (a heading and a line a planner), so that the figures below do not
+  // move while an edit's results stream in (nor under a drag in them).
+  const std::size_t planners =
+      std::max(d->egos.size(), app.result ? app.result->figures.egos.size() : std::size_t{0});
+  const float top = ImGui::GetCursorPosY();
+  const float height = static_cast<float>(1 + planners) * ImGui::GetTextLineHeightWithSpacing();
   if (shown(app)->partial) {  // no verdict on a run in progress or on the first plan alone
     ImGui::TextDisabled("Outcome: simulating (%s shown)...",
                         shown(app)->preview ? "the first plan" : "the runs so far");
-    return;
+  } else {
+    const bool current = shown(app)->generation == app.generation;
+    if (!current) ImGui::TextDisabled("Outcome of the previous edit:");
+    const render::PlotStyle& st = app.theme();
+    for (std::size_t i = 0; i < d->egos.size(); ++i)
+      planner_line(app, d->egos[i], st.ego(static_cast<int>(i), d->egos[i].planner.c_str()).colour);
   }
-  const bool current = shown(app)->generation == app.generation;
-  if (!current) ImGui::TextDisabled("Outcome of the previous edit:");
-  const render::PlotStyle& st = app.theme();
-  for (std::size_t i = 0; i < d->egos.size(); ++i)
-    planner_line(app, d->egos[i], st.ego(static_cast<int>(i), d->egos[i].planner.c_str()).colour);
+  const float used = ImGui::GetCursorPosY() - top;
+  if (used < height) ImGui::Dummy(ImVec2(0, height - used - ImGui::GetStyle().ItemSpacing.y));
 }
 
 }  // namespace merge::gui::ui

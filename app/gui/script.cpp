@@ -124,6 +124,10 @@ nlohmann::json state_value(const AppState& app, const std::string& key) {
   if (key == "exporting") return app.exp.active;
   if (key == "export_frames") return app.exp.frames;
   if (key == "mp4") return app.mp4_state.load();
+  if (key.rfind("plot_top:", 0) == 0) {  // [px] the top of a figure's plot area, e.g. plot_top:figure:position
+    const auto it = app.plots.find(key.substr(9));
+    return it != app.plots.end() ? nlohmann::json(it->second.min.y) : nlohmann::json();
+  }
   if (key == "vehicles_seen") {  // the other vehicles of the DMDP run (SUMO: its flows too)
     const auto* d = app.result ? &app.result->figures : nullptr;
     if (d == nullptr) return 0;

@@ -151,21 +151,28 @@ void draw_time_line(const AppState& app, FigureKind k, ImDrawList* dl,
   }
 }
 
-// The value map's V at (t since the plan, l): the best over acceleration and speed in that cell.
-std::string value_under(const render::ValueMap& m, double t_s, double l_m) {
+// The value map's V under the cursor at (t since the plan, l): the best over acceleration, speed
+// and the cells the pixel covers, l -/+ half_px_m (a cell can be smaller than a pixel: the
+// readout is what the pixel shows).
+std::string value_under(const render::ValueMap& m, double t_s, double l_m, double half_px_m) {
   const render::HeatGrid g = render::value_grid(m, 1 << 24);  // one row a cell: exact values
   const int i = static_cast<int>(std::floor((t_s - g.x0) / g.dx));
-  const int j = static_cast<int>(std::floor((l_m - g.y0) / g.dy));
-  if (i < 0 || j < 0 || i >= g.nx || j >= g.ny) return "outside the plan";
-  const double v = g.value[static_cast<std::size_t>(j) * static_cast<std::size_t>(g.nx) +
-                           static_cast<std::size_t>(i)];
+  const int j_lo = static_cast<int>(std::floor((l_m - half_px_m - g.y0) / g.dy));
+  const int j_hi = static_cast<int>(std::floor((l_m + half_px_m - g.y0) / g.dy));
+  if (i < 0 || j_hi < 0 || i >= g.nx || j_lo >= g.ny) return "outside the plan";
+  double v = render::kNaN;
+  for (int j = std::max(0, j_lo); j <= std::min(g.ny - 1, j_hi); ++j) {
+    const double c = g.value[static_cast<std::size_t>(j) * static_cast<std::size_t>(g.nx) +
+                             static_cast<std::size_t>(i)];
+    if (std::isfinite(c) && !(c <= v)) v = c;
+  }
   return std::isfinite(v) ? fmt("V = %.4g (best over a, v)", v) : "not reachable";
 }
 
 // The values under the cursor (x, y of the panel; each ego at that time, or the limit there),
 // speeds in the UI's unit su.
 std::string hover_text(FigureKind k, std::size_t panel, const render::FigureData& d, double x,
-                       double y, const SpeedUnit& su) {
+                       double y, double y_per_px, const SpeedUnit& su) {
   const Units u = units(k, panel);
   const bool speed_y = std::string(u.y) == "m/s";
   std::string tip = fmt("x = %.2f ", x) + u.x + (speed_y ? fmt(",  y = %.2f ", y * su.factor) + su.name
@@ -181,7 +188,7 @@ std::string hover_text(FigureKind k, std::size_t panel, const render::FigureData
   } else if (k == FigureKind::kVelocityPosition) {
     tip += fmt("\nv_max(l) = %.1f ", render::speed_limit_at(d.speed_limit, x) * su.factor) + su.name;
   } else if (k == FigureKind::kValueMap && d.has_value_map) {
-    tip += "\n" + value_under(d.value_map, x, y);
+    tip += "\n" + value_under(d.value_map, x, y, 0.5 * y_per_px);
   }
   return tip + "\nwheel: zoom, drag: pan, double-click: reset";
 }
@@ -192,7 +199,8 @@ std::string hover_and_zoom(FigureKind k, const render::FigureData& d, const rend
                            std::size_t panel, render::FigureView& view, const SpeedUnit& su) {
   const ImGuiIO& io = ImGui::GetIO();
   const double x = m.x_of(io.MousePos.x), y = m.y_of(io.MousePos.y);
-  const std::string tip = hover_text(k, panel, d, x, y, su);
+  const double y_per_px = m.y.span() / std::max(1.0f, m.max.y - m.min.y);
+  const std::string tip = hover_text(k, panel, d, x, y, y_per_px, su);
   ImGui::SetTooltip("%s", tip.c_str());
   if (io.MouseWheel != 0) {
     const double f = std::pow(0.85, static_cast<double>(io.MouseWheel));

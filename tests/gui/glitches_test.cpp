@@ -1,8 +1,8 @@
 // Small UI faults, each reproduced through the real UI offscreen: Escape closes the file dialog,
 // the value map's readout gives V under the cursor, saving keeps the file's layout, the figures'
 // speeds follow the UI's unit, the file list is opaque, the speed-limit canvas keeps clear of
-// the scrollbars, cars are landscape and the bird's-eye overlays leave the road's labels free at
-// every UI scale.
+// the scrollbars, cars are landscape, the bird's-eye overlays leave the road's labels free at
+// every UI scale, and the figures hold still while an edit's results stream in.
 #include <gtest/gtest.h>
 #include <imgui_internal.h>
 
@@ -49,7 +49,17 @@ TEST(GuiGlitches, ValueMapReadoutShowsTheValueUnderTheCursor) {
                            "wait_idle 60\n"  // the map is computed once its tab is shown
                            "hover_data figure:value-map 0 0\nwait 2\n"  // the plan's start
                            "assert_state hover contains \"V = \"\n";
-  EXPECT_EQ(run_script_text(dir, body), 0);
+  std::string hover;
+  double v0 = merge::render::kNaN;  // at t = 0 only the initial state is reachable
+  EXPECT_EQ(run_script_text(dir, body, [&](merge::gui::AppState& app) {
+              hover = app.hover_text;
+              for (const auto& c : app.result->figures.value_map.cells)
+                if (c.t_s == 0) v0 = c.value;
+            }),
+            0);
+  char want[64];
+  std::snprintf(want, sizeof want, "V = %.4g (", v0);
+  EXPECT_NE(hover.find(want), std::string::npos) << hover << " / " << want;
   fs::remove_all(dir);
 }
 
@@ -199,4 +209,24 @@ TEST(GuiGlitches, BirdseyeCarsAreLandscapeAndOverlaysLeaveTheLabelsFree) {
       fs::remove_all(dir);
     }
   }
+}
+
+// The outcome banner above the figures is as tall whatever it says ("simulating", "of the
+// previous edit", a line a planner): the figures do not move while an edit's results stream in,
+// which a drag in them would otherwise read as motion of the mouse.
+TEST(GuiGlitches, TheFiguresHoldStillWhileAnEditsResultsStreamIn) {
+  const std::string dir = temp_dir("holdstill");
+  const std::string open = "open " + write_light(dir) + "\nwait_idle 300\nwait 2\n";
+  float top = -1;
+  ASSERT_EQ(run_script_text(dir, open, [&](merge::gui::AppState& app) {
+              top = app.plots.at("figure:position").min.y;
+            }),
+            0);
+  ASSERT_GT(top, 0);
+  const std::string at = "assert_state plot_top:figure:position == " + std::to_string(top) + " 0.01\n";
+  std::string body = open + at + type_into("Speed/input", "23") + "key enter\n";
+  for (int frames : {1, 1, 2, 4, 8, 16}) body += "wait " + std::to_string(frames) + "\n" + at;
+  body += "wait_idle 300\nwait 2\n" + at + "assert_state live_updates > 0\n";
+  EXPECT_EQ(run_script_text(dir, body), 0);
+  fs::remove_all(dir);
 }
