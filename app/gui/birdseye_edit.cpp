@@ -27,7 +27,9 @@ std::string car_at(const AppState& app, ImVec2 m) {
 
 void press(AppState& app, ImVec2 m) {
   BirdseyeState& b = app.birdseye;
-  b.drag = VehicleDrag{car_at(app, m), m, 0, false};
+  b.drag = VehicleDrag{};
+  b.drag.id = car_at(app, m);
+  b.drag.press = m;
   const int k = vehicle_index(app.draft, b.drag.id);
   if (k < 0) return;
   app.selected_vehicle = k;
