@@ -445,7 +445,8 @@ void PlotCanvas::draw_legend_beside() {
 }
 
 void PlotCanvas::draw_polyline_dashed(const std::vector<ImVec2>& pts, const SeriesStyle& st) {
-  if (pts.size() < 2) return;
+  // A width of 0 is markers only (ImGui would still draw an anti-aliased hairline).
+  if (pts.size() < 2 || !(st.width_px > 0)) return;
   const float width = s(st.width_px);
   const std::vector<float> pattern = dash_pattern(st.line);
   if (pattern.empty()) {

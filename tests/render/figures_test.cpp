@@ -212,6 +212,25 @@ TEST_F(RenderTest, MissingFiguresAreSkipped) {
   EXPECT_EQ(out.size(), 4u);
 }
 
+// A series of width 0 is markers only: without a marker it draws nothing (ImGui's anti-aliased
+// polyline of thickness 0 would still draw a hairline).
+TEST_F(RenderTest, AZeroWidthSeriesDrawsNoLine) {
+  const mr::PlotStyle st = mr::make_style(*ctx_);
+  int added = -1;
+  ctx_->render([&](ImDrawList* dl, float w, float h) {
+    mr::PlotCanvas c(dl, ImVec2(0, 0), ImVec2(w, h), st);
+    c.begin(mr::Range{0, 10}, mr::Range{0, 10});
+    const double xs[3] = {1, 5, 9}, ys[3] = {1, 8, 2};
+    const int before = dl->IdxBuffer.Size;
+    c.line(xs, ys, mr::SeriesStyle{mr::rgba(255, 0, 0), 0.0f, mr::LineStyle::kSolid, mr::Marker::kNone, 6.0f});
+    added = dl->IdxBuffer.Size - before;
+    c.line(xs, ys, mr::SeriesStyle{mr::rgba(255, 0, 0), 1.0f, mr::LineStyle::kSolid, mr::Marker::kNone, 6.0f});
+    EXPECT_GT(dl->IdxBuffer.Size - before, 0);  // the same series 1 px wide does draw
+    c.end();
+  });
+  EXPECT_EQ(added, 0);
+}
+
 // A speed axis in km/h: the ticks are nice in km/h (placed at their m/s values), the data and
 // the view stay in m/s (the same limits as in m/s).
 TEST_F(RenderTest, SpeedAxesAreLabelledInTheStylesUnit) {
