@@ -21,10 +21,8 @@ TEST(GuiFigureEdit, ClickSelectsDragMovesAndElsewherePans) {
                            "drag_data figure:position 5 1.1 5 31.1 10\nwait 2\n"
                            "assert_state selected_vehicle == 2\n"
                            "assert_state undo == 1\n"
-                           // up by the drag: 30 m on the axis at the press, to a pixel (the
-                           // mouse is at whole pixels; one is 2.7 m here) and 0.5 m steps
-                           "assert_model /vehicles/2/l_m > -83.5\n"
-                           "assert_model /vehicles/2/l_m < -76.5\n"
+                           "assert_model /vehicles/2/l_m > -81.5\n"  // up by the drag: 30 m on
+                           "assert_model /vehicles/2/l_m < -78.5\n"  // the axis at the press
                            "key ctrl+z\n"
                            "assert_model /vehicles/2/l_m == -110\n"
                            "drag_data figure:position 16 -60 16 -30 10\nwait 2\n"  // no line there
