@@ -305,6 +305,7 @@ struct AppState {
   std::map<std::string, render::AxisMap> plots;
   int frame = 0;
   float frame_dt = 1.0f / 60.0f;
+  ImVec2 banner_px{0, 0};  // [px] the outcome banner's width and the tallest it was at that width
   std::string script_mark;      // set by the script command `mark` (bench --gui reads it)
 
   // Export and screenshots (filled by the platform after rendering a frame).
@@ -312,6 +313,7 @@ struct AppState {
   FigurePng figure_png;
   BirdseyeState birdseye;
   VehicleDrag figure_drag;
+  std::size_t figure_pressed_panel = 0;   // the panel of the figure held (its index in the figure)
   render::FigureView figure_view_before;  // the figure's view at the press, restored at the release
   PinnedResult pin;
   std::unique_ptr<PlanWorker> compare_worker;  // plans the file compared with (pin.cpp)

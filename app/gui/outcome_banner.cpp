@@ -14,8 +14,9 @@ namespace {
 constexpr ImU32 kError = IM_COL32(190, 30, 30, 255);
 constexpr ImU32 kWarn = IM_COL32(150, 80, 0, 255);
 
-// A small square in the planner's colour, then its line of text.
-void planner_line(AppState& app, const render::EgoTrack& e, std::uint32_t colour) {
+// A small square in the planner's colour, then its line of text (`previous`: the outcome shown
+// is of the edit before the current one).
+void planner_line(AppState& app, const render::EgoTrack& e, std::uint32_t colour, bool previous) {
   const float h = ImGui::GetTextLineHeight();
   const ImVec2 p = ImGui::GetCursorScreenPos();
   ImGui::GetWindowDrawList()->AddRectFilled(ImVec2(p.x, p.y + h * 0.2f),
@@ -25,7 +26,7 @@ void planner_line(AppState& app, const render::EgoTrack& e, std::uint32_t colour
   const bool unsafe = !e.safety_note.empty();
   const bool merged = e.merged;
   if (unsafe || !merged) ImGui::PushStyleColor(ImGuiCol_Text, unsafe ? kError : kWarn);
-  std::string text = e.planner + ": " + e.outcome;
+  std::string text = e.planner + (previous ? " (previous edit): " : ": ") + e.outcome;
   if (unsafe) text += "; UNSAFE: " + e.safety_note;
   ImGui::TextWrapped("%s", text.c_str());
   if (unsafe || !merged) ImGui::PopStyleColor();
@@ -46,24 +47,29 @@ void outcome_banner(AppState& app) {
   }
   const render::FigureData* d = figures(app);
   if (d == nullptr) return;
-  // As tall whatever it says (a heading and a line a planner), so that the figures below do not
-  // move while an edit's results stream in (nor under a drag in them).
+  // As tall whatever it says (a line a planner, some wrapped), so that the figures below do not
+  // move while an edit's results stream in (nor under a drag in them): as tall as it has been at
+  // this width.
   const std::size_t planners =
       std::max(d->egos.size(), app.result ? app.result->figures.egos.size() : std::size_t{0});
+  const float width = ImGui::GetContentRegionAvail().x;
+  if (app.banner_px.x != width) app.banner_px = ImVec2(width, 0);
   const float top = ImGui::GetCursorPosY();
-  const float height = static_cast<float>(1 + planners) * ImGui::GetTextLineHeightWithSpacing();
+  const float height = std::max(app.banner_px.y, static_cast<float>(std::max<std::size_t>(1, planners)) *
+                                                     ImGui::GetTextLineHeightWithSpacing());
   if (shown(app)->partial) {  // no verdict on a run in progress or on the first plan alone
     ImGui::TextDisabled("Outcome: simulating (%s shown)...",
                         shown(app)->preview ? "the first plan" : "the runs so far");
   } else {
-    const bool current = shown(app)->generation == app.generation;
-    if (!current) ImGui::TextDisabled("Outcome of the previous edit:");
+    const bool previous = shown(app)->generation != app.generation;
     const render::PlotStyle& st = app.theme();
     for (std::size_t i = 0; i < d->egos.size(); ++i)
-      planner_line(app, d->egos[i], st.ego(static_cast<int>(i), d->egos[i].planner.c_str()).colour);
+      planner_line(app, d->egos[i], st.ego(static_cast<int>(i), d->egos[i].planner.c_str()).colour,
+                   previous);
   }
   const float used = ImGui::GetCursorPosY() - top;
   if (used < height) ImGui::Dummy(ImVec2(0, height - used - ImGui::GetStyle().ItemSpacing.y));
+  app.banner_px.y = std::max(height, used);
 }
 
 }  // namespace merge::gui::ui

@@ -128,6 +128,10 @@ nlohmann::json state_value(const AppState& app, const std::string& key) {
     const auto it = app.plots.find(key.substr(9));
     return it != app.plots.end() ? nlohmann::json(it->second.min.y) : nlohmann::json();
   }
+  if (key.rfind("plot_y_max:", 0) == 0) {  // the top of a figure's y axis, in its unit
+    const auto it = app.plots.find(key.substr(11));
+    return it != app.plots.end() ? nlohmann::json(it->second.y.hi) : nlohmann::json();
+  }
   if (key == "vehicles_seen") {  // the other vehicles of the DMDP run (SUMO: its flows too)
     const auto* d = app.result ? &app.result->figures : nullptr;
     if (d == nullptr) return 0;

@@ -264,14 +264,18 @@ void figure_pane(AppState& app, FigureKind k, const std::string& id, const std::
   for (std::size_t i = 1; i < layout.panels.size(); ++i)
     app.plots[pane + "/" + std::to_string(i)] = layout.panels[i];
   draw_figure_overlays(app, k, dl, layout, st, p0, p1, editable);
-  // Which panel the mouse is over.
+  // Which panel the mouse is over; while the figure is held, the panel pressed, wherever the
+  // mouse has gone since (or the figure, when the banner above it grows).
+  const ImVec2 mouse = ImGui::GetIO().MousePos;
   std::size_t pi = layout.panels.size();
   for (std::size_t i = 0; i < layout.panels.size(); ++i)
-    if (layout.panels[i].inside(ImGui::GetIO().MousePos)) pi = i;
+    if (layout.panels[i].inside(mouse)) pi = i;
+  if (pressed) app.figure_pressed_panel = pi;
+  else if (active) pi = app.figure_pressed_panel;
   render::FigureView& view = app.views[id];
   if (view.panels.size() < layout.panels.size()) view.panels.resize(layout.panels.size());
   if (pi >= layout.panels.size()) return;
-  if (hovered) app.hover_text = hover_and_zoom(k, *d, layout.panels[pi], pi, view, speed_unit(app));
+  if (hovered && layout.panels[pi].inside(mouse)) app.hover_text = hover_and_zoom(k, *d, layout.panels[pi], pi, view, speed_unit(app));
   // In the editor's position-time and velocity figures a press on a vehicle's line edits it.
   bool moves = false;
   if (editable && !large && (k == FigureKind::kPositionTime || k == FigureKind::kVelocityTime))

@@ -21,12 +21,29 @@ TEST(GuiFigureEdit, ClickSelectsDragMovesAndElsewherePans) {
                            "drag_data figure:position 5 1.1 5 31.1 10\nwait 2\n"
                            "assert_state selected_vehicle == 2\n"
                            "assert_state undo == 1\n"
-                           "assert_model /vehicles/2/l_m > -81.5\n"  // up by the drag: 30 m on
-                           "assert_model /vehicles/2/l_m < -78.5\n"  // the axis at the press
+                           // up by the drag: 30 m on the axis at the press, to a pixel (the
+                           // mouse is at whole pixels; one is 2.7 m here) and 0.5 m steps
+                           "assert_model /vehicles/2/l_m > -83.5\n"
+                           "assert_model /vehicles/2/l_m < -76.5\n"
                            "key ctrl+z\n"
                            "assert_model /vehicles/2/l_m == -110\n"
                            "drag_data figure:position 16 -60 16 -30 10\nwait 2\n"  // no line there
                            "assert_state undo == 0\n";
+  EXPECT_EQ(run_script_text(dir, body), 0);
+  fs::remove_all(dir);
+}
+
+// The drag goes on where the mouse leaves the figure: v2's line at t = 8 s (26.39 m/s) dragged
+// to 38 m/s, above the axis's top, sets 38 m/s (137 km/h = 38.06 m/s in the UI's whole km/h).
+TEST(GuiFigureEdit, ADragCarriedOutOfTheFigureFollowsTheMouse) {
+  const std::string dir = temp_dir("figout");
+  const std::string body = "open " + write_light(dir) + "\nwait_idle 300\n"
+                           "click_item tab:Velocity\nwait 3\n"
+                           "assert_state plot_y_max:figure:velocity < 37\n"
+                           "drag_data figure:velocity 8 26.39 8 38 10\nwait 2\n"
+                           "assert_state undo == 1\n"
+                           "assert_model /vehicles/1/behaviour/changes/0/v_mps > 37.4\n"
+                           "assert_model /vehicles/1/behaviour/changes/0/v_mps < 38.6\n";
   EXPECT_EQ(run_script_text(dir, body), 0);
   fs::remove_all(dir);
 }

@@ -211,22 +211,33 @@ TEST(GuiGlitches, BirdseyeCarsAreLandscapeAndOverlaysLeaveTheLabelsFree) {
   }
 }
 
-// The outcome banner above the figures is as tall whatever it says ("simulating", "of the
-// previous edit", a line a planner): the figures do not move while an edit's results stream in,
-// which a drag in them would otherwise read as motion of the mouse.
-TEST(GuiGlitches, TheFiguresHoldStillWhileAnEditsResultsStreamIn) {
+// The outcome banner above the figures keeps the height it had at this width whatever it says
+// ("simulating", a line a planner, "previous edit"): the figures do not move up while an edit's
+// results stream in (they moved by a line or two with every edit).
+class GuiHoldStill : public ::testing::TestWithParam<bool> {};
+
+// light.json (one line a planner) and paper scenario 2 (its DMDP line wraps at 1280 px)
+TEST_P(GuiHoldStill, TheFiguresHoldStillWhileAnEditsResultsStreamIn) {
   const std::string dir = temp_dir("holdstill");
-  const std::string open = "open " + write_light(dir) + "\nwait_idle 300\nwait 2\n";
+  std::string file = dir + "/paper_scenario2.json";
+  if (GetParam()) merge::scenario::save_scenario(merge::scenario::load_scenario(
+                        std::string(MERGE_SOURCE_DIR) + "/scenarios/paper_scenario2.json"), file);
+  else file = write_light(dir);
+  const std::string open = "open " + file + "\nwait_idle 300\nwait 2\n";
   float top = -1;
   ASSERT_EQ(run_script_text(dir, open, [&](merge::gui::AppState& app) {
               top = app.plots.at("figure:position").min.y;
             }),
             0);
   ASSERT_GT(top, 0);
-  const std::string at = "assert_state plot_top:figure:position == " + std::to_string(top) + " 0.01\n";
-  std::string body = open + at + type_into("Speed/input", "23") + "key enter\n";
+  // The banner never gives back room at one width (a longer outcome may take more, once).
+  const std::string same = "assert_state plot_top:figure:position == " + std::to_string(top) + " 0.01\n";
+  const std::string at = "assert_state plot_top:figure:position >= " + std::to_string(top - 0.01) + "\n";
+  std::string body = open + same + type_into("Speed/input", "23") + "key enter\n";
   for (int frames : {1, 1, 2, 4, 8, 16}) body += "wait " + std::to_string(frames) + "\n" + at;
   body += "wait_idle 300\nwait 2\n" + at + "assert_state live_updates > 0\n";
   EXPECT_EQ(run_script_text(dir, body), 0);
   fs::remove_all(dir);
 }
+
+INSTANTIATE_TEST_SUITE_P(GuiGlitches, GuiHoldStill, ::testing::Values(false, true));
