@@ -43,8 +43,7 @@ void svg_pane(const AppState& app, render::FigureKind k, ImDrawList* dl, ImVec2 
   const render::PlotStyle st = ui::plot_style(app, false);
   const ImVec2 p1(p0.x + size.x, p0.y + size.y);
   if (!render::figure_available(k, d)) {
-    render::draw_text(dl, ImGui::GetFont(), ImGui::GetFontSize(), ImVec2(p0.x + 8, p0.y + 8),
-                      IM_COL32(90, 90, 90, 255), "Not available for this run");
+    ui::draw_placeholder(dl, p0, p1, "Not available for this run");
     return;
   }
   const render::FigureLayout layout = render::plot_figure(k, dl, p0, p1, d, st, view);
@@ -65,14 +64,10 @@ std::string shown_svg(AppState& app, render::FigureKind k, const std::string& it
   render::SvgDrawing svg(size, bold);
   ImDrawList* dl = svg.draw_list();
   const std::uint32_t text = ImGui::GetColorU32(ImGuiCol_Text);
-  const std::string title_a = ui::pane_title(app, true);
-  render::draw_text(dl, ImGui::GetFont(), ImGui::GetFontSize(), ImVec2(0, 0), text, title_a);
+  render::draw_text(dl, ImGui::GetFont(), ImGui::GetFontSize(), ImVec2(0, 0), text, l.title_a);
   svg_pane(app, k, dl, ImVec2(0, l.title_px), l.size_a, app.pin.a, l.limits, false);
-  // the current pane's group starts after A's, as wide as its widest line
-  const float x = std::max(l.size_a.x, ImGui::CalcTextSize(title_a.c_str()).x) + l.gap_px;
-  render::draw_text(dl, ImGui::GetFont(), ImGui::GetFontSize(), ImVec2(x, 0), text,
-                    ui::pane_title(app, false));
-  svg_pane(app, k, dl, ImVec2(x, l.title_px), l.size_now, *ui::figures(app), l.limits, true);
+  render::draw_text(dl, ImGui::GetFont(), ImGui::GetFontSize(), ImVec2(l.x_now_px, 0), text, l.title_now);
+  svg_pane(app, k, dl, ImVec2(l.x_now_px, l.title_px), l.size_now, *ui::figures(app), l.limits, true);
   return svg.document();
 }
 

@@ -69,13 +69,15 @@ void draw_figure_overlays(const AppState& app, render::FigureKind k, ImDrawList*
 /// set one, else what holds both results), their plot areas of the same size.
 struct SideBySide {
   render::FigureView limits;
+  std::string title_a, title_now;       // the title lines: "A: <source>", "Current: <file>"
   ImVec2 size_a{0, 0}, size_now{0, 0};  // [px] each pane's figure, below its title line
   float gap_px = 0, title_px = 0;       // [px]
+  float x_now_px = 0;                   // [px] the current pane's left, from the region's
 };
 SideBySide side_by_side_layout(const AppState& app, render::FigureKind k, const std::string& id,
                                ImVec2 avail);
-/// The title line of A's pane (`pinned`) or of the current one.
-std::string pane_title(const AppState& app, bool pinned);
+/// A figure that cannot be drawn: white, `msg` centred.
+void draw_placeholder(ImDrawList* dl, ImVec2 p0, ImVec2 p1, const char* msg);
 void draw_presentation(AppState& app);
 void advance_playback(AppState& app);
 double play_end(const AppState& app);

@@ -116,12 +116,6 @@ void spinner(float r, std::uint32_t colour) {
 namespace {
 
 // A message centred in a white box (no figure to draw).
-void placeholder(ImDrawList* dl, ImVec2 p0, ImVec2 p1, const char* msg) {
-  dl->AddRectFilled(p0, p1, IM_COL32(255, 255, 255, 255));
-  const ImVec2 ts = ImGui::CalcTextSize(msg);
-  dl->AddText(ImVec2((p0.x + p1.x - ts.x) / 2, (p0.y + p1.y - ts.y) / 2), IM_COL32(90, 90, 90, 255),
-              msg);
-}
 
 // "re-planning...", "simulating...": the top right corner of a view whose result is not the
 // current edit's complete one.
@@ -226,6 +220,14 @@ void pan(const render::AxisMap& m, std::size_t panel, render::FigureView& view) 
 
 }  // namespace
 
+void draw_placeholder(ImDrawList* dl, ImVec2 p0, ImVec2 p1, const char* msg) {
+  dl->AddRectFilled(p0, p1, IM_COL32(255, 255, 255, 255));
+  const ImVec2 ts = ImGui::CalcTextSize(msg);
+  // render's draw_text, so that an SVG of the figure has the text too
+  render::draw_text(dl, ImGui::GetFont(), ImGui::GetFontSize(),
+                    ImVec2((p0.x + p1.x - ts.x) / 2, (p0.y + p1.y - ts.y) / 2), IM_COL32(90, 90, 90, 255), msg);
+}
+
 void draw_figure_overlays(const AppState& app, FigureKind k, ImDrawList* dl,
                           const render::FigureLayout& layout, const render::PlotStyle& st, ImVec2 p0,
                           ImVec2 p1, bool current) {
@@ -252,7 +254,7 @@ void figure_pane(AppState& app, FigureKind k, const std::string& id, const std::
   if (d == nullptr || !render::figure_available(k, *d)) {
     const bool computing = d != nullptr && editable && k == FigureKind::kValueMap &&
                            shown(app) != nullptr && shown(app)->value_map_pending;
-    placeholder(dl, p0, p1, d == nullptr ? "No plan yet: see the status bar"
+    draw_placeholder(dl, p0, p1, d == nullptr ? "No plan yet: see the status bar"
                             : computing  ? "Computing the value map..."
                                          : "Not available for this run");
     return;
@@ -325,11 +327,20 @@ ImVec2 panels_size(const render::FigureLayout& l) {
   return ImVec2(w, l.panels.back().max.y - l.panels.front().min.y);
 }
 
+// The title line of A's pane (`pinned`) or of the current one.
+std::string pane_title(const AppState& app, bool pinned) {
+  if (pinned) return "A: " + app.pin.source;
+  return "Current: " + (app.doc.path.empty() ? std::string("untitled")
+                                             : fs::path(app.doc.path).filename().string());
+}
+
 }  // namespace
 
 SideBySide side_by_side_layout(const AppState& app, FigureKind k, const std::string& id,
                                ImVec2 avail) {
   SideBySide l;
+  l.title_a = pane_title(app, true);
+  l.title_now = pane_title(app, false);
   const auto v = app.views.find(id);
   l.limits = v != app.views.end() ? v->second : render::FigureView{};
   l.gap_px = 8.0f * app.ui_scale;
@@ -338,21 +349,17 @@ SideBySide side_by_side_layout(const AppState& app, FigureKind k, const std::str
   l.size_a = l.size_now = size;
   const render::FigureData* now = figures(app);
   const render::FigureData& a = app.pin.a;
-  if (now == nullptr || !render::figure_available(k, *now) || !render::figure_available(k, a))
-    return l;
-  l.limits = shared_limits(app, k, *now, a, size, l.limits);
-  const ImVec2 pa = panels_size(layout_unseen(app, k, a, size, l.limits));
-  const ImVec2 pn = panels_size(layout_unseen(app, k, *now, size, l.limits));
-  const ImVec2 common(std::min(pa.x, pn.x), std::min(pa.y, pn.y));
-  l.size_a = ImVec2(size.x - (pa.x - common.x), size.y - (pa.y - common.y));
-  l.size_now = ImVec2(size.x - (pn.x - common.x), size.y - (pn.y - common.y));
+  if (now != nullptr && render::figure_available(k, *now) && render::figure_available(k, a)) {
+    l.limits = shared_limits(app, k, *now, a, size, l.limits);
+    const ImVec2 pa = panels_size(layout_unseen(app, k, a, size, l.limits));
+    const ImVec2 pn = panels_size(layout_unseen(app, k, *now, size, l.limits));
+    const ImVec2 common(std::min(pa.x, pn.x), std::min(pa.y, pn.y));
+    l.size_a = ImVec2(size.x - (pa.x - common.x), size.y - (pa.y - common.y));
+    l.size_now = ImVec2(size.x - (pn.x - common.x), size.y - (pn.y - common.y));
+  }
+  // after A's pane or its title, whichever is wider
+  l.x_now_px = std::max(l.size_a.x, ImGui::CalcTextSize(l.title_a.c_str()).x) + l.gap_px;
   return l;
-}
-
-std::string pane_title(const AppState& app, bool pinned) {
-  if (pinned) return "A: " + app.pin.source;
-  return "Current: " + (app.doc.path.empty() ? std::string("untitled")
-                                             : fs::path(app.doc.path).filename().string());
 }
 
 namespace {
@@ -364,12 +371,12 @@ void side_by_side_figure(AppState& app, FigureKind k, const std::string& id, ImV
   const SideBySide l = side_by_side_layout(app, k, id, avail);
   const ImVec2 top = ImGui::GetCursorScreenPos();
   ImGui::BeginGroup();
-  ImGui::TextUnformatted(pane_title(app, true).c_str());
+  ImGui::TextUnformatted(l.title_a.c_str());
   figure_pane(app, k, id, id + ":A", l.size_a, false, &app.pin.a, l.limits, false);
   ImGui::EndGroup();
-  ImGui::SameLine(0, l.gap_px);
+  ImGui::SetCursorScreenPos(ImVec2(top.x + l.x_now_px, top.y));
   ImGui::BeginGroup();
-  ImGui::TextUnformatted(pane_title(app, false).c_str());
+  ImGui::TextUnformatted(l.title_now.c_str());
   figure_pane(app, k, id, id, l.size_now, false, figures(app), l.limits, true);
   ImGui::EndGroup();
   auto& both = app.items[id + ":panes"];  // what Export PNG writes
