@@ -297,7 +297,9 @@ struct AppState {
   double autosave_interval_s = 10;
   std::chrono::steady_clock::time_point last_autosave;
   std::uint64_t autosaved_generation = 0;
+  bool autosave_written = false;  // this session wrote the autosave now on disk
   std::string autosave_time;    // shown in the recover prompt
+  std::string autosave_of;      // the file the autosave is of, "" an untitled scenario (the prompt)
 
   // Script support: named item rectangles and plot mappings of the last frame.
   struct Rect { ImVec2 min, max; int frame = 0; };
@@ -384,7 +386,7 @@ bool save_file(AppState& app, const std::string& path);  // "" = doc.path (Save 
 void add_recent(AppState& app, const std::string& path);
 void load_state(AppState& app);        // recent files, the speed unit, autosave offer
 void save_preferences(AppState& app);  // the speed unit
-void maybe_autosave(AppState& app);    // periodic, when dirty
+void maybe_autosave(AppState& app);    // periodic, when dirty; removed when clean again
 void recover_autosave(AppState& app);
 void discard_autosave(AppState& app);
 void clean_exit(AppState& app);        // marks a clean exit, removes the autosave

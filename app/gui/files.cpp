@@ -169,9 +169,7 @@ bool save_file(AppState& app, const std::string& path_in) {
   app.doc.saved = app.doc.scenario;
   app.doc.dirty = false;
   add_recent(app, app.doc.path);
-  std::error_code ec2;
-  fs::remove(autosave_path(app), ec2);
-  fs::remove(autosave_meta_path(app), ec2);
+  discard_autosave(app);
   app.status = "Saved " + path;
   return true;
 }
@@ -216,12 +214,18 @@ void load_state(AppState& app) {
       char buf[64];
       std::strftime(buf, sizeof buf, "%Y-%m-%d %H:%M:%S", std::localtime(&tt));
       app.autosave_time = buf;
+      std::ifstream m(autosave_meta_path(app));
+      std::getline(m, app.autosave_of);
       app.modal = Modal::kRecover;
     }
   }
 }
 
 void maybe_autosave(AppState& app) {
+  if (!app.doc.dirty && app.autosave_written) {  // undone back to the file: nothing to recover
+    discard_autosave(app);
+    app.autosaved_generation = 0;
+  }
   if (!app.doc.dirty || app.autosaved_generation == app.generation) return;
   const auto now = std::chrono::steady_clock::now();
   if (std::chrono::duration<double>(now - app.last_autosave).count() < app.autosave_interval_s)
@@ -232,8 +236,10 @@ void maybe_autosave(AppState& app) {
   std::string err;
   // Written even when invalid (it is the user's work); recovery shows validation errors.
   const std::string text = scenario::scenario_to_json(app.doc.scenario).dump(2) + "\n";
-  if (write_atomic(autosave_path(app), text, &err))
+  if (write_atomic(autosave_path(app), text, &err)) {
     write_atomic(autosave_meta_path(app), app.doc.path + "\n", &err);
+    app.autosave_written = true;
+  }
 }
 
 void recover_autosave(AppState& app) {
@@ -256,6 +262,7 @@ void recover_autosave(AppState& app) {
 }
 
 void discard_autosave(AppState& app) {
+  app.autosave_written = false;
   std::error_code ec;
   fs::remove(autosave_path(app), ec);
   fs::remove(autosave_meta_path(app), ec);

@@ -385,7 +385,8 @@ void modals(AppState& app) {
   if (ImGui::BeginPopupModal("Recover unsaved work?", nullptr,
                              ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoSavedSettings)) {
     app.active_modal = "Recover unsaved work?";
-    ImGui::Text("Merge Studio did not exit cleanly. An autosave from %s exists.",
+    const std::string of = app.autosave_of.empty() ? "an untitled scenario" : app.autosave_of;
+    ImGui::Text("Merge Studio did not exit cleanly. An autosave of %s from %s exists.", of.c_str(),
                 app.autosave_time.c_str());
     if (ui::button(app, "Recover", ImVec2(bw, 0))) {
       ImGui::CloseCurrentPopup();

@@ -289,6 +289,7 @@ TEST(GuiOffscreen, AutosaveIsOfferedAfterACrash) {
   write_text(dir + "/recover.script",
              "wait 3\n"
              "assert_state modal == \"Recover unsaved work?\"\n"
+             "assert_state autosave_of contains light.json\n"  // the prompt names the file
              "click_item Recover\n"
              "wait 2\n"
              "assert_model /ego/v_mps == 21\n"
@@ -299,6 +300,31 @@ TEST(GuiOffscreen, AutosaveIsOfferedAfterACrash) {
                           dir + "/recover.script", "--state-dir", state});
   EXPECT_EQ(wait_exit(p2, 120), 0);
   EXPECT_FALSE(fs::exists(state + "/autosave.json"));  // a clean exit removes it
+  fs::remove_all(dir);
+}
+
+// An edit undone back to the file leaves nothing to recover: its autosave is removed, and a
+// crash after that offers none.
+TEST(GuiOffscreen, AnEditUndoneRemovesItsAutosave) {
+  const std::string dir = temp_dir("undone");
+  const std::string scn = write_light(dir);
+  const std::string state = dir + "/state";
+  write_text(dir + "/edit.script",
+             "open " + scn + "\nset /ego/v_mps 21\nwait 5\nsleep 3\nundo\nwait 5\nsleep 600\n");
+  const pid_t pid = spawn({kBinary, "gui", "--offscreen", "--size", "800x600", "--script",
+                           dir + "/edit.script", "--state-dir", state, "--autosave-interval",
+                           "0"});
+  ASSERT_GT(pid, 0);
+  const bool saved = wait_until([&] { return fs::exists(state + "/autosave.json"); }, 60);
+  const bool removed = saved && wait_until([&] { return !fs::exists(state + "/autosave.json"); }, 60);
+  kill(pid, SIGKILL);
+  waitpid(pid, nullptr, 0);
+  ASSERT_TRUE(saved);
+  ASSERT_TRUE(removed);
+  write_text(dir + "/after.script", "wait 3\nassert_state modal == \"\"\nquit force\n");
+  const pid_t p2 = spawn({kBinary, "gui", "--offscreen", "--size", "800x600", "--script",
+                          dir + "/after.script", "--state-dir", state});
+  EXPECT_EQ(wait_exit(p2, 120), 0);
   fs::remove_all(dir);
 }
 
