@@ -3,6 +3,7 @@
 #include <vector>
 
 #include "app_state.hpp"
+#include "field_labels.hpp"
 #include "merge/scenario/scenario_io.hpp"
 
 namespace merge::gui {
@@ -23,9 +24,7 @@ void after_change(AppState& app) {
     app.field_error.scroll_to = !same;
     // A new error about another vehicle selects it, so that its outlined field is on screen.
     if (!same && app.field_error.vehicle >= 0) app.selected_vehicle = app.field_error.vehicle;
-    app.validation_error = app.field_error.where + ": " + e.reason();
-    if (app.field_error.where != e.pointer() && !e.pointer().empty())
-      app.validation_error += " (" + e.pointer() + ")";
+    app.validation_error = on_screen_error(app.field_error);
   }
   const int n = static_cast<int>(app.doc.scenario.vehicles.size());
   if (app.selected_vehicle >= n) app.selected_vehicle = n - 1;

@@ -120,6 +120,12 @@ std::string place(const scenario::Scenario& s, const FieldError& f) {
 
 }  // namespace
 
+std::string on_screen_error(const FieldError& f) {
+  std::string text = f.where + ": " + f.reason;
+  if (f.where != f.pointer && !f.pointer.empty()) text += " (" + f.pointer + ")";
+  return text;
+}
+
 FieldError field_of_pointer(const scenario::Scenario& s, const std::string& pointer,
                             const std::string& reason) {
   FieldError f;

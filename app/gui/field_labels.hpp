@@ -25,6 +25,10 @@ struct FieldError {
 FieldError field_of_pointer(const scenario::Scenario& s, const std::string& pointer,
                             const std::string& reason);
 
+/// A validation error as the editor shows it: "Vehicle v2 > Length [m]: must be > 0, got 0
+/// (/vehicles/1/length_m)", the pointer in brackets where the label is not the pointer itself.
+std::string on_screen_error(const FieldError& f);
+
 /// A numeric field of the scenario, for sweeps.
 struct FieldChoice {
   std::string pointer;  // "/vehicles/1/v_mps"

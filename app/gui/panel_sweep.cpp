@@ -76,15 +76,18 @@ void range_and_run(AppState& app) {
   const float w = ImGui::GetContentRegionAvail().x * 0.28f;
   const ShownUnit u = shown_unit(app, sp.pointer);  // typed in the unit shown, kept in the file's
   double from = sp.from * u.factor, to = sp.to * u.factor;
+  // "[from] to [to] Range [unit]", the label on the right as everywhere in the editor
   ImGui::SetNextItemWidth(w);
-  if (typed_number(app, "from##sweep", &from, "%.3f")) sp.from = from / u.factor;
+  if (typed_number(app, "##sweep from", &from, "%.3f")) sp.from = from / u.factor;
   track(app, "Sweep from");
   ImGui::SameLine();
+  ImGui::TextUnformatted("to");
+  ImGui::SameLine();
   ImGui::SetNextItemWidth(w);
-  if (typed_number(app, "to##sweep", &to, "%.3f")) sp.to = to / u.factor;
+  if (typed_number(app, "##sweep to", &to, "%.3f")) sp.to = to / u.factor;
   track(app, "Sweep to");
   ImGui::SameLine();
-  ImGui::TextUnformatted(u.unit.c_str());
+  ImGui::Text("Range%s", u.unit.c_str());
   int_field(app, "Values", &sp.count, 2, kMaxSweepPoints);
   const bool running = app.sweep && !app.sweep->done();
   ImGui::BeginDisabled(sp.pointer.empty() && !running);

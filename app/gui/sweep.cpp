@@ -4,6 +4,7 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "field_labels.hpp"
 #include "merge/scenario/scenario_io.hpp"
 #include "merge/sim/metrics.hpp"
 #include "merge/study/planner_pair.hpp"
@@ -49,6 +50,8 @@ SweepPoint run_variant(const scenario::Scenario& base, const std::string& pointe
     pt.min_gap_m = m.min_gap_m;
     pt.rms_jerk_mps3 = m.rms_jerk_mps3;
     pt.min_ttc_s = m.safety.min_ttc_s;
+  } catch (const scenario::ScenarioError& e) {  // named as the editor names it
+    pt.error = on_screen_error(field_of_pointer(base, e.pointer(), e.reason()));
   } catch (const std::exception& e) {
     pt.error = e.what();
   }

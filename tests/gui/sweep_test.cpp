@@ -4,7 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <chrono>
 #include <filesystem>
+#include <thread>
 
 #include "merge/sim/metrics.hpp"
 #include "merge/study/planner_pair.hpp"
@@ -63,4 +65,24 @@ TEST(GuiSweep, SweepInTheGuiMatchesRunsOfTheVariantsAndOpensOne) {
     EXPECT_DOUBLE_EQ(p.rms_jerk_mps3, m.rms_jerk_mps3) << p.value;
   }
   fs::remove_all(dir);
+}
+
+// A variant the format refuses is named as the editor names the field, with the units: the
+// light scenario's ego at 30 m/s starts above the 100 km/h limit.
+TEST(GuiSweep, ARefusedVariantNamesTheFieldAsOnScreen) {
+  gui::SweepSpec sp;
+  sp.pointer = "/ego/v_mps";
+  sp.from = 20;
+  sp.to = 30;
+  sp.count = 2;
+  gui::SweepJob job(light_scenario(), sp);
+  for (int i = 0; i < 1200 && !job.done(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  ASSERT_TRUE(job.done());
+  const std::vector<gui::SweepPoint> pts = job.points();
+  ASSERT_EQ(pts.size(), 2u);
+  EXPECT_EQ(pts[0].error, "");
+  EXPECT_EQ(pts[1].error.rfind("Ego speed: must be <= the speed limit", 0), 0u) << pts[1].error;
+  // the file's limit is 27.78 m/s: 100.008 km/h
+  EXPECT_NE(pts[1].error.find("27.78 m/s (100.008 km/h), got 30 m/s"), std::string::npos) << pts[1].error;
+  EXPECT_NE(pts[1].error.find("(/ego/v_mps)"), std::string::npos) << pts[1].error;
 }
