@@ -87,6 +87,7 @@ nlohmann::json state_value(const AppState& app, const std::string& key) {
   if (key == "redo") return app.doc.redo.size();
   if (key == "modal") return app.active_modal;
   if (key == "autosave_of") return app.autosave_of;
+  if (key == "metric_names_clipped") return app.metric_names_clipped;
   if (key == "path") return app.doc.path;
   if (key == "vehicles") return app.doc.scenario.vehicles.size();
   if (key == "selected_vehicle") return app.selected_vehicle;

@@ -450,16 +450,31 @@ void view_metrics(AppState& app) {
   }
   const render::MetricTable t =
       app.pin.active ? compared_metrics(d->metrics, app.pin.a.metrics) : d->metrics;
-  ImGui::Text("%s", d->description.c_str());
+  ImGui::TextWrapped("%s", d->description.c_str());
   if (app.pin.active) ImGui::Text("A: %s (%s)", app.pin.source.c_str(), app.pin.a.scenario.c_str());
+  // The metrics' names in full; the values' columns share the rest in proportion to their widest
+  // entries (so that all fit wherever they can).
+  std::vector<float> widest_px(1 + t.columns.size(), 1.0f);
+  auto widen = [&](std::size_t c, const std::string& text) {
+    if (c < widest_px.size()) widest_px[c] = std::max(widest_px[c], ImGui::CalcTextSize(text.c_str()).x);
+  };
+  widen(0, "metric");
+  for (std::size_t c = 0; c < t.columns.size(); ++c) widen(c + 1, t.columns[c]);
+  for (const auto& r : t.rows) {
+    widen(0, r.name);
+    for (std::size_t c = 0; c < r.values.size(); ++c) widen(c + 1, r.values[c]);
+  }
+  app.metric_names_clipped = 0;
   if (ImGui::BeginTable("##metrics", 1 + static_cast<int>(t.columns.size()),
                         ImGuiTableFlags_Borders | ImGuiTableFlags_RowBg)) {
-    ImGui::TableSetupColumn("metric");
-    for (const auto& c : t.columns) ImGui::TableSetupColumn(c.c_str());
+    ImGui::TableSetupColumn("metric", ImGuiTableColumnFlags_WidthFixed, widest_px[0]);
+    for (std::size_t c = 0; c < t.columns.size(); ++c)
+      ImGui::TableSetupColumn(t.columns[c].c_str(), ImGuiTableColumnFlags_WidthStretch, widest_px[c + 1]);
     ImGui::TableHeadersRow();
     for (const auto& r : t.rows) {
       ImGui::TableNextRow();
       ImGui::TableNextColumn();
+      app.metric_names_clipped += ImGui::CalcTextSize(r.name.c_str()).x > ImGui::GetContentRegionAvail().x + 0.5f;
       ImGui::TextUnformatted(r.name.c_str());
       for (const auto& v : r.values) {
         ImGui::TableNextColumn();

@@ -21,7 +21,10 @@ TEST(GuiPin, PinnedResultIsDrawnAsGhostsAndComparedInTheMetrics) {
   const std::string body = "open " + write_light(dir) + "\nwait_idle 300\n"
                            "click_item \"Pin as A\"\nwait 1\n"
                            "assert_state pinned == true\n"
-                           "set /ego/v_mps 16\nwait_idle 300\n";
+                           "set /ego/v_mps 16\nwait_idle 300\n"
+                           // every metric's name in full beside the six columns (1280 px)
+                           "click_item tab:Metrics\nwait 3\n"
+                           "assert_state metric_names_clipped == 0\n";
   std::vector<render::EgoTrack> egos;
   std::vector<double> pinned_t;
   render::MetricTable table;
