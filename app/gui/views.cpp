@@ -2,6 +2,7 @@
 #include <imgui.h>
 
 #include <algorithm>
+#include <cfloat>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -606,13 +607,21 @@ void record_rect(AppState& app, const std::string& name, ImVec2 min, ImVec2 max)
   app.items[name] = {min, max, app.frame};
 }
 
+// A label's width in the view's font [px].
+float label_w(const RoadFrame& f, const char* text) {
+  return f.font->CalcTextSizeA(f.fpx, FLT_MAX, 0.0f, text).x;
+}
+
 // Merge start, merge-by and lane end below the ramp; a distance ruler at the bottom. Their
 // bands are recorded as "birdseye:markers" and "birdseye:ruler".
 void draw_markers_and_ruler(AppState& app, const RoadFrame& f, const scenario::Road& road) {
   auto marker = [&](double l, const char* name, std::uint32_t c) {
     const float x = f.X(l), y = f.y_ramp + f.lane;
     f.dl->AddLine(ImVec2(x, y + 2), ImVec2(x, y + 14 * f.sc), c, 2.0f * f.sc);
-    f.dl->AddText(f.font, f.fpx, ImVec2(x + 3, y + 4 * f.sc), c, name);
+    // right of its line, or left of it where the view's right edge would cut it
+    const float gap = 3 * f.sc, w = label_w(f, name);
+    if (x < f.a.x || x > f.b.x) return;
+    f.dl->AddText(f.font, f.fpx, ImVec2(x + gap + w <= f.b.x ? x + gap : x - gap - w, y + 4 * f.sc), c, name);
   };
   marker(road.merge_start_m, "merge start", IM_COL32(0, 90, 60, 255));
   marker(road.merge_by_m, "merge-by", IM_COL32(0, 90, 60, 255));
@@ -627,6 +636,7 @@ void draw_markers_and_ruler(AppState& app, const RoadFrame& f, const scenario::R
                   1.5f);
     char buf[32];
     std::snprintf(buf, sizeof buf, "%.0f m", l);
+    if (f.X(l) + 2 + label_w(f, buf) > f.b.x) continue;  // the tick alone where its label is cut
     f.dl->AddText(f.font, f.fpx, ImVec2(f.X(l) + 2, ry + 4 * f.sc), IM_COL32(40, 40, 40, 255), buf);
   }
 }
