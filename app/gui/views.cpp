@@ -507,6 +507,8 @@ struct RoadFrame {
   double merge_start_m, lane_end_m;
 
   float X(double l) const { return a.x + static_cast<float>((l - x0_m) * ppm); }
+  float sign_r() const { return std::max(9.0f * sc, fpx * 0.8f); }  // a speed-limit sign [px]
+  float ruler_y() const { return b.y - fpx - 10 * sc; }              // the ruler's ticks [px]
   // The ramp approaches the carriageway before the merge start.
   float ramp_gap(double l) const {
     if (l >= merge_start_m) return 0.0f;
@@ -628,7 +630,7 @@ void draw_markers_and_ruler(AppState& app, const RoadFrame& f, const scenario::R
   marker(road.lane_end_m, "lane end", IM_COL32(150, 20, 20, 255));
   record_rect(app, "birdseye:markers", ImVec2(f.a.x, f.y_ramp + f.lane + 2),
               ImVec2(f.b.x, f.y_ramp + f.lane + std::max(14 * f.sc, 4 * f.sc + f.fpx)));
-  const float ry = f.b.y - f.fpx - 10 * f.sc;
+  const float ry = f.ruler_y();
   record_rect(app, "birdseye:ruler", ImVec2(f.a.x, ry), ImVec2(f.b.x, ry + 4 * f.sc + f.fpx));
   const double tick = f.span_m > 800 ? 100 : (f.span_m < 150 ? 20 : 50);
   for (double l = std::ceil(f.x0_m / tick) * tick; l < f.x0_m + f.span_m; l += tick) {
@@ -777,18 +779,27 @@ void draw_overlays(AppState& app, const RoadFrame& f, const Overlays& o) {
   }
 }
 
-// The speed limit of the ramp: a sign (km/h) below the ramp at each point of the profile.
-void draw_speed_limit_signs(const RoadFrame& f, const std::vector<dmdp::SpeedLimitPoint>& pts) {
-  const float r = std::max(9.0f * f.sc, f.fpx * 0.8f);
-  for (const auto& p : pts) {
+// The speed limit of the ramp: a sign (km/h) below the ramp at each point of the profile, each
+// recorded as "birdseye:sign:<point>".
+void draw_speed_limit_signs(AppState& app, const RoadFrame& f, const std::vector<dmdp::SpeedLimitPoint>& pts) {
+  const float r = f.sign_r();
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const dmdp::SpeedLimitPoint& p = pts[i];
     if (p.l_m < f.x0_m || p.l_m > f.x0_m + f.span_m || p.l_m > f.lane_end_m) continue;
-    const ImVec2 c(f.X(p.l_m) + r, f.y_ramp + f.ramp_gap(p.l_m) + f.lane + r + 18 * f.sc);
-    f.dl->AddCircleFilled(c, r, IM_COL32(255, 255, 255, 255));
-    f.dl->AddCircle(c, r, IM_COL32(200, 20, 20, 255), 0, 2.5f * f.sc);
+    // 18 px below the ramp; where the view is short, smaller, between the ramp and the ruler
+    const float ramp_bottom = f.y_ramp + f.ramp_gap(p.l_m) + f.lane;
+    const float room_bottom = f.ruler_y() - 2 * f.sc;
+    const float rr = std::min(r, (room_bottom - ramp_bottom - 4 * f.sc) / 2);
+    if (rr < 6 * f.sc) continue;  // no room: the limit shows in the figures and its tab
+    const ImVec2 c(f.X(p.l_m) + rr, std::min(ramp_bottom + 18 * f.sc + rr, room_bottom - rr));
+    record_rect(app, "birdseye:sign:" + std::to_string(i), ImVec2(c.x - rr, c.y - rr), ImVec2(c.x + rr, c.y + rr));
+    f.dl->AddCircleFilled(c, rr, IM_COL32(255, 255, 255, 255));
+    f.dl->AddCircle(c, rr, IM_COL32(200, 20, 20, 255), 0, 2.5f * f.sc * rr / r);
     char buf[16];
     std::snprintf(buf, sizeof buf, "%.0f", p.v_mps * kKmh);
-    const ImVec2 ts = text_size(f, buf);
-    f.dl->AddText(f.font, f.fpx, ImVec2(c.x - ts.x / 2, c.y - ts.y / 2), IM_COL32(20, 20, 20, 255), buf);
+    const float px = f.fpx * rr / r;
+    const ImVec2 ts = f.font->CalcTextSizeA(px, FLT_MAX, 0.0f, buf);
+    f.dl->AddText(f.font, px, ImVec2(c.x - ts.x / 2, c.y - ts.y / 2), IM_COL32(20, 20, 20, 255), buf);
   }
 }
 
@@ -856,7 +867,7 @@ void draw_birdseye(AppState& app, ImDrawList* dl, ImVec2 a, ImVec2 b, bool large
   draw_markers_and_ruler(app, f, road);
   draw_vehicles(app, f, *d, t);
   draw_egos(app, f, o->scenario, *d, t);
-  draw_speed_limit_signs(f, d->speed_limit);
+  draw_speed_limit_signs(app, f, d->speed_limit);
   dl->Flags = saved_flags;
   dl->PopClipRect();
   draw_overlays(app, f, overlays);

@@ -206,6 +206,14 @@ TEST(GuiGlitches, BirdseyeCarsAreLandscapeAndOverlaysLeaveTheLabelsFree) {
       EXPECT_FALSE(overlap(r["birdseye:readout"], r["birdseye:legend"])) << what;
       for (const char* o2 : {"birdseye:readout", "birdseye:legend"})
         for (const auto& l : covered) EXPECT_FALSE(overlap(r[o2], r[l])) << what << ": " << o2 << " over " << l;
+      // the speed-limit sign (light.json's one point, at 0 m, in view) clear of the ruler; where
+      // the view has no room for it at all it is left out, never cut
+      if (std::string(scale) == "1") {
+        EXPECT_TRUE(r.count("birdseye:sign:0")) << what;
+      }
+      if (r.count("birdseye:sign:0")) {
+        EXPECT_FALSE(overlap(r["birdseye:sign:0"], r["birdseye:ruler"])) << what;
+      }
       fs::remove_all(dir);
     }
   }
