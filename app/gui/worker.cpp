@@ -3,6 +3,7 @@
 // closed loops so far every kPartialPeriodMs, then the complete result (value map last).
 #include <chrono>
 #include <future>
+#include <optional>
 
 #include "analysis/figure_data_builder.hpp"
 #include "app_state.hpp"
@@ -72,6 +73,7 @@ struct JobRunner {
   std::uint64_t gen;
   Clock::time_point t0 = Clock::now();
   PlanOutcome out;
+  std::optional<sim::SimOptions::KnownPlan> known;  // the first plan: the closed loop's first step
 
   void check() const {
     if (w.stopped(gen)) throw Cancelled{};
@@ -114,8 +116,10 @@ struct JobRunner {
     check();
     w.set_progress("first plan", 0, out.estimate.states);
     const auto t = Clock::now();
-    const dmdp::PlanResult res = w.planner_.plan(sim::initial_problem(s), s.planner.lattice);
+    dmdp::Problem problem = sim::initial_problem(s);
+    const dmdp::PlanResult res = w.planner_.plan(problem, s.planner.lattice);
     out.stages.first_plan_ms = ms_since(t);
+    if (res.status.ok()) known = sim::SimOptions::KnownPlan{std::move(problem), s.planner.lattice, res};
     if (!res.status.ok() || res.trajectory.empty()) return;
     render::FigureData f = analysis::build_figure_data(s, {plan_as_run(s, res)}, no_value_map());
     for (auto& e : f.egos) e.planner += " (first plan)";
@@ -152,6 +156,7 @@ std::vector<sim::Run> JobRunner::closed_loops() {
   auto last = Clock::now();
   sim::SimOptions hooks;
   hooks.dmdp_planner = &w.planner_;  // its buffers stay allocated from job to job: no warm-up
+  hooks.known_plan = known ? &*known : nullptr;  // its first step is not planned twice
   if (w.plan_ahead_.load()) hooks.plan_ahead = &w.ahead_;  // the same run: next steps on the other core
   hooks.on_plan = [&](const sim::StepRecord& r, const dmdp::Problem&, const dmdp::PlanResult&) {
     check();

@@ -317,3 +317,46 @@ TEST(Simulator, ASharedPlannerGivesTheSameRunsAsAFreshOne) {
     }
   }
 }
+
+// A plan the caller already made of the first step's problem (the editor's first plan) is taken
+// by that step, not planned again, and the run is the one planned throughout, in turn or ahead.
+// One of another problem is not taken. A tampered one (the result of a
+// problem with no way out) is what the first step records: the known plan is really used.
+TEST(Simulator, AKnownPlanOfTheFirstProblemIsTakenAndTheRunIsTheSame) {
+  const scenario::Scenario s = load("paper_scenario2.json");
+  const sim::Run plain = sim::simulate(s);
+  dmdp::Planner planner;
+  sim::SimOptions::KnownPlan known{sim::initial_problem(s), s.planner.lattice, {}};
+  known.result = planner.plan(known.problem, known.params);
+  sim::PlanAhead ahead;
+  for (bool plan_ahead : {false, true}) {
+    sim::SimOptions o;
+    o.known_plan = &known;
+    o.plan_ahead = plan_ahead ? &ahead : nullptr;
+    const sim::Run r = sim::simulate(s, o);
+    EXPECT_TRUE(r.took_known_plan) << plan_ahead;
+    merge::testing::expect_same_run(plain, r, plan_ahead ? "ahead" : "in turn");
+  }
+  sim::SimOptions::KnownPlan other = known;
+  other.problem.ego.v_mps += 1.0;
+  sim::SimOptions o;
+  o.known_plan = &other;
+  const sim::Run r = sim::simulate(s, o);
+  EXPECT_FALSE(r.took_known_plan);
+  merge::testing::expect_same_run(plain, r, "another problem");
+  // The result of a problem whose ego starts inside a vehicle's prohibited zone: infeasible.
+  dmdp::Problem trapped = known.problem;
+  trapped.zones_from_m = -1e9;
+  trapped.obstacles.push_back(dmdp::predict_constant_speed(known.problem.ego.l_m, known.problem.ego.v_mps,
+                                                           {-10, -5, 5, 10}, s.planner.lattice.dt_s,
+                                                           s.planner.lattice.horizon_steps));
+  sim::SimOptions::KnownPlan tampered = known;
+  tampered.result = planner.plan(trapped, known.params);
+  ASSERT_TRUE(tampered.result.status.ok());
+  ASSERT_FALSE(tampered.result.feasible());
+  ASSERT_TRUE(plain.steps.at(0).feasible);
+  o.known_plan = &tampered;
+  const sim::Run t = sim::simulate(s, o);
+  EXPECT_TRUE(t.took_known_plan);
+  EXPECT_FALSE(t.steps.at(0).feasible);
+}

@@ -223,6 +223,19 @@ class SafeDmdp {
             make_problem(s_, ego, pred, false, 0.0)};
   }
 
+  // The plan of step k's problem: the caller's known plan where it is of this problem (once a
+  // run), else planned ahead or here.
+  dmdp::PlanResult plan(long k, const dmdp::Problem& problem, Run& run, const SimOptions& opt) {
+    const dmdp::LatticeParams& lat = s_.planner.lattice;
+    const SimOptions::KnownPlan* known = opt.known_plan;
+    if (known != nullptr && !run.took_known_plan && dmdp::identical(known->params, lat) &&
+        dmdp::identical(known->problem, problem)) {
+      run.took_known_plan = true;
+      return known->result;
+    }
+    return ahead_ != nullptr ? ahead_->plan(k, problem, lat, planner_) : planner_.plan(problem, lat);
+  }
+
   const scenario::Scenario& s_;
   dmdp::Planner& planner_;
   PlanAhead* ahead_;  // nullptr: no planning ahead
@@ -327,8 +340,7 @@ std::optional<EgoKinematics> SafeDmdp::decide(long k, long k_end, StepRecord& r,
   const auto& lat = s_.planner.lattice;
   const std::vector<PredictedVehicle> pred = predict(s_, r.vehicles);
   const dmdp::Problem problem = make_problem(s_, st.ego, pred, st.merged, r.t_s);
-  const dmdp::PlanResult res =
-      ahead_ != nullptr ? ahead_->plan(k, problem, lat, planner_) : planner_.plan(problem, lat);
+  const dmdp::PlanResult res = plan(k, problem, run, opt);
   if (!record_plan(problem, res, r, run, opt)) return std::nullopt;
   const Choice c = choose(res, k, k_end, st, pred);
   r.decision = c.decision;

@@ -112,6 +112,7 @@ struct Run {
   int braking_steps = 0;           // paper model: steps of the firmest braking
   int plan_threads = 0;            // threads each recorded DMDP plan ran on (0: no DMDP run)
   bool planned_ahead = false;      // its plans were made two at a time (SimOptions::plan_ahead)
+  bool took_known_plan = false;    // a step took SimOptions::known_plan instead of planning
   bool failed() const {
     return end == EndReason::kPlannerError || end == EndReason::kLaneEnd ||
            end == EndReason::kCollision || end == EndReason::kWorldError;
@@ -134,6 +135,16 @@ struct SimOptions {
   /// a world that cannot foresee its vehicles (SUMO) plans nothing ahead. nullptr: every plan in
   /// turn on the run's planner, `planner.lattice.threads` threads each.
   PlanAhead* plan_ahead = nullptr;
+  /// A plan the caller has already made of one of the run's problems (an editor's first plan:
+  /// the problem of the run's first step, sim::initial_problem): the safe model's step whose
+  /// problem and lattice are identical to these takes `result` instead of planning it again.
+  /// The planner is deterministic whatever its thread count, so the run is the same.
+  struct KnownPlan {
+    dmdp::Problem problem;
+    dmdp::LatticeParams params;
+    dmdp::PlanResult result;
+  };
+  const KnownPlan* known_plan = nullptr;  // (not owned; valid during the call)
 };
 
 /// Every vehicle's state at t = 0, from its behaviour (scenario order): what the planner is
