@@ -47,6 +47,8 @@ target_include_directories(test_dmdp PRIVATE ${PROJECT_SOURCE_DIR}/core/src/dmdp
 merge_add_test_suite(test_scenario scenario LIBS merge_scenario)
 if(TARGET merge_sim)
   merge_add_test_suite(test_sim sim LIBS merge_sim merge_study)
+  # problem_cache_test.cpp tests an internal piece of the simulator.
+  target_include_directories(test_sim PRIVATE ${PROJECT_SOURCE_DIR}/core/src/sim)
   merge_add_test_suite(test_hardening hardening LIBS merge_sim)
 endif()
 if(TARGET merge_study)

@@ -11,6 +11,7 @@
 #include "merge/sim/committed_plan.hpp"
 #include "merge/sim/idm_planner.hpp"
 #include "merge/sim/problem_builder.hpp"
+#include "problem_cache.hpp"
 
 namespace merge::sim {
 
@@ -239,6 +240,7 @@ class SafeDmdp {
   const scenario::Scenario& s_;
   dmdp::Planner& planner_;
   PlanAhead* ahead_;  // nullptr: no planning ahead
+  detail::ProblemCache built_;  // the problems plan_ahead built for the next steps
   Foresight foresee_;
   std::optional<CommittedMotion> committed_;
 };
@@ -339,7 +341,8 @@ std::optional<EgoKinematics> SafeDmdp::decide(long k, long k_end, StepRecord& r,
                                               const SimOptions& opt) {
   const auto& lat = s_.planner.lattice;
   const std::vector<PredictedVehicle> pred = predict(s_, r.vehicles);
-  const dmdp::Problem problem = make_problem(s_, st.ego, pred, st.merged, r.t_s);
+  const dmdp::Problem* built = built_.find(k, st.ego, r.vehicles, st.merged);  // when planned ahead
+  const dmdp::Problem problem = built != nullptr ? *built : make_problem(s_, st.ego, pred, st.merged, r.t_s);
   const dmdp::PlanResult res = plan(k, problem, run, opt);
   if (!record_plan(problem, res, r, run, opt)) return std::nullopt;
   const Choice c = choose(res, k, k_end, st, pred);
@@ -363,7 +366,8 @@ std::optional<EgoKinematics> SafeDmdp::decide(long k, long k_end, StepRecord& r,
 // Submits the problems of the next two steps as far as they can be told now: the next one from
 // the state the chosen motion reaches, the one after as if the ego kept to that motion (it
 // usually does: a new plan mostly goes on with the jerk of the last). Built exactly as decide
-// will build them, so that an identical problem is recognised.
+// will build them, so that an identical problem is recognised, and kept (built_): the next
+// step's was mostly built here a step ago, and decide takes its own from there.
 void SafeDmdp::plan_ahead(long k, const EgoKinematics& next, bool merged) {
   const auto& lat = s_.planner.lattice;
   const double T = s_.planner.control_period_s;
@@ -373,7 +377,12 @@ void SafeDmdp::plan_ahead(long k, const EgoKinematics& next, bool merged) {
     if (!seen) return;
     const long step = k + periods;
     const double t_s = static_cast<double>(step) * T;
-    ahead_->submit(step, make_problem(s_, ego, predict(s_, *seen), merged, t_s), lat);
+    const dmdp::Problem* built = built_.find(step, ego, *seen, merged);
+    ahead_->submit(step,
+                   built != nullptr ? *built
+                                    : built_.keep(step, ego, *seen, merged,
+                                                  make_problem(s_, ego, predict(s_, *seen), merged, t_s)),
+                   lat);
     ego = motion_step(*committed_, ego, step, T, lat);
   }
 }
