@@ -269,7 +269,7 @@ struct AppState {
   int drag_point = -1;          // speed-limit point being dragged
   SpeedLimitDrag limit_drag;    // where its drag started
   int figure_tab = 0;           // index into kAllFigures, or 6 = metrics
-  int metric_names_clipped = 0; // metrics whose name was wider than its cell in the last table drawn
+  int metric_names_clipped = 0;  // metrics whose name was wider than its cell (last table drawn)
   std::map<std::string, render::FigureView> views;  // zoom/pan per interactive figure
   double birdseye_span_m = 300; // visible road length of the bird's-eye view
   Playback play;

@@ -66,8 +66,10 @@ std::string shown_svg(AppState& app, render::FigureKind k, const std::string& it
   const std::uint32_t text = ImGui::GetColorU32(ImGuiCol_Text);
   render::draw_text(dl, ImGui::GetFont(), ImGui::GetFontSize(), ImVec2(0, 0), text, l.title_a);
   svg_pane(app, k, dl, ImVec2(0, l.title_px), l.size_a, app.pin.a, l.limits, false);
-  render::draw_text(dl, ImGui::GetFont(), ImGui::GetFontSize(), ImVec2(l.x_now_px, 0), text, l.title_now);
-  svg_pane(app, k, dl, ImVec2(l.x_now_px, l.title_px), l.size_now, *ui::figures(app), l.limits, true);
+  render::draw_text(dl, ImGui::GetFont(), ImGui::GetFontSize(), ImVec2(l.x_now_px, 0), text,
+                    l.title_now);
+  svg_pane(app, k, dl, ImVec2(l.x_now_px, l.title_px), l.size_now, *ui::figures(app), l.limits,
+           true);
   return svg.document();
 }
 

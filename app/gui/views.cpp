@@ -116,8 +116,6 @@ void spinner(float r, std::uint32_t colour) {
 
 namespace {
 
-// A message centred in a white box (no figure to draw).
-
 // "re-planning...", "simulating...": the top right corner of a view whose result is not the
 // current edit's complete one.
 void draw_badge_text(ImDrawList* dl, ImVec2 p0, ImVec2 p1, const std::string& msg) {
@@ -226,7 +224,8 @@ void draw_placeholder(ImDrawList* dl, ImVec2 p0, ImVec2 p1, const char* msg) {
   const ImVec2 ts = ImGui::CalcTextSize(msg);
   // render's draw_text, so that an SVG of the figure has the text too
   render::draw_text(dl, ImGui::GetFont(), ImGui::GetFontSize(),
-                    ImVec2((p0.x + p1.x - ts.x) / 2, (p0.y + p1.y - ts.y) / 2), IM_COL32(90, 90, 90, 255), msg);
+                    ImVec2((p0.x + p1.x - ts.x) / 2, (p0.y + p1.y - ts.y) / 2),
+                    IM_COL32(90, 90, 90, 255), msg);
 }
 
 void draw_figure_overlays(const AppState& app, FigureKind k, ImDrawList* dl,
@@ -256,8 +255,8 @@ void figure_pane(AppState& app, FigureKind k, const std::string& id, const std::
     const bool computing = d != nullptr && editable && k == FigureKind::kValueMap &&
                            shown(app) != nullptr && shown(app)->value_map_pending;
     draw_placeholder(dl, p0, p1, d == nullptr ? "No plan yet: see the status bar"
-                            : computing  ? "Computing the value map..."
-                                         : "Not available for this run");
+                                 : computing  ? "Computing the value map..."
+                                              : "Not available for this run");
     return;
   }
   const render::PlotStyle st = plot_style(app, large);
@@ -278,7 +277,8 @@ void figure_pane(AppState& app, FigureKind k, const std::string& id, const std::
   render::FigureView& view = app.views[id];
   if (view.panels.size() < layout.panels.size()) view.panels.resize(layout.panels.size());
   if (pi >= layout.panels.size()) return;
-  if (hovered && layout.panels[pi].inside(mouse)) app.hover_text = hover_and_zoom(k, *d, layout.panels[pi], pi, view, speed_unit(app));
+  if (hovered && layout.panels[pi].inside(mouse))
+    app.hover_text = hover_and_zoom(k, *d, layout.panels[pi], pi, view, speed_unit(app));
   // In the editor's position-time and velocity figures a press on a vehicle's line edits it.
   bool moves = false;
   if (editable && !large && (k == FigureKind::kPositionTime || k == FigureKind::kVelocityTime))
@@ -457,7 +457,8 @@ void view_metrics(AppState& app) {
   // entries (so that all fit wherever they can).
   std::vector<float> widest_px(1 + t.columns.size(), 1.0f);
   auto widen = [&](std::size_t c, const std::string& text) {
-    if (c < widest_px.size()) widest_px[c] = std::max(widest_px[c], ImGui::CalcTextSize(text.c_str()).x);
+    if (c < widest_px.size())
+      widest_px[c] = std::max(widest_px[c], ImGui::CalcTextSize(text.c_str()).x);
   };
   widen(0, "metric");
   for (std::size_t c = 0; c < t.columns.size(); ++c) widen(c + 1, t.columns[c]);
@@ -470,12 +471,14 @@ void view_metrics(AppState& app) {
                         ImGuiTableFlags_Borders | ImGuiTableFlags_RowBg)) {
     ImGui::TableSetupColumn("metric", ImGuiTableColumnFlags_WidthFixed, widest_px[0]);
     for (std::size_t c = 0; c < t.columns.size(); ++c)
-      ImGui::TableSetupColumn(t.columns[c].c_str(), ImGuiTableColumnFlags_WidthStretch, widest_px[c + 1]);
+      ImGui::TableSetupColumn(t.columns[c].c_str(), ImGuiTableColumnFlags_WidthStretch,
+                              widest_px[c + 1]);
     ImGui::TableHeadersRow();
     for (const auto& r : t.rows) {
       ImGui::TableNextRow();
       ImGui::TableNextColumn();
-      app.metric_names_clipped += ImGui::CalcTextSize(r.name.c_str()).x > ImGui::GetContentRegionAvail().x + 0.5f;
+      const bool clipped = ImGui::CalcTextSize(r.name.c_str()).x > ImGui::GetContentRegionAvail().x + 0.5f;
+      app.metric_names_clipped += clipped;
       ImGui::TextUnformatted(r.name.c_str());
       for (const auto& v : r.values) {
         ImGui::TableNextColumn();
@@ -623,7 +626,8 @@ void draw_markers_and_ruler(AppState& app, const RoadFrame& f, const scenario::R
     // right of its line, or left of it where the view's right edge would cut it
     const float gap = 3 * f.sc, w = label_w(f, name);
     if (x < f.a.x || x > f.b.x) return;
-    f.dl->AddText(f.font, f.fpx, ImVec2(x + gap + w <= f.b.x ? x + gap : x - gap - w, y + 4 * f.sc), c, name);
+    const float tx = x + gap + w <= f.b.x ? x + gap : x - gap - w;
+    f.dl->AddText(f.font, f.fpx, ImVec2(tx, y + 4 * f.sc), c, name);
   };
   marker(road.merge_start_m, "merge start", IM_COL32(0, 90, 60, 255));
   marker(road.merge_by_m, "merge-by", IM_COL32(0, 90, 60, 255));
@@ -781,7 +785,8 @@ void draw_overlays(AppState& app, const RoadFrame& f, const Overlays& o) {
 
 // The speed limit of the ramp: a sign (km/h) below the ramp at each point of the profile, each
 // recorded as "birdseye:sign:<point>".
-void draw_speed_limit_signs(AppState& app, const RoadFrame& f, const std::vector<dmdp::SpeedLimitPoint>& pts) {
+void draw_speed_limit_signs(AppState& app, const RoadFrame& f,
+                            const std::vector<dmdp::SpeedLimitPoint>& pts) {
   const float r = f.sign_r();
   for (std::size_t i = 0; i < pts.size(); ++i) {
     const dmdp::SpeedLimitPoint& p = pts[i];
