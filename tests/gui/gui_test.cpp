@@ -69,6 +69,21 @@ int wait_exit(pid_t pid, double timeout_s) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : -2;
 }
 
+/// The offscreen editor (800x600) as a process of its own, running `script` with the state
+/// folder `state`; `autosave_now`: an autosave after every edit.
+pid_t spawn_offscreen(const std::string& script, const std::string& state, bool autosave_now) {
+  std::vector<std::string> args{kBinary, "gui", "--offscreen", "--size", "800x600",
+                                "--script", script, "--state-dir", state};
+  if (autosave_now) args.insert(args.end(), {"--autosave-interval", "0"});
+  return spawn(args);
+}
+
+/// Kills a process as a crash would, and reaps it.
+void crash(pid_t pid) {
+  kill(pid, SIGKILL);
+  waitpid(pid, nullptr, 0);
+}
+
 }  // namespace
 
 TEST(GuiEdit, UndoRedoAndDirtyCoverEveryEdit) {
@@ -277,14 +292,11 @@ TEST(GuiOffscreen, AutosaveIsOfferedAfterACrash) {
   const std::string state = dir + "/state";
   write_text(dir + "/edit.script",
              "open " + scn + "\nset /ego/v_mps 21\nwait 5\nsleep 600\n");
-  const pid_t pid = spawn({kBinary, "gui", "--offscreen", "--size", "800x600", "--script",
-                           dir + "/edit.script", "--state-dir", state, "--autosave-interval",
-                           "0"});
+  const pid_t pid = spawn_offscreen(dir + "/edit.script", state, true);
   ASSERT_GT(pid, 0);
   const bool saved = wait_until([&] { return fs::exists(state + "/autosave.json"); }, 60);
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
-  kill(pid, SIGKILL);
-  waitpid(pid, nullptr, 0);
+  crash(pid);
   ASSERT_TRUE(saved);
   write_text(dir + "/recover.script",
              "wait 3\n"
@@ -296,8 +308,7 @@ TEST(GuiOffscreen, AutosaveIsOfferedAfterACrash) {
              "assert_state dirty == true\n"
              "assert_state path contains light.json\n"
              "quit force\n");
-  const pid_t p2 = spawn({kBinary, "gui", "--offscreen", "--size", "800x600", "--script",
-                          dir + "/recover.script", "--state-dir", state});
+  const pid_t p2 = spawn_offscreen(dir + "/recover.script", state, false);
   EXPECT_EQ(wait_exit(p2, 120), 0);
   EXPECT_FALSE(fs::exists(state + "/autosave.json"));  // a clean exit removes it
   fs::remove_all(dir);
@@ -311,19 +322,16 @@ TEST(GuiOffscreen, AnEditUndoneRemovesItsAutosave) {
   const std::string state = dir + "/state";
   write_text(dir + "/edit.script",
              "open " + scn + "\nset /ego/v_mps 21\nwait 5\nsleep 3\nundo\nwait 5\nsleep 600\n");
-  const pid_t pid = spawn({kBinary, "gui", "--offscreen", "--size", "800x600", "--script",
-                           dir + "/edit.script", "--state-dir", state, "--autosave-interval",
-                           "0"});
+  const pid_t pid = spawn_offscreen(dir + "/edit.script", state, true);
   ASSERT_GT(pid, 0);
-  const bool saved = wait_until([&] { return fs::exists(state + "/autosave.json"); }, 60);
-  const bool removed = saved && wait_until([&] { return !fs::exists(state + "/autosave.json"); }, 60);
-  kill(pid, SIGKILL);
-  waitpid(pid, nullptr, 0);
+  const std::string autosave = state + "/autosave.json";
+  const bool saved = wait_until([&] { return fs::exists(autosave); }, 60);
+  const bool removed = saved && wait_until([&] { return !fs::exists(autosave); }, 60);
+  crash(pid);
   ASSERT_TRUE(saved);
   ASSERT_TRUE(removed);
   write_text(dir + "/after.script", "wait 3\nassert_state modal == \"\"\nquit force\n");
-  const pid_t p2 = spawn({kBinary, "gui", "--offscreen", "--size", "800x600", "--script",
-                          dir + "/after.script", "--state-dir", state});
+  const pid_t p2 = spawn_offscreen(dir + "/after.script", state, false);
   EXPECT_EQ(wait_exit(p2, 120), 0);
   fs::remove_all(dir);
 }
