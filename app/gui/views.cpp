@@ -689,6 +689,7 @@ void draw_vehicles(AppState& app, const RoadFrame& f, const render::FigureData& 
 // The egos at time t: DMDP filled, IDM outlined; a red frame at an unsafe step.
 void draw_egos(AppState& app, const RoadFrame& f, const scenario::Scenario& s,
                const render::FigureData& d, double t) {
+  ImVec2 label_min(0, 0), label_max(0, 0);  // the last planner label drawn
   for (std::size_t e = 0; e < d.egos.size(); ++e) {
     const auto& eg = d.egos[e];
     if (eg.t_s.empty()) continue;
@@ -711,9 +712,18 @@ void draw_egos(AppState& app, const RoadFrame& f, const scenario::Scenario& s,
         f.dl->AddText(f.font, f.fpx, ImVec2(p.x, q.y + grow.y), IM_COL32(215, 0, 0, 255), "UNSAFE");
         break;
       }
-    // The planner's name in its colour on a white label, readable on asphalt and grass.
-    const ImVec2 at(q.x + 4, e == 0 ? p.y - f.fpx * 0.9f : q.y - f.fpx * 0.1f);
+    // The planner's name in its colour on a white label, readable on asphalt and grass: above
+    // the DMDP ego, below the IDM one, never into the ruler (a short view) nor over the label
+    // before it (then beside it).
     const ImVec2 ts = text_size(f, eg.planner.c_str());
+    const float below = std::min(q.y - f.fpx * 0.1f, f.ruler_y() - ts.y - 2 * f.sc);
+    ImVec2 at(q.x + 4, e == 0 ? p.y - f.fpx * 0.9f : below);
+    if (e > 0 && at.y < label_max.y && at.y + ts.y > label_min.y && at.x - 2 < label_max.x &&
+        at.x + ts.x + 2 > label_min.x)
+      at.x = label_max.x + 4 * f.sc;
+    label_min = ImVec2(at.x - 2, at.y);
+    label_max = ImVec2(at.x + ts.x + 2, at.y + ts.y);
+    record_rect(app, "birdseye:ego_label:" + std::to_string(e), label_min, label_max);
     f.dl->AddRectFilled(ImVec2(at.x - 2, at.y), ImVec2(at.x + ts.x + 2, at.y + ts.y),
                         IM_COL32(255, 255, 255, 230), 2);
     f.dl->AddText(f.font, f.fpx, at, c, eg.planner.c_str());

@@ -182,39 +182,46 @@ TEST(GuiGlitches, SpeedLimitCanvasKeepsClearOfTheScrollbars) {
 TEST(GuiGlitches, BirdseyeCarsAreLandscapeAndOverlaysLeaveTheLabelsFree) {
   for (const char* scale : {"1", "1.5"}) {
     for (const char* mode : {"", "presentation on\nwait 3\n"}) {
-      const std::string dir = temp_dir("overlays");
-      write_text(dir + "/t.script", "open " + write_light(dir) + "\nwait_idle 300\nui_scale " + scale +
-                                        "\nwait 3\n" + mode + "seek 6\nwait 3\n");
-      merge::gui::GuiOptions o = script_options(dir + "/t.script", dir + "/state");
-      o.width = 1600;
-      o.height = 900;
-      std::vector<merge::gui::BirdseyeState::Car> cars;
-      std::map<std::string, Rect> r;
-      ASSERT_EQ(merge::gui::run_offscreen(o, [&](merge::gui::AppState& app) {
-                  cars = app.birdseye.cars;
-                  for (const auto& [k, v] : app.items)
-                    if (k.rfind("birdseye:", 0) == 0 && v.frame == app.frame) r[k] = v;
-                }),
-                0);
-      const std::string what = std::string("scale ") + scale + (*mode ? ", presentation" : "");
-      ASSERT_FALSE(cars.empty()) << what;
-      for (const auto& c : cars) EXPECT_GT(c.max.x - c.min.x, c.max.y - c.min.y) << what << " " << c.id;
-      std::vector<std::string> covered = {"birdseye:markers", "birdseye:ruler"};
-      for (const auto& c : cars) covered.push_back("birdseye:label:" + c.id);
-      for (const auto& k : covered) ASSERT_TRUE(r.count(k)) << what << " " << k;
-      for (const char* k : {"birdseye:readout", "birdseye:legend"}) ASSERT_TRUE(r.count(k)) << what << " " << k;
-      EXPECT_FALSE(overlap(r["birdseye:readout"], r["birdseye:legend"])) << what;
-      for (const char* o2 : {"birdseye:readout", "birdseye:legend"})
-        for (const auto& l : covered) EXPECT_FALSE(overlap(r[o2], r[l])) << what << ": " << o2 << " over " << l;
-      // the speed-limit sign (light.json's one point, at 0 m, in view) clear of the ruler; where
-      // the view has no room for it at all it is left out, never cut
-      if (std::string(scale) == "1") {
-        EXPECT_TRUE(r.count("birdseye:sign:0")) << what;
+      for (const char* t : {"0", "6"}) {  // at 0 s the ramp is at its lowest
+        const std::string dir = temp_dir("overlays");
+        write_text(dir + "/t.script", "open " + write_light(dir) + "\nwait_idle 300\nui_scale " + scale +
+                                          "\nwait 3\n" + mode + "seek " + t + "\nwait 3\n");
+        merge::gui::GuiOptions o = script_options(dir + "/t.script", dir + "/state");
+        o.width = 1600;
+        o.height = 900;
+        std::vector<merge::gui::BirdseyeState::Car> cars;
+        std::map<std::string, Rect> r;
+        ASSERT_EQ(merge::gui::run_offscreen(o, [&](merge::gui::AppState& app) {
+                    cars = app.birdseye.cars;
+                    for (const auto& [k, v] : app.items)
+                      if (k.rfind("birdseye:", 0) == 0 && v.frame == app.frame) r[k] = v;
+                  }),
+                  0);
+        const std::string what = std::string("scale ") + scale + (*mode ? ", presentation" : "") + ", t = " + t;
+        ASSERT_FALSE(cars.empty()) << what;
+        for (const auto& c : cars) EXPECT_GT(c.max.x - c.min.x, c.max.y - c.min.y) << what << " " << c.id;
+        std::vector<std::string> covered = {"birdseye:markers", "birdseye:ruler"};
+        for (const auto& c : cars) covered.push_back("birdseye:label:" + c.id);
+        for (const auto& k : covered) ASSERT_TRUE(r.count(k)) << what << " " << k;
+        for (const char* k : {"birdseye:readout", "birdseye:legend"}) ASSERT_TRUE(r.count(k)) << what << " " << k;
+        EXPECT_FALSE(overlap(r["birdseye:readout"], r["birdseye:legend"])) << what;
+        for (const char* o2 : {"birdseye:readout", "birdseye:legend"})
+          for (const auto& l : covered) EXPECT_FALSE(overlap(r[o2], r[l])) << what << ": " << o2 << " over " << l;
+        // the speed-limit sign (light.json's one point, at 0 m, in view) clear of the ruler; where
+        // the view has no room for it at all it is left out, never cut
+        if (std::string(scale) == "1") {
+          EXPECT_TRUE(r.count("birdseye:sign:0")) << what;
+        }
+        if (r.count("birdseye:sign:0")) {
+          EXPECT_FALSE(overlap(r["birdseye:sign:0"], r["birdseye:ruler"])) << what;
+        }
+        for (const char* k : {"birdseye:ego_label:0", "birdseye:ego_label:1"}) {  // DMDP, IDM
+          ASSERT_TRUE(r.count(k)) << what << " " << k;
+          EXPECT_FALSE(overlap(r[k], r["birdseye:ruler"])) << what << ": " << k << " over the ruler";
+        }
+        EXPECT_FALSE(overlap(r["birdseye:ego_label:0"], r["birdseye:ego_label:1"])) << what;
+        fs::remove_all(dir);
       }
-      if (r.count("birdseye:sign:0")) {
-        EXPECT_FALSE(overlap(r["birdseye:sign:0"], r["birdseye:ruler"])) << what;
-      }
-      fs::remove_all(dir);
     }
   }
 }
