@@ -56,7 +56,7 @@ std::string unsafe_seeds(const study::CampaignResult& r, int i) {
   std::string out;
   for (const auto& s : r.scenarios)
     for (const auto& run : s.runs)
-      if (run.planner == i && run.metrics.safety.unsafe) out += " " + std::to_string(run.seed);
+      if (run.planner == i && run.metrics.safety.unsafe) out += ' ' + std::to_string(run.seed);
   return out.empty() ? " none" : out;
 }
 
