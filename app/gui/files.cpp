@@ -243,11 +243,7 @@ void maybe_autosave(AppState& app) {
 }
 
 void recover_autosave(AppState& app) {
-  std::string orig;
-  {
-    std::ifstream m(autosave_meta_path(app));
-    std::getline(m, orig);
-  }
+  const std::string orig = app.autosave_of;  // read with the autosave's time (load_state)
   try {
     std::ifstream in(autosave_path(app));
     std::stringstream ss;
