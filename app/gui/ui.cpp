@@ -25,6 +25,12 @@ void track(AppState& app, const std::string& name) {
 
 namespace {
 
+// The least height of the editor's bird's-eye view at UI scale 1 [px], times the UI scale: the
+// readout above the road, the two lanes, a speed-limit sign under the ramp and the ruler (at
+// scale 1.5 on 1600x900 the lanes are then a little thinner than 22 px, and the figures above
+// keep room for their legends).
+constexpr float kBirdseyeMinHeightPx = 175.0f;
+
 bool ffmpeg_available() { return std::system("command -v ffmpeg >/dev/null 2>&1") == 0; }
 
 std::string shell_quote(const std::string& s) {
@@ -452,7 +458,9 @@ void main_layout(AppState& app) {
   ImGui::BeginChild("##views", ImVec2(0, 0), false);
   const float avail_h = ImGui::GetContentRegionAvail().y;
   const float bar_h = ImGui::GetFrameHeightWithSpacing() + 4;
-  const float bird_h = std::max(140.0f * app.ui_scale, avail_h * 0.30f);
+  // The bird's-eye view: 30 % of the height, and at least what its overlays, lanes, signs and
+  // ruler need at this UI scale (they all grow with it).
+  const float bird_h = std::max(kBirdseyeMinHeightPx * app.ui_scale, avail_h * 0.30f);
   ImGui::BeginChild("##figs", ImVec2(0, avail_h - bird_h - bar_h - 8), false);
   ui::outcome_banner(app);
   ui::view_figures(app);

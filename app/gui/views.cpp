@@ -494,6 +494,9 @@ void view_metrics(AppState& app) {
 
 namespace {
 
+// The ramp's distance from the carriageway far before the merge start [lanes].
+constexpr float kRampGapLanes = 1.6f;
+
 // Where things are in the bird's-eye view: l [m] -> x [px], the lanes' y, fonts and scale.
 struct RoadFrame {
   ImDrawList* dl;
@@ -516,7 +519,7 @@ struct RoadFrame {
   float ramp_gap(double l) const {
     if (l >= merge_start_m) return 0.0f;
     const double f = std::min(1.0, (merge_start_m - l) / 120.0);
-    return static_cast<float>(f * f * (3 - 2 * f)) * lane * 1.6f;
+    return static_cast<float>(f * f * (3 - 2 * f)) * lane * kRampGapLanes;
   }
 };
 
@@ -540,17 +543,18 @@ void place_road(const AppState& app, RoadFrame& f, const scenario::Road& road, d
   f.x0_m = l_ego_m - f.span_m * 0.45;
   const float W = f.b.x - f.a.x, H = f.b.y - f.a.y;
   f.ppm = W / f.span_m;
-  // Lanes to scale where the view allows, else about 22 px. The target lane's top sits where the
-  // vehicles' labels (in the upper lane) clear the overlays above, and the ramp, its gap and the
-  // ruler fit below; where both cannot hold, the lanes get thinner (down to 10 px).
-  const float below_h = 3.0f * f.fpx;
-  const float fit = (f.b.y - overlay_bottom - below_h - 0.5f * f.fpx) / 3.1f;
+  // Lanes to scale where the view allows, else about 22 px. The target lane's top sits in the
+  // middle, or lower where the vehicles' labels (in the upper lane) would not clear the overlays
+  // above; but high enough that the ramp at its lowest (kRampGapLanes below the carriageway,
+  // before the merge start), a speed-limit sign under it and the ruler fit below. Where both cannot
+  // hold, the lanes get thinner (down to 10 px).
+  const float below_h = std::max(3.0f * f.fpx, 2 * f.sign_r() + 6 * f.sc + (f.b.y - f.ruler_y()));
+  const float fit = (f.b.y - overlay_bottom - below_h - 0.5f * f.fpx) / (2.5f + kRampGapLanes);
   f.lane = std::max(static_cast<float>(3.5 * f.ppm), std::min(22.0f * f.sc, H * 0.16f));
   f.lane = std::max(10.0f * f.sc, std::min(f.lane, fit));
-  f.y_top = f.a.y + H * 0.5f - f.lane;
   const float below_overlays = overlay_bottom + 0.5f * f.lane + 0.5f * f.fpx;
-  const float lowest = f.b.y - 2.6f * f.lane - below_h;  // ramp, its gap and the ruler fit
-  f.y_top = std::max(f.y_top, std::min(below_overlays, lowest));
+  const float lowest = f.b.y - (2 + kRampGapLanes) * f.lane - below_h;
+  f.y_top = std::min(std::max(f.a.y + H * 0.5f - f.lane, below_overlays), lowest);
   f.y_ramp = f.y_top + f.lane;
   f.merge_start_m = road.merge_start_m;
   f.lane_end_m = road.lane_end_m;
@@ -687,8 +691,18 @@ void draw_vehicles(AppState& app, const RoadFrame& f, const render::FigureData& 
 }
 
 // The egos at time t: DMDP filled, IDM outlined; a red frame at an unsafe step.
-void draw_egos(AppState& app, const RoadFrame& f, const scenario::Scenario& s,
-               const render::FigureData& d, double t) {
+// A box drawn in the view [px].
+struct Box {
+  ImVec2 min, max;
+  bool overlaps(const Box& o) const {
+    return min.x < o.max.x && o.min.x < max.x && min.y < o.max.y && o.min.y < max.y;
+  }
+};
+
+// The egos and their planners' labels; returns the labels' boxes.
+std::vector<Box> draw_egos(AppState& app, const RoadFrame& f, const scenario::Scenario& s,
+                           const render::FigureData& d, double t) {
+  std::vector<Box> labels;
   ImVec2 label_min(0, 0), label_max(0, 0);  // the last planner label drawn
   for (std::size_t e = 0; e < d.egos.size(); ++e) {
     const auto& eg = d.egos[e];
@@ -724,10 +738,12 @@ void draw_egos(AppState& app, const RoadFrame& f, const scenario::Scenario& s,
     label_min = ImVec2(at.x - 2, at.y);
     label_max = ImVec2(at.x + ts.x + 2, at.y + ts.y);
     record_rect(app, "birdseye:ego_label:" + std::to_string(e), label_min, label_max);
+    labels.push_back({label_min, label_max});
     f.dl->AddRectFilled(ImVec2(at.x - 2, at.y), ImVec2(at.x + ts.x + 2, at.y + ts.y),
                         IM_COL32(255, 255, 255, 230), 2);
     f.dl->AddText(f.font, f.fpx, at, c, eg.planner.c_str());
   }
+  return labels;
 }
 
 // The overlays of the view: the readout (time, each ego's position and speed) at the top left and
@@ -793,10 +809,11 @@ void draw_overlays(AppState& app, const RoadFrame& f, const Overlays& o) {
   }
 }
 
-// The speed limit of the ramp: a sign (km/h) below the ramp at each point of the profile, each
-// recorded as "birdseye:sign:<point>".
+// The speed limit of the ramp: a sign (km/h) below the ramp at each point of the profile, right
+// of the point's line, or left of it where it would cover one of the `labels`; each recorded as
+// "birdseye:sign:<point>".
 void draw_speed_limit_signs(AppState& app, const RoadFrame& f,
-                            const std::vector<dmdp::SpeedLimitPoint>& pts) {
+                            const std::vector<dmdp::SpeedLimitPoint>& pts, const std::vector<Box>& labels) {
   const float r = f.sign_r();
   for (std::size_t i = 0; i < pts.size(); ++i) {
     const dmdp::SpeedLimitPoint& p = pts[i];
@@ -806,7 +823,12 @@ void draw_speed_limit_signs(AppState& app, const RoadFrame& f,
     const float room_bottom = f.ruler_y() - 2 * f.sc;
     const float rr = std::min(r, (room_bottom - ramp_bottom - 4 * f.sc) / 2);
     if (rr < 6 * f.sc) continue;  // no room: the limit shows in the figures and its tab
-    const ImVec2 c(f.X(p.l_m) + rr, std::min(ramp_bottom + 18 * f.sc + rr, room_bottom - rr));
+    ImVec2 c(f.X(p.l_m) + rr, std::min(ramp_bottom + 18 * f.sc + rr, room_bottom - rr));
+    auto covers_a_label = [&](ImVec2 at) {
+      const Box sign{ImVec2(at.x - rr, at.y - rr), ImVec2(at.x + rr, at.y + rr)};
+      return std::any_of(labels.begin(), labels.end(), [&](const Box& l) { return sign.overlaps(l); });
+    };
+    if (covers_a_label(c) && !covers_a_label(ImVec2(c.x - 2 * rr, c.y))) c.x -= 2 * rr;
     record_rect(app, "birdseye:sign:" + std::to_string(i), ImVec2(c.x - rr, c.y - rr), ImVec2(c.x + rr, c.y + rr));
     f.dl->AddCircleFilled(c, rr, IM_COL32(255, 255, 255, 255));
     f.dl->AddCircle(c, rr, IM_COL32(200, 20, 20, 255), 0, 2.5f * f.sc * rr / r);
@@ -881,8 +903,8 @@ void draw_birdseye(AppState& app, ImDrawList* dl, ImVec2 a, ImVec2 b, bool large
   draw_road(f, road);
   draw_markers_and_ruler(app, f, road);
   draw_vehicles(app, f, *d, t);
-  draw_egos(app, f, o->scenario, *d, t);
-  draw_speed_limit_signs(app, f, d->speed_limit);
+  const std::vector<Box> ego_labels = draw_egos(app, f, o->scenario, *d, t);
+  draw_speed_limit_signs(app, f, d->speed_limit, ego_labels);
   dl->Flags = saved_flags;
   dl->PopClipRect();
   draw_overlays(app, f, overlays);

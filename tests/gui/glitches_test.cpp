@@ -178,7 +178,8 @@ TEST(GuiGlitches, SpeedLimitCanvasKeepsClearOfTheScrollbars) {
 
 // At UI scales 1 and 1.5 (1600x900), in the editor and in presentation mode: every car is wider
 // than tall, and the readout and the zone legend cover neither each other nor the vehicles'
-// labels, the markers and the ruler.
+// labels, the markers and the ruler; the speed-limit sign is there, clear of the ruler and of
+// the egos' labels.
 TEST(GuiGlitches, BirdseyeCarsAreLandscapeAndOverlaysLeaveTheLabelsFree) {
   for (const char* scale : {"1", "1.5"}) {
     for (const char* mode : {"", "presentation on\nwait 3\n"}) {
@@ -207,17 +208,14 @@ TEST(GuiGlitches, BirdseyeCarsAreLandscapeAndOverlaysLeaveTheLabelsFree) {
         EXPECT_FALSE(overlap(r["birdseye:readout"], r["birdseye:legend"])) << what;
         for (const char* o2 : {"birdseye:readout", "birdseye:legend"})
           for (const auto& l : covered) EXPECT_FALSE(overlap(r[o2], r[l])) << what << ": " << o2 << " over " << l;
-        // the speed-limit sign (light.json's one point, at 0 m, in view) clear of the ruler; where
-        // the view has no room for it at all it is left out, never cut
-        if (std::string(scale) == "1") {
-          EXPECT_TRUE(r.count("birdseye:sign:0")) << what;
-        }
-        if (r.count("birdseye:sign:0")) {
-          EXPECT_FALSE(overlap(r["birdseye:sign:0"], r["birdseye:ruler"])) << what;
-        }
+        // the speed-limit sign (light.json's one point, at 0 m, in view), clear of the ruler: the
+        // view grows with the UI scale so that it has room for it
+        ASSERT_TRUE(r.count("birdseye:sign:0")) << what;
+        EXPECT_FALSE(overlap(r["birdseye:sign:0"], r["birdseye:ruler"])) << what;
         for (const char* k : {"birdseye:ego_label:0", "birdseye:ego_label:1"}) {  // DMDP, IDM
           ASSERT_TRUE(r.count(k)) << what << " " << k;
           EXPECT_FALSE(overlap(r[k], r["birdseye:ruler"])) << what << ": " << k << " over the ruler";
+          EXPECT_FALSE(overlap(r[k], r["birdseye:sign:0"])) << what << ": " << k << " over the sign";
         }
         EXPECT_FALSE(overlap(r["birdseye:ego_label:0"], r["birdseye:ego_label:1"])) << what;
         fs::remove_all(dir);
