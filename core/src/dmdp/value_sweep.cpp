@@ -124,6 +124,47 @@ void row_best(const ActionSlice* slices, int count, const double* W, const doubl
 #endif
 }
 
+// The cells [first, last] of a row where V > 0 (relative to its first cell), as finish_row
+// found them while it wrote V; `known` false where it did not look (first_positive then).
+struct PositiveCells {
+  bool known = false;
+  std::int64_t first = 0, last = -1;
+};
+
+// out[c] = b[c] * open[c] for c in [0, n) (b[c] = *b_all if b_all is set: a terminal row), and
+// the cells where it is positive, counted from `base`. One pass: the row is not read back.
+PositiveCells store_values(double* out, const double* b, const double* b_all, const double* open,
+                           std::int64_t n, std::int64_t base) {
+  PositiveCells p;
+  p.known = true;
+  p.first = base + n;
+  p.last = base - 1;
+#if defined(__AVX512F__)
+  const __m512d zero = _mm512_setzero_pd();
+  for (std::int64_t c = 0; c < n; c += kBlock) {
+    const __mmask8 m = n - c >= kBlock ? __mmask8{0xFF} : static_cast<__mmask8>((1u << (n - c)) - 1);
+    const __m512d bv = b_all != nullptr ? _mm512_set1_pd(*b_all) : _mm512_maskz_loadu_pd(m, b + c);
+    const __m512d value = _mm512_mul_pd(bv, _mm512_maskz_loadu_pd(m, open + c));
+    _mm512_mask_storeu_pd(out + c, m, value);
+    const unsigned positive = _mm512_mask_cmp_pd_mask(m, value, zero, _CMP_GT_OQ);
+    if (positive != 0) {
+      if (p.first == base + n) p.first = base + c + __builtin_ctz(positive);
+      p.last = base + c + (31 - __builtin_clz(positive));
+    }
+  }
+#else
+  for (std::int64_t c = 0; c < n; ++c) {
+    const double value = (b_all != nullptr ? *b_all : b[c]) * open[c];
+    out[c] = value;
+    if (value > 0.0) {
+      if (p.first == base + n) p.first = base + c;
+      p.last = base + c;
+    }
+  }
+#endif
+  return p;
+}
+
 // V and W of one row from its best Q values. Prohibited cells get 0. The row is walked in runs
 // of constant v_max(l) (precomputed per layer), so r_s costs one exp per run, not per state:
 // on a flat speed limit one per row.
@@ -138,8 +179,8 @@ void row_best(const ActionSlice* slices, int count, const double* W, const doubl
 // Only the cells [h0, h1] of the row (relative to its first cell) are computed, from best[0 ..
 // h1 - h0]: V = 0 on the others (zero cells). The kPad cells before h0 and after h1 are written
 // with zeros, as the row's padding would be.
-void finish_row(const PlanContext& ctx, WorkLayer& L, const RowSpan& r, int g, std::int64_t v,
-                const double* best, bool terminal, std::int64_t h0, std::int64_t h1) {
+PositiveCells finish_row(const PlanContext& ctx, WorkLayer& L, const RowSpan& r, int g, std::int64_t v,
+                         const double* best, bool terminal, std::int64_t h0, std::int64_t h1) {
   const double speed = ctx.frame.speed(L.k, v);
   const double fa = ctx.accel_factor_of(g);
   const double to_terminal = 1.0 / (1.0 - ctx.params.gamma);
@@ -162,14 +203,12 @@ void finish_row(const PlanContext& ctx, WorkLayer& L, const RowSpan& r, int g, s
     if (speed > vmax) {
       for (std::int64_t c = 0; c < n; ++c) V[c] = 0.0;
       rv.rs = 0.0;
-    } else {
-      const double rs = state_reward(fa, speed_factor(speed, vmax));
-      const double end_value = rs * to_terminal;
-      const double* open = L.open.data() + ti;
-      for (std::int64_t c = 0; c < n; ++c) V[c] = (terminal ? end_value : best[c]) * open[c];
-      rv.rs = rs;
+      return PositiveCells{true, h0 + n, h0 - 1};
     }
-    return;
+    const double rs = state_reward(fa, speed_factor(speed, vmax));
+    const double end_value = rs * to_terminal;
+    rv.rs = rs;
+    return store_values(V, best, terminal ? &end_value : nullptr, L.open.data() + ti, n, h0);
   }
   rv.rs = -1.0;
   for (std::int64_t i = 0; i < n;) {
@@ -203,6 +242,7 @@ void finish_row(const PlanContext& ctx, WorkLayer& L, const RowSpan& r, int g, s
     i += run;
     t += run * t_step;
   }
+  return {};
 }
 
 // The first cell c in [lo, hi] with V[c] > 0, or hi + 1. Reads up to kBlock - 1 cells past hi:
@@ -477,13 +517,16 @@ struct LayerSweep {
   void store_computed_row(const RowInProgress& row, const double* best,
                           const std::vector<std::pair<std::int64_t, std::int64_t>>& excluded) const {
     const RowSpan& r = row.r;
-    finish_row(ctx, L, r, row.g, row.v, best, terminal, row.h0, row.h1);
+    PositiveCells p = finish_row(ctx, L, r, row.g, row.v, best, terminal, row.h0, row.h1);
     double* V = L.V + r.offset;
     double* W = L.W + r.offset;
     for (const auto& [c0, c1] : excluded)
       for (std::int64_t c = c0; c <= c1; ++c) V[c] = W[c] = 0.0;  // (W unused if computed)
-    const std::int64_t lo = first_positive(V, row.h0, row.h1);
-    const std::int64_t hi = last_positive(V, lo, row.h1);
+    if (!p.known || !excluded.empty()) {
+      p.first = first_positive(V, row.h0, row.h1);
+      p.last = last_positive(V, p.first, row.h1);
+    }
+    const std::int64_t lo = p.first, hi = p.last;
     if (lo > hi) {
       set_zero_row(L, r);
     } else {
