@@ -513,7 +513,7 @@ struct RoadFrame {
   double merge_start_m, lane_end_m;
 
   float X(double l) const { return a.x + static_cast<float>((l - x0_m) * ppm); }
-  float sign_r() const { return std::max(9.0f * sc, fpx * 0.8f); }  // a speed-limit sign [px]
+  float sign_r() const { return std::max(11.0f * sc, fpx); }  // a speed-limit sign [px]
   float ruler_y() const { return b.y - fpx - 10 * sc; }              // the ruler's ticks [px]
   // The ramp approaches the carriageway before the merge start.
   float ramp_gap(double l) const {
@@ -834,8 +834,13 @@ void draw_speed_limit_signs(AppState& app, const RoadFrame& f,
     f.dl->AddCircle(c, rr, IM_COL32(200, 20, 20, 255), 0, 2.5f * f.sc * rr / r);
     char buf[16];
     std::snprintf(buf, sizeof buf, "%.0f", p.v_mps * kKmh);
-    const float px = f.fpx * rr / r;
-    const ImVec2 ts = f.font->CalcTextSizeA(px, FLT_MAX, 0.0f, buf);
+    // the number inside the red ring (three digits would touch it at the ring's own scale)
+    float px = f.fpx * rr / r;
+    ImVec2 ts = f.font->CalcTextSizeA(px, FLT_MAX, 0.0f, buf);
+    if (ts.x > 1.4f * rr) {
+      px *= 1.4f * rr / ts.x;
+      ts = f.font->CalcTextSizeA(px, FLT_MAX, 0.0f, buf);
+    }
     f.dl->AddText(f.font, px, ImVec2(c.x - ts.x / 2, c.y - ts.y / 2), IM_COL32(20, 20, 20, 255), buf);
   }
 }
