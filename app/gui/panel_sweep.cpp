@@ -3,6 +3,7 @@
 // on a point opens that variant (the field set to its value, one undo step).
 #include <imgui.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "merge/scenario/scenario_io.hpp"
@@ -41,7 +42,14 @@ std::string unit_of(const std::string& pointer) {
 // How a field is shown: speeds (m/s in the file) in the UI's speed unit, the rest in the file's.
 struct ShownUnit {
   double factor;     // shown = file value * factor
-  std::string unit;  // " [km/h]"
+  std::string unit;  // " [km/h]", for axis labels and headings
+  // A file value as a quantity in text: "36 km/h".
+  std::string quantity(double file_value) const {
+    std::string plain = unit;
+    plain.erase(std::remove_if(plain.begin(), plain.end(), [](char ch) { return ch == '[' || ch == ']'; }),
+                plain.end());
+    return fmt("%.4g", file_value * factor) + plain;
+  }
 };
 ShownUnit shown_unit(const AppState& app, const std::string& pointer) {
   const std::string u = unit_of(pointer);
@@ -149,7 +157,7 @@ void sweep_plot(AppState& app, const std::vector<SweepPoint>& pts, const SweepMe
     if (!std::isfinite(m.of(p)) || std::hypot(q.x - mp.x, q.y - mp.y) > 12 * app.ui_scale) continue;
     const scenario::Scenario v = sweep_variant(app.doc.scenario, app.sweep->spec().pointer, p.value);
     apply_edit(app, [&](scenario::Scenario& s) { s = v; });
-    app.status = "Opened the variant " + app.sweep->spec().label + " = " + fmt("%.4g", p.value * u.factor) + u.unit;
+    app.status = "Opened the variant " + app.sweep->spec().label + " = " + u.quantity(p.value);
     break;
   }
 }
@@ -172,7 +180,7 @@ void panel_sweep(AppState& app) {
   const ShownUnit u = shown_unit(app, app.sweep->spec().pointer);
   for (const auto& p : pts)
     if (!p.error.empty())
-      ImGui::TextWrapped("%.4g%s: %s", p.value * u.factor, u.unit.c_str(), p.error.c_str());
+      ImGui::TextWrapped("%s: %s", u.quantity(p.value).c_str(), p.error.c_str());
 }
 
 }  // namespace merge::gui::ui

@@ -46,7 +46,7 @@ TEST(GuiSweep, SweepInTheGuiMatchesRunsOfTheVariantsAndOpensOne) {
                            "wait 2\nclick_item \"sweep point:1\"\nwait 2\n"
                            "assert_model /ego/v_mps ~ 24 1e-9\n"
                            "assert_state undo == 1\n"
-                           "assert_state status contains \"= 86.4 [km/h]\"\n";
+                           "assert_state status contains \"= 86.4 km/h\"\n";
   std::vector<gui::SweepPoint> pts;
   ASSERT_EQ(run_script_text(dir, body, [&](gui::AppState& app) { pts = app.sweep->points(); }), 0);
   ASSERT_EQ(pts.size(), 2u);
