@@ -83,6 +83,6 @@ TEST(GuiSweep, ARefusedVariantNamesTheFieldAsOnScreen) {
   EXPECT_EQ(pts[0].error, "");
   EXPECT_EQ(pts[1].error.rfind("Ego speed: must be <= the speed limit", 0), 0u) << pts[1].error;
   // the file's limit is 27.78 m/s: 100.008 km/h
-  EXPECT_NE(pts[1].error.find("27.78 m/s (100.008 km/h), got 30 m/s"), std::string::npos) << pts[1].error;
+  EXPECT_NE(pts[1].error.find("27.78 m/s (100.008 km/h), got 30 m/s (108 km/h"), std::string::npos) << pts[1].error;
   EXPECT_NE(pts[1].error.find("(/ego/v_mps)"), std::string::npos) << pts[1].error;
 }

@@ -110,6 +110,7 @@ TEST(ScenarioIo, ValidationErrorsNameFilePointerAndReason) {
   j = base();  // a start above the ramp's limit at the ego's position: a prohibited state
   j["speed_limit"][0]["v_mps"] = 19.9;  // the ego starts at 20 m/s
   expect_error(j, "/ego/v_mps", "speed limit at the ego's position");
+  expect_error(j, "/ego/v_mps", "= 19.9 m/s (71.64 km/h), got 20 m/s (72 km/h;");  // both units
   j = base();
   j["vehicles"][0]["zones"]["pr_m"] = -50;
   expect_error(j, "/vehicles/0/zones/pr_m", "cr_m");

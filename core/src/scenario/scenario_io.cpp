@@ -240,7 +240,8 @@ void check_start_within_limit(const Checker& c, const Ego& ego, const dmdp::Spee
   if (ego.v_mps > v_max * (1 + 1e-12))
     c.fail("/ego/v_mps", "must be <= the speed limit at the ego's position, v_max(" + fmt(ego.l_m) +
                              " m) = " + fmt(v_max) + " m/s (" + fmt(v_max * 3.6) + " km/h), got " +
-                             fmt(ego.v_mps) + " m/s (a start above the limit is a prohibited state)");
+                             fmt(ego.v_mps) + " m/s (" + fmt(ego.v_mps * 3.6) +
+                             " km/h; a start above the limit is a prohibited state)");
 }
 
 // Inside the merge section the ego runs beside the target lane: a vehicle whose body overlaps the
