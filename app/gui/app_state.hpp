@@ -225,6 +225,16 @@ struct FigurePng {
   bool pending = false;
 };
 
+/// The lock a running editor holds on its autosave (files.cpp): an open file descriptor with an
+/// flock on it, closed (so released) with the editor's state.
+struct InstanceLock {
+  int fd = -1;
+  InstanceLock() = default;
+  InstanceLock(const InstanceLock&) = delete;
+  InstanceLock& operator=(const InstanceLock&) = delete;
+  ~InstanceLock();
+};
+
 struct AppState {
   AppState();
   ~AppState();
@@ -294,13 +304,15 @@ struct AppState {
 
   // Files.
   std::vector<std::string> recent;
-  std::string state_dir;        // autosave, recent files, clean-exit marker
+  std::string state_dir;        // autosaves, recent files, preferences
   double autosave_interval_s = 10;
   std::chrono::steady_clock::time_point last_autosave;
   std::uint64_t autosaved_generation = 0;
   bool autosave_written = false;  // this session wrote the autosave now on disk
   std::string autosave_time;    // shown in the recover prompt
   std::string autosave_of;      // the file the autosave is of, "" an untitled scenario (the prompt)
+  std::string orphan_autosave;  // the offered autosave, a crashed editor's (its path without .json)
+  InstanceLock instance_lock;   // held on this editor's autosave while it runs
 
   // Script support: named item rectangles and plot mappings of the last frame.
   struct Rect { ImVec2 min, max; int frame = 0; };
@@ -388,9 +400,11 @@ void add_recent(AppState& app, const std::string& path);
 void load_state(AppState& app);        // recent files, the speed unit, autosave offer
 void save_preferences(AppState& app);  // the speed unit
 void maybe_autosave(AppState& app);    // periodic, when dirty; removed when clean again
-void recover_autosave(AppState& app);
-void discard_autosave(AppState& app);
-void clean_exit(AppState& app);        // marks a clean exit, removes the autosave
+void write_autosave(AppState& app);    // this editor's autosave of the document, now
+void recover_autosave(AppState& app);  // opens the offered autosave (a crashed editor's)
+void discard_orphaned_autosave(AppState& app);  // deletes the offered autosave
+void discard_autosave(AppState& app);  // deletes this editor's autosave
+void clean_exit(AppState& app);        // removes this editor's autosave
 std::string default_state_dir();
 
 // ---- The frame (ui.cpp) ------------------------------------------------------------------------

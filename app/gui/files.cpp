@@ -1,5 +1,6 @@
 // Open, save (atomic), recent files, autosave and crash recovery.
 #include <fcntl.h>
+#include <sys/file.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -25,10 +26,73 @@ namespace merge::gui {
 namespace {
 constexpr std::size_t kMaxRecent = 8;
 
-std::string autosave_path(const AppState& app) { return app.state_dir + "/autosave.json"; }
-std::string autosave_meta_path(const AppState& app) { return app.state_dir + "/autosave.path"; }
-std::string clean_exit_path(const AppState& app) { return app.state_dir + "/clean-exit"; }
+// Each running editor autosaves to files of its own, named by its process id, and holds a lock
+// on the third for as long as it runs (flock: the system releases it when the process ends, a
+// crash included). So two editors on one state folder never write the same autosave, and an
+// autosave whose lock nobody holds is one a crashed editor left: the only kind offered.
+std::string autosave_base(const AppState& app, long pid) {
+  return app.state_dir + "/autosave-" + std::to_string(pid);
+}
+std::string own_autosave_base(const AppState& app) { return autosave_base(app, static_cast<long>(getpid())); }
 std::string recent_path(const AppState& app) { return app.state_dir + "/recent.txt"; }
+
+// True if a running editor holds the lock of the autosave at `base` (its process is alive).
+bool locked_by_a_running_editor(const std::string& base) {
+  const int fd = ::open((base + ".lock").c_str(), O_RDWR | O_CLOEXEC);
+  if (fd < 0) return false;  // no lock file: its editor has gone
+  const bool held = flock(fd, LOCK_EX | LOCK_NB) != 0 && errno == EWOULDBLOCK;
+  ::close(fd);  // (releases the lock if this call took it)
+  return held;
+}
+
+// Takes this editor's lock on its autosave (kept by app.instance_lock until the state goes).
+void take_instance_lock(AppState& app) {
+  if (app.instance_lock.fd >= 0) return;
+  const int fd = ::open((own_autosave_base(app) + ".lock").c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd >= 0 && flock(fd, LOCK_EX | LOCK_NB) != 0) {
+    ::close(fd);  // another editor state of this process holds it
+    return;
+  }
+  app.instance_lock.fd = fd;
+}
+
+// The newest autosave that a crashed editor left, "" if none: its path without ".json".
+std::string orphaned_autosave(const AppState& app, fs::file_time_type* when) {
+  std::string best;
+  std::error_code ec;
+  const std::string own = own_autosave_base(app);
+  for (const auto& e : fs::directory_iterator(app.state_dir, ec)) {
+    const std::string name = e.path().filename().string();
+    if (name.rfind("autosave-", 0) != 0 || e.path().extension() != ".json") continue;
+    const std::string base = (e.path().parent_path() / e.path().stem()).string();
+    if (base == own || locked_by_a_running_editor(base)) continue;
+    std::error_code ec2;
+    const auto t = fs::last_write_time(e.path(), ec2);
+    if (ec2 || (!best.empty() && t <= *when)) continue;
+    best = base;
+    *when = t;
+  }
+  return best;
+}
+
+// The lock files that crashed editors with nothing to autosave left behind.
+void remove_stale_locks(const AppState& app) {
+  std::error_code ec;
+  std::vector<std::string> stale;
+  for (const auto& e : fs::directory_iterator(app.state_dir, ec)) {
+    const std::string name = e.path().filename().string();
+    if (name.rfind("autosave-", 0) != 0 || e.path().extension() != ".lock") continue;
+    const std::string base = (e.path().parent_path() / e.path().stem()).string();
+    std::error_code ec2;
+    if (!fs::exists(base + ".json", ec2) && !locked_by_a_running_editor(base)) stale.push_back(e.path().string());
+  }
+  for (const std::string& f : stale) fs::remove(f, ec);
+}
+
+void remove_autosave_files(const std::string& base) {
+  std::error_code ec;
+  for (const char* ext : {".json", ".path", ".lock"}) fs::remove(base + ext, ec);
+}
 
 void ensure_state_dir(const AppState& app) {
   std::error_code ec;
@@ -200,24 +264,22 @@ void load_state(AppState& app) {
   std::string line;
   while (std::getline(in, line))
     if (!line.empty() && app.recent.size() < kMaxRecent) app.recent.push_back(line);
-  // An autosave newer than the last clean exit: the previous session did not end cleanly.
-  std::error_code ec;
-  if (fs::is_regular_file(autosave_path(app), ec)) {
-    const auto t_auto = fs::last_write_time(autosave_path(app), ec);
-    std::error_code ec2;
-    const bool has_clean = fs::exists(clean_exit_path(app), ec2);
-    const bool newer = !has_clean || fs::last_write_time(clean_exit_path(app), ec2) <= t_auto;
-    if (newer) {
-      const auto sys = std::chrono::time_point_cast<std::chrono::system_clock::duration>(
-          t_auto - fs::file_time_type::clock::now() + std::chrono::system_clock::now());
-      const std::time_t tt = std::chrono::system_clock::to_time_t(sys);
-      char buf[64];
-      std::strftime(buf, sizeof buf, "%Y-%m-%d %H:%M:%S", std::localtime(&tt));
-      app.autosave_time = buf;
-      std::ifstream m(autosave_meta_path(app));
-      std::getline(m, app.autosave_of);
-      app.modal = Modal::kRecover;
-    }
+  // An autosave of an editor that is no longer running: it did not end cleanly.
+  ensure_state_dir(app);
+  take_instance_lock(app);
+  remove_stale_locks(app);
+  fs::file_time_type t_auto;
+  app.orphan_autosave = orphaned_autosave(app, &t_auto);
+  if (!app.orphan_autosave.empty()) {
+    const auto sys = std::chrono::time_point_cast<std::chrono::system_clock::duration>(
+        t_auto - fs::file_time_type::clock::now() + std::chrono::system_clock::now());
+    const std::time_t tt = std::chrono::system_clock::to_time_t(sys);
+    char buf[64];
+    std::strftime(buf, sizeof buf, "%Y-%m-%d %H:%M:%S", std::localtime(&tt));
+    app.autosave_time = buf;
+    std::ifstream m(app.orphan_autosave + ".path");
+    std::getline(m, app.autosave_of);
+    app.modal = Modal::kRecover;
   }
 }
 
@@ -232,43 +294,65 @@ void maybe_autosave(AppState& app) {
     return;
   app.last_autosave = now;
   app.autosaved_generation = app.generation;
+  write_autosave(app);
+}
+
+void write_autosave(AppState& app) {
   ensure_state_dir(app);
   std::string err;
   // Written even when invalid (it is the user's work); recovery shows validation errors.
   const std::string text = scenario::scenario_to_json(app.doc.scenario).dump(2) + "\n";
-  if (write_atomic(autosave_path(app), text, &err)) {
-    write_atomic(autosave_meta_path(app), app.doc.path + "\n", &err);
+  const std::string base = own_autosave_base(app);
+  if (write_atomic(base + ".json", text, &err)) {
+    write_atomic(base + ".path", app.doc.path + "\n", &err);
     app.autosave_written = true;
   }
 }
 
 void recover_autosave(AppState& app) {
   const std::string orig = app.autosave_of;  // read with the autosave's time (load_state)
+  const std::string from = app.orphan_autosave + ".json";
   try {
-    std::ifstream in(autosave_path(app));
+    std::ifstream in(from);
     std::stringstream ss;
     ss << in.rdbuf();
     const auto j = nlohmann::json::parse(ss.str());
-    scenario::Scenario s = scenario::scenario_from_json(j, autosave_path(app));
+    scenario::Scenario s = scenario::scenario_from_json(j, from);
     set_document(app, s, orig, true);
+    // The work is this editor's now: its own autosave first, then the crashed editor's goes.
+    write_autosave(app);
+    if (app.autosave_written) remove_autosave_files(app.orphan_autosave);
+    app.orphan_autosave.clear();
     app.status = "Recovered the autosave of " + app.autosave_time;
   } catch (const std::exception& e) {
     show_error(app, "Cannot recover the autosave", e.what());
   }
 }
 
+void discard_orphaned_autosave(AppState& app) {
+  if (!app.orphan_autosave.empty()) remove_autosave_files(app.orphan_autosave);
+  app.orphan_autosave.clear();
+}
+
 void discard_autosave(AppState& app) {
   app.autosave_written = false;
   std::error_code ec;
-  fs::remove(autosave_path(app), ec);
-  fs::remove(autosave_meta_path(app), ec);
+  const std::string base = own_autosave_base(app);
+  fs::remove(base + ".json", ec);
+  fs::remove(base + ".path", ec);
 }
 
 void clean_exit(AppState& app) {
   discard_autosave(app);
-  ensure_state_dir(app);
-  std::string err;
-  write_atomic(clean_exit_path(app), "clean exit\n", &err);
+  if (app.instance_lock.fd < 0) return;
+  std::error_code ec;
+  fs::remove(own_autosave_base(app) + ".lock", ec);
+  ::close(app.instance_lock.fd);
+  app.instance_lock.fd = -1;
+}
+
+InstanceLock::~InstanceLock() {
+  if (fd >= 0) ::close(fd);
 }
 
 }  // namespace merge::gui

@@ -392,7 +392,7 @@ void modals(AppState& app) {
                              ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoSavedSettings)) {
     app.active_modal = "Recover unsaved work?";
     const std::string of = app.autosave_of.empty() ? "an untitled scenario" : app.autosave_of;
-    ImGui::Text("Merge Studio did not exit cleanly. An autosave of %s from %s exists.", of.c_str(),
+    ImGui::Text("A Merge Studio editor did not exit cleanly. An autosave of %s from %s exists.", of.c_str(),
                 app.autosave_time.c_str());
     if (ui::button(app, "Recover", ImVec2(bw, 0))) {
       ImGui::CloseCurrentPopup();
@@ -401,7 +401,7 @@ void modals(AppState& app) {
     ImGui::SameLine();
     if (ui::button(app, "Discard", ImVec2(bw, 0))) {
       ImGui::CloseCurrentPopup();
-      discard_autosave(app);
+      discard_orphaned_autosave(app);
     }
     ImGui::EndPopup();
   }

@@ -78,6 +78,11 @@ pid_t spawn_offscreen(const std::string& script, const std::string& state, bool 
   return spawn(args);
 }
 
+/// The autosave that the editor process `pid` writes in the state folder `state`.
+std::string autosave_of_process(const std::string& state, pid_t pid) {
+  return state + "/autosave-" + std::to_string(pid) + ".json";
+}
+
 /// Kills a process as a crash would, and reaps it.
 void crash(pid_t pid) {
   kill(pid, SIGKILL);
@@ -294,7 +299,8 @@ TEST(GuiOffscreen, AutosaveIsOfferedAfterACrash) {
              "open " + scn + "\nset /ego/v_mps 21\nwait 5\nsleep 600\n");
   const pid_t pid = spawn_offscreen(dir + "/edit.script", state, true);
   ASSERT_GT(pid, 0);
-  const bool saved = wait_until([&] { return fs::exists(state + "/autosave.json"); }, 60);
+  const std::string autosave = autosave_of_process(state, pid);
+  const bool saved = wait_until([&] { return fs::exists(autosave); }, 60);
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
   crash(pid);
   ASSERT_TRUE(saved);
@@ -310,7 +316,36 @@ TEST(GuiOffscreen, AutosaveIsOfferedAfterACrash) {
              "quit force\n");
   const pid_t p2 = spawn_offscreen(dir + "/recover.script", state, false);
   EXPECT_EQ(wait_exit(p2, 120), 0);
-  EXPECT_FALSE(fs::exists(state + "/autosave.json"));  // a clean exit removes it
+  EXPECT_FALSE(fs::exists(autosave));  // recovered: the crashed editor's autosave is gone
+  EXPECT_FALSE(fs::exists(autosave_of_process(state, p2)));  // and a clean exit removes its own
+  fs::remove_all(dir);
+}
+
+// An autosave belongs to the editor that wrote it: a second editor started on the same state
+// folder while the first still runs offers nothing and leaves the first's autosave alone; once
+// the first has crashed, its autosave is offered.
+TEST(GuiOffscreen, TheAutosaveOfARunningEditorIsNotOffered) {
+  const std::string dir = temp_dir("two");
+  const std::string scn = write_light(dir);
+  const std::string state = dir + "/state";
+  write_text(dir + "/edit.script", "open " + scn + "\nset /ego/v_mps 21\nwait 5\nsleep 600\n");
+  const pid_t first = spawn_offscreen(dir + "/edit.script", state, true);
+  ASSERT_GT(first, 0);
+  const std::string autosave = autosave_of_process(state, first);
+  const bool saved = wait_until([&] { return fs::exists(autosave); }, 60);
+  write_text(dir + "/second.script", "wait 3\nassert_state modal == \"\"\nquit force\n");
+  const pid_t second = spawn_offscreen(dir + "/second.script", state, false);
+  const int second_rc = wait_exit(second, 120);
+  const bool kept = fs::exists(autosave);
+  crash(first);
+  ASSERT_TRUE(saved);
+  EXPECT_EQ(second_rc, 0);  // no recovery prompt while the first runs
+  EXPECT_TRUE(kept);
+  write_text(dir + "/third.script",
+             "wait 3\nassert_state modal == \"Recover unsaved work?\"\n"
+             "assert_state autosave_of contains light.json\nquit force\n");
+  const pid_t third = spawn_offscreen(dir + "/third.script", state, false);
+  EXPECT_EQ(wait_exit(third, 120), 0);
   fs::remove_all(dir);
 }
 
@@ -324,7 +359,7 @@ TEST(GuiOffscreen, AnEditUndoneRemovesItsAutosave) {
              "open " + scn + "\nset /ego/v_mps 21\nwait 5\nsleep 3\nundo\nwait 5\nsleep 600\n");
   const pid_t pid = spawn_offscreen(dir + "/edit.script", state, true);
   ASSERT_GT(pid, 0);
-  const std::string autosave = state + "/autosave.json";
+  const std::string autosave = autosave_of_process(state, pid);
   const bool saved = wait_until([&] { return fs::exists(autosave); }, 60);
   const bool removed = saved && wait_until([&] { return !fs::exists(autosave); }, 60);
   crash(pid);
