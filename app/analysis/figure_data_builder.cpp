@@ -111,19 +111,6 @@ std::string no_merge_reason(const sim::Metrics& m, const sim::Run& run) {
   return r;
 }
 
-// The outcome of a run at a glance: where and when it merged with its gaps, or why it did not;
-// the fallbacks and the steps that were not fully verified.
-std::string outcome_text(const sim::Metrics& m, const sim::Run& run) {
-  std::string t = m.merged ? "merged at " + num(m.merge_time_s, 1) + " s, " +
-                                 num(m.merge_position_m, 0) + " m; gap ahead " +
-                                 gap_text(m.front) + ", behind " + gap_text(m.rear)
-                           : "no merge: " + no_merge_reason(m, run);
-  if (m.fallbacks > 0) t += "; " + std::to_string(m.fallbacks) + " fallbacks";
-  const int weak = m.relaxed_steps + m.backup_steps + m.unverified_steps;
-  if (weak > 0) t += "; " + std::to_string(weak) + " relaxed/backup/unverified steps";
-  return t;
-}
-
 void fill_road(const scenario::Scenario& s, FigureData* d) {
   d->scenario = s.name;
   d->description = s.description;
@@ -305,6 +292,22 @@ bool fill_value_map(const scenario::Scenario& s, const sim::StepRecord& step, Fi
 }
 
 }  // namespace
+
+std::string outcome_text(const sim::Metrics& m, const sim::Run& run) {
+  std::string t = m.merged ? "merged at " + num(m.merge_time_s, 1) + " s, " +
+                                 num(m.merge_position_m, 0) + " m; gap ahead " +
+                                 gap_text(m.front) + ", behind " + gap_text(m.rear)
+                           : "no merge: " + no_merge_reason(m, run);
+  // n things, singular or plural: "1 fallback", "2 backup steps"
+  auto count = [&](int n, const char* one, const char* many) {
+    if (n > 0) t += "; " + std::to_string(n) + " " + (n == 1 ? one : many);
+  };
+  count(m.fallbacks, "fallback", "fallbacks");
+  count(m.relaxed_steps, "relaxed step", "relaxed steps");
+  count(m.backup_steps, "backup step", "backup steps");
+  count(m.unverified_steps, "unverified step", "unverified steps");
+  return t;
+}
 
 FigureData build_figure_data(const scenario::Scenario& s, const std::vector<sim::Run>& runs,
                              const FigureOptions& options) {

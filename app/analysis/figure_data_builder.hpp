@@ -2,9 +2,11 @@
 // The analysis layer: turns closed-loop runs of a scenario into the plain figure data that
 // app/render draws (render/figure_data.hpp). It runs the planners (merge_study) and re-plans one
 // step for the value map; render itself never simulates.
+#include <string>
 #include <vector>
 
 #include "merge/scenario/scenario.hpp"
+#include "merge/sim/metrics.hpp"
 #include "merge/sim/simulator.hpp"
 #include "render/figure_data.hpp"
 
@@ -27,6 +29,12 @@ render::FigureData build_figure_data(const scenario::Scenario& s, const std::vec
 /// of `runs`); false when there is no DMDP run or its plan keeps no values.
 bool add_value_map(const scenario::Scenario& s, const std::vector<sim::Run>& runs,
                    const FigureOptions& options, render::FigureData* d);
+
+/// A run's outcome at a glance, as the editor's banner shows it: "merged at 11.1 s, 218 m; gap
+/// ahead 30.3 m (1.5 s) to v2, behind 76.0 m (3.4 s) to v3" or "no merge: stood still", then
+/// each kind of step that did not execute a verified plan, counted ("; 1 fallback; 2 backup
+/// steps"; docs/simulation.md, "Which motion is executed").
+std::string outcome_text(const sim::Metrics& m, const sim::Run& run);
 
 /// Runs the scenario's planner pair (study::scenario_planner_pair: its DMDP planner, then IDM)
 /// and builds the figure data. `runs` (optional) receives the runs.

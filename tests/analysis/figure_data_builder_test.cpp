@@ -68,3 +68,28 @@ TEST(RenderScenario, PaperScenario1FiguresRenderHeadless) {
   }
   EXPECT_GE(checked, 3);
 }
+
+// The banner's outcome names each kind of step that did not execute a verified new plan, with
+// its own count and number (it lumped relaxed, backup and unverified steps into one figure).
+TEST(OutcomeText, CountsEachKindOfStepApart) {
+  merge::sim::Metrics m;
+  merge::sim::Run run;
+  m.merged = true;
+  m.merge_time_s = 11.14;
+  m.merge_position_m = 218.4;
+  m.front = {"v2", 30.26, 1.52};
+  m.rear = {};
+  EXPECT_EQ(merge::analysis::outcome_text(m, run),
+            "merged at 11.1 s, 218 m; gap ahead 30.3 m (1.5 s) to v2, behind none");
+  m.fallbacks = 1;
+  m.relaxed_steps = 1;
+  m.backup_steps = 2;
+  EXPECT_EQ(merge::analysis::outcome_text(m, run),
+            "merged at 11.1 s, 218 m; gap ahead 30.3 m (1.5 s) to v2, behind none; 1 fallback; "
+            "1 relaxed step; 2 backup steps");
+  m = {};
+  m.merged = false;
+  m.end_reason = "standstill";
+  m.unverified_steps = 3;
+  EXPECT_EQ(merge::analysis::outcome_text(m, run), "no merge: stood still; 3 unverified steps");
+}
