@@ -225,14 +225,15 @@ struct FigurePng {
   bool pending = false;
 };
 
-/// The lock a running editor holds on its autosave (files.cpp): an open file descriptor with an
-/// flock on it, closed (so released) with the editor's state.
-struct InstanceLock {
+/// An autosave's lock, held (files.cpp): an open file descriptor with an flock on it, closed
+/// (so released) by reset or with the editor's state.
+struct FileLock {
   int fd = -1;
-  InstanceLock() = default;
-  InstanceLock(const InstanceLock&) = delete;
-  InstanceLock& operator=(const InstanceLock&) = delete;
-  ~InstanceLock();
+  FileLock() = default;
+  FileLock(const FileLock&) = delete;
+  FileLock& operator=(const FileLock&) = delete;
+  ~FileLock();
+  void reset(int new_fd);  // closes the held descriptor, holds new_fd (-1: none)
 };
 
 struct AppState {
@@ -312,7 +313,9 @@ struct AppState {
   std::string autosave_time;    // shown in the recover prompt
   std::string autosave_of;      // the file the autosave is of, "" an untitled scenario (the prompt)
   std::string orphan_autosave;  // the offered autosave, a crashed editor's (its path without .json)
-  InstanceLock instance_lock;   // held on this editor's autosave while it runs
+  FileLock orphan_lock;         // its lock, held while it is offered
+  std::string autosave_name;    // this editor's autosave files: autosave-<pid>-<start time, us>
+  FileLock instance_lock;       // their lock, held while the editor runs
 
   // Script support: named item rectangles and plot mappings of the last frame.
   struct Rect { ImVec2 min, max; int frame = 0; };
@@ -400,7 +403,7 @@ void add_recent(AppState& app, const std::string& path);
 void load_state(AppState& app);        // recent files, the speed unit, autosave offer
 void save_preferences(AppState& app);  // the speed unit
 void maybe_autosave(AppState& app);    // periodic, when dirty; removed when clean again
-void write_autosave(AppState& app);    // this editor's autosave of the document, now
+bool write_autosave(AppState& app);    // this editor's autosave of the document, now
 void recover_autosave(AppState& app);  // opens the offered autosave (a crashed editor's)
 void discard_orphaned_autosave(AppState& app);  // deletes the offered autosave
 void discard_autosave(AppState& app);  // deletes this editor's autosave

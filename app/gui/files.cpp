@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <thread>
 #include <vector>
 #include <algorithm>
 
@@ -26,67 +27,88 @@ namespace merge::gui {
 namespace {
 constexpr std::size_t kMaxRecent = 8;
 
-// Each running editor autosaves to files of its own, named by its process id, and holds a lock
-// on the third for as long as it runs (flock: the system releases it when the process ends, a
-// crash included). So two editors on one state folder never write the same autosave, and an
-// autosave whose lock nobody holds is one a crashed editor left: the only kind offered.
-std::string autosave_base(const AppState& app, long pid) {
-  return app.state_dir + "/autosave-" + std::to_string(pid);
+// Each running editor autosaves to files of its own, autosave-<pid>-<start time, us>.json and
+// .path, and holds an flock on autosave-<pid>-<time>.lock for as long as it runs (the system
+// releases it when the process ends, a crash included). So no two editors write the same
+// autosave, and one whose lock nobody holds was left by an editor that crashed: the only kind
+// offered; the editor offering it holds its lock until Recover or Discard, so that an editor
+// started meanwhile does not offer it too. (autosave.json, of earlier versions, has no lock.)
+std::string own_autosave_base(AppState& app) {
+  if (app.autosave_name.empty()) {
+    const auto us = std::chrono::duration_cast<std::chrono::microseconds>(
+                        std::chrono::system_clock::now().time_since_epoch())
+                        .count();
+    app.autosave_name = "autosave-" + std::to_string(static_cast<long>(getpid())) + "-" + std::to_string(us);
+  }
+  return app.state_dir + "/" + app.autosave_name;
 }
-std::string own_autosave_base(const AppState& app) { return autosave_base(app, static_cast<long>(getpid())); }
 std::string recent_path(const AppState& app) { return app.state_dir + "/recent.txt"; }
 
-// True if a running editor holds the lock of the autosave at `base` (its process is alive).
-bool locked_by_a_running_editor(const std::string& base) {
-  const int fd = ::open((base + ".lock").c_str(), O_RDWR | O_CLOEXEC);
-  if (fd < 0) return false;  // no lock file: its editor has gone
-  const bool held = flock(fd, LOCK_EX | LOCK_NB) != 0 && errno == EWOULDBLOCK;
-  ::close(fd);  // (releases the lock if this call took it)
-  return held;
+// The lock of the autosave at `base`, taken: its descriptor, or -1 where it cannot be taken (a
+// running editor holds it; any other failure counts as that too: it proves nothing).
+int try_lock(const std::string& base) {
+  const int fd = ::open((base + ".lock").c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd < 0) return -1;
+  if (flock(fd, LOCK_EX | LOCK_NB) != 0) {
+    ::close(fd);
+    return -1;
+  }
+  return fd;
 }
 
-// Takes this editor's lock on its autosave (kept by app.instance_lock until the state goes).
+// Takes this editor's lock (held by app.instance_lock until the state goes). Only a prober
+// holds it otherwise, for microseconds: a few tries.
 void take_instance_lock(AppState& app) {
   if (app.instance_lock.fd >= 0) return;
-  const int fd = ::open((own_autosave_base(app) + ".lock").c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-  if (fd >= 0 && flock(fd, LOCK_EX | LOCK_NB) != 0) {
-    ::close(fd);  // another editor state of this process holds it
-    return;
+  const std::string base = own_autosave_base(app);
+  for (int i = 0; i < 20 && app.instance_lock.fd < 0; ++i) {
+    app.instance_lock.fd = try_lock(base);
+    if (app.instance_lock.fd < 0) std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
-  app.instance_lock.fd = fd;
 }
 
-// The newest autosave that a crashed editor left, "" if none: its path without ".json".
-std::string orphaned_autosave(const AppState& app, fs::file_time_type* when) {
+bool is_autosave(const fs::path& p, const char* ext) {
+  const std::string name = p.filename().string();
+  return p.extension() == ext && (name.rfind("autosave-", 0) == 0 || name == std::string("autosave") + ext);
+}
+
+// The newest autosave that a crashed editor left ("" if none: its path without ".json"), with
+// its lock taken into `claim`.
+std::string orphaned_autosave(AppState& app, fs::file_time_type* when, FileLock* claim) {
   std::string best;
   std::error_code ec;
   const std::string own = own_autosave_base(app);
   for (const auto& e : fs::directory_iterator(app.state_dir, ec)) {
-    const std::string name = e.path().filename().string();
-    if (name.rfind("autosave-", 0) != 0 || e.path().extension() != ".json") continue;
+    if (!is_autosave(e.path(), ".json")) continue;
     const std::string base = (e.path().parent_path() / e.path().stem()).string();
-    if (base == own || locked_by_a_running_editor(base)) continue;
     std::error_code ec2;
     const auto t = fs::last_write_time(e.path(), ec2);
-    if (ec2 || (!best.empty() && t <= *when)) continue;
+    if (base == own || ec2 || (!best.empty() && t <= *when)) continue;
+    const int fd = try_lock(base);
+    if (fd < 0) continue;  // its editor runs
+    claim->reset(fd);
     best = base;
     *when = t;
   }
   return best;
 }
 
-// The lock files that crashed editors with nothing to autosave left behind.
-void remove_stale_locks(const AppState& app) {
+// Lock files that crashed editors with nothing to autosave left behind, an hour old or more
+// (a newer one may be an editor's that is starting).
+void remove_stale_locks(AppState& app) {
   std::error_code ec;
-  std::vector<std::string> stale;
+  const std::string own = own_autosave_base(app);
+  const auto hour_ago = fs::file_time_type::clock::now() - std::chrono::hours(1);
   for (const auto& e : fs::directory_iterator(app.state_dir, ec)) {
-    const std::string name = e.path().filename().string();
-    if (name.rfind("autosave-", 0) != 0 || e.path().extension() != ".lock") continue;
+    if (!is_autosave(e.path(), ".lock")) continue;
     const std::string base = (e.path().parent_path() / e.path().stem()).string();
     std::error_code ec2;
-    if (!fs::exists(base + ".json", ec2) && !locked_by_a_running_editor(base)) stale.push_back(e.path().string());
+    if (base == own || fs::exists(base + ".json", ec2) || fs::last_write_time(e.path(), ec2) > hour_ago)
+      continue;
+    FileLock held;
+    held.reset(try_lock(base));
+    if (held.fd >= 0) fs::remove(e.path(), ec2);
   }
-  for (const std::string& f : stale) fs::remove(f, ec);
 }
 
 void remove_autosave_files(const std::string& base) {
@@ -269,7 +291,7 @@ void load_state(AppState& app) {
   take_instance_lock(app);
   remove_stale_locks(app);
   fs::file_time_type t_auto;
-  app.orphan_autosave = orphaned_autosave(app, &t_auto);
+  app.orphan_autosave = orphaned_autosave(app, &t_auto, &app.orphan_lock);
   if (!app.orphan_autosave.empty()) {
     const auto sys = std::chrono::time_point_cast<std::chrono::system_clock::duration>(
         t_auto - fs::file_time_type::clock::now() + std::chrono::system_clock::now());
@@ -297,16 +319,16 @@ void maybe_autosave(AppState& app) {
   write_autosave(app);
 }
 
-void write_autosave(AppState& app) {
+bool write_autosave(AppState& app) {
   ensure_state_dir(app);
   std::string err;
   // Written even when invalid (it is the user's work); recovery shows validation errors.
   const std::string text = scenario::scenario_to_json(app.doc.scenario).dump(2) + "\n";
   const std::string base = own_autosave_base(app);
-  if (write_atomic(base + ".json", text, &err)) {
-    write_atomic(base + ".path", app.doc.path + "\n", &err);
-    app.autosave_written = true;
-  }
+  if (!write_atomic(base + ".path", app.doc.path + "\n", &err) || !write_atomic(base + ".json", text, &err))
+    return false;
+  app.autosave_written = true;
+  return true;
 }
 
 void recover_autosave(AppState& app) {
@@ -319,10 +341,20 @@ void recover_autosave(AppState& app) {
     const auto j = nlohmann::json::parse(ss.str());
     scenario::Scenario s = scenario::scenario_from_json(j, from);
     set_document(app, s, orig, true);
-    // The work is this editor's now: its own autosave first, then the crashed editor's goes.
-    write_autosave(app);
-    if (app.autosave_written) remove_autosave_files(app.orphan_autosave);
+    // The work becomes this editor's autosave: its path file, then the file itself moved (one
+    // rename: a crash leaves it under one name or the other), then the crashed editor's rest.
+    const std::string own = own_autosave_base(app);
+    std::string err;
+    std::error_code ec;
+    if (write_atomic(own + ".path", orig + "\n", &err)) fs::rename(from, own + ".json", ec);
+    if (!err.empty() || ec) {
+      if (write_autosave(app)) remove_autosave_files(app.orphan_autosave);
+    } else {
+      app.autosave_written = true;
+      remove_autosave_files(app.orphan_autosave);
+    }
     app.orphan_autosave.clear();
+    app.orphan_lock.reset(-1);
     app.status = "Recovered the autosave of " + app.autosave_time;
   } catch (const std::exception& e) {
     show_error(app, "Cannot recover the autosave", e.what());
@@ -332,6 +364,7 @@ void recover_autosave(AppState& app) {
 void discard_orphaned_autosave(AppState& app) {
   if (!app.orphan_autosave.empty()) remove_autosave_files(app.orphan_autosave);
   app.orphan_autosave.clear();
+  app.orphan_lock.reset(-1);
 }
 
 void discard_autosave(AppState& app) {
@@ -347,12 +380,14 @@ void clean_exit(AppState& app) {
   if (app.instance_lock.fd < 0) return;
   std::error_code ec;
   fs::remove(own_autosave_base(app) + ".lock", ec);
-  ::close(app.instance_lock.fd);
-  app.instance_lock.fd = -1;
+  app.instance_lock.reset(-1);
 }
 
-InstanceLock::~InstanceLock() {
+void FileLock::reset(int new_fd) {
   if (fd >= 0) ::close(fd);
+  fd = new_fd;
 }
+
+FileLock::~FileLock() { reset(-1); }
 
 }  // namespace merge::gui

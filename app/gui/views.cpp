@@ -828,7 +828,8 @@ void draw_speed_limit_signs(AppState& app, const RoadFrame& f,
       const Box sign{ImVec2(at.x - rr, at.y - rr), ImVec2(at.x + rr, at.y + rr)};
       return std::any_of(labels.begin(), labels.end(), [&](const Box& l) { return sign.overlaps(l); });
     };
-    if (covers_a_label(c) && !covers_a_label(ImVec2(c.x - 2 * rr, c.y))) c.x -= 2 * rr;
+    const ImVec2 left(c.x - 2 * rr, c.y);
+    if (covers_a_label(c) && !covers_a_label(left) && left.x - rr >= f.a.x) c = left;
     record_rect(app, "birdseye:sign:" + std::to_string(i), ImVec2(c.x - rr, c.y - rr), ImVec2(c.x + rr, c.y + rr));
     f.dl->AddCircleFilled(c, rr, IM_COL32(255, 255, 255, 255));
     f.dl->AddCircle(c, rr, IM_COL32(200, 20, 20, 255), 0, 2.5f * f.sc * rr / r);

@@ -78,9 +78,22 @@ pid_t spawn_offscreen(const std::string& script, const std::string& state, bool 
   return spawn(args);
 }
 
-/// The autosave that the editor process `pid` writes in the state folder `state`.
+/// The autosave that the editor process `pid` wrote in the state folder `state`
+/// (autosave-<pid>-<start time>.json), "" while there is none.
 std::string autosave_of_process(const std::string& state, pid_t pid) {
-  return state + "/autosave-" + std::to_string(pid) + ".json";
+  const std::string prefix = "autosave-" + std::to_string(pid) + "-";
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(state, ec))
+    if (e.path().filename().string().rfind(prefix, 0) == 0 && e.path().extension() == ".json")
+      return e.path().string();
+  return "";
+}
+
+/// Waits until the editor process `pid` has written an autosave; returns it ("" on timeout).
+std::string wait_for_autosave(const std::string& state, pid_t pid) {
+  std::string found;
+  wait_until([&] { return !(found = autosave_of_process(state, pid)).empty(); }, 60);
+  return found;
 }
 
 /// Kills a process as a crash would, and reaps it.
@@ -299,11 +312,10 @@ TEST(GuiOffscreen, AutosaveIsOfferedAfterACrash) {
              "open " + scn + "\nset /ego/v_mps 21\nwait 5\nsleep 600\n");
   const pid_t pid = spawn_offscreen(dir + "/edit.script", state, true);
   ASSERT_GT(pid, 0);
-  const std::string autosave = autosave_of_process(state, pid);
-  const bool saved = wait_until([&] { return fs::exists(autosave); }, 60);
+  const std::string autosave = wait_for_autosave(state, pid);
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
   crash(pid);
-  ASSERT_TRUE(saved);
+  ASSERT_FALSE(autosave.empty());
   write_text(dir + "/recover.script",
              "wait 3\n"
              "assert_state modal == \"Recover unsaved work?\"\n"
@@ -317,13 +329,14 @@ TEST(GuiOffscreen, AutosaveIsOfferedAfterACrash) {
   const pid_t p2 = spawn_offscreen(dir + "/recover.script", state, false);
   EXPECT_EQ(wait_exit(p2, 120), 0);
   EXPECT_FALSE(fs::exists(autosave));  // recovered: the crashed editor's autosave is gone
-  EXPECT_FALSE(fs::exists(autosave_of_process(state, p2)));  // and a clean exit removes its own
+  EXPECT_EQ(autosave_of_process(state, p2), "");  // and a clean exit removes the recoverer's
   fs::remove_all(dir);
 }
 
 // An autosave belongs to the editor that wrote it: a second editor started on the same state
-// folder while the first still runs offers nothing and leaves the first's autosave alone; once
-// the first has crashed, its autosave is offered.
+// folder while the first still runs offers nothing and leaves the first's autosave alone. Once
+// the first has crashed, its autosave is offered, by one editor at a time: one started while
+// another offers it does not.
 TEST(GuiOffscreen, TheAutosaveOfARunningEditorIsNotOffered) {
   const std::string dir = temp_dir("two");
   const std::string scn = write_light(dir);
@@ -331,21 +344,24 @@ TEST(GuiOffscreen, TheAutosaveOfARunningEditorIsNotOffered) {
   write_text(dir + "/edit.script", "open " + scn + "\nset /ego/v_mps 21\nwait 5\nsleep 600\n");
   const pid_t first = spawn_offscreen(dir + "/edit.script", state, true);
   ASSERT_GT(first, 0);
-  const std::string autosave = autosave_of_process(state, first);
-  const bool saved = wait_until([&] { return fs::exists(autosave); }, 60);
-  write_text(dir + "/second.script", "wait 3\nassert_state modal == \"\"\nquit force\n");
-  const pid_t second = spawn_offscreen(dir + "/second.script", state, false);
-  const int second_rc = wait_exit(second, 120);
-  const bool kept = fs::exists(autosave);
+  const std::string autosave = wait_for_autosave(state, first);
+  write_text(dir + "/none.script", "wait 3\nassert_state modal == \"\"\nquit force\n");
+  const int second_rc = wait_exit(spawn_offscreen(dir + "/none.script", state, false), 120);
+  const bool kept = !autosave.empty() && fs::exists(autosave);
   crash(first);
-  ASSERT_TRUE(saved);
+  ASSERT_FALSE(autosave.empty());
   EXPECT_EQ(second_rc, 0);  // no recovery prompt while the first runs
   EXPECT_TRUE(kept);
-  write_text(dir + "/third.script",
+  write_text(dir + "/offer.script",
              "wait 3\nassert_state modal == \"Recover unsaved work?\"\n"
-             "assert_state autosave_of contains light.json\nquit force\n");
-  const pid_t third = spawn_offscreen(dir + "/third.script", state, false);
-  EXPECT_EQ(wait_exit(third, 120), 0);
+             "assert_state autosave_of contains light.json\nsleep 600\n");
+  const pid_t third = spawn_offscreen(dir + "/offer.script", state, false);
+  // the third editor offers it once its prompt is up (its script then sleeps)
+  std::this_thread::sleep_for(std::chrono::seconds(3));
+  const int fourth_rc = wait_exit(spawn_offscreen(dir + "/none.script", state, false), 120);
+  crash(third);
+  EXPECT_EQ(fourth_rc, 0);  // not offered twice at once
+  EXPECT_TRUE(fs::exists(autosave));
   fs::remove_all(dir);
 }
 
@@ -359,11 +375,10 @@ TEST(GuiOffscreen, AnEditUndoneRemovesItsAutosave) {
              "open " + scn + "\nset /ego/v_mps 21\nwait 5\nsleep 3\nundo\nwait 5\nsleep 600\n");
   const pid_t pid = spawn_offscreen(dir + "/edit.script", state, true);
   ASSERT_GT(pid, 0);
-  const std::string autosave = autosave_of_process(state, pid);
-  const bool saved = wait_until([&] { return fs::exists(autosave); }, 60);
-  const bool removed = saved && wait_until([&] { return !fs::exists(autosave); }, 60);
+  const std::string autosave = wait_for_autosave(state, pid);
+  const bool removed = !autosave.empty() && wait_until([&] { return !fs::exists(autosave); }, 60);
   crash(pid);
-  ASSERT_TRUE(saved);
+  ASSERT_FALSE(autosave.empty());
   ASSERT_TRUE(removed);
   write_text(dir + "/after.script", "wait 3\nassert_state modal == \"\"\nquit force\n");
   const pid_t p2 = spawn_offscreen(dir + "/after.script", state, false);
