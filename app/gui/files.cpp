@@ -346,13 +346,9 @@ void recover_autosave(AppState& app) {
     const std::string own = own_autosave_base(app);
     std::string err;
     std::error_code ec;
-    if (write_atomic(own + ".path", orig + "\n", &err)) fs::rename(from, own + ".json", ec);
-    if (!err.empty() || ec) {
-      if (write_autosave(app)) remove_autosave_files(app.orphan_autosave);
-    } else {
-      app.autosave_written = true;
-      remove_autosave_files(app.orphan_autosave);
-    }
+    const bool moved = write_atomic(own + ".path", orig + "\n", &err) && (fs::rename(from, own + ".json", ec), !ec);
+    if (moved) app.autosave_written = true;
+    if (moved || write_autosave(app)) remove_autosave_files(app.orphan_autosave);
     app.orphan_autosave.clear();
     app.orphan_lock.reset(-1);
     app.status = "Recovered the autosave of " + app.autosave_time;
