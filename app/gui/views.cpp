@@ -703,7 +703,6 @@ struct Box {
 std::vector<Box> draw_egos(AppState& app, const RoadFrame& f, const scenario::Scenario& s,
                            const render::FigureData& d, double t) {
   std::vector<Box> labels;
-  ImVec2 label_min(0, 0), label_max(0, 0);  // the last planner label drawn
   for (std::size_t e = 0; e < d.egos.size(); ++e) {
     const auto& eg = d.egos[e];
     if (eg.t_s.empty()) continue;
@@ -732,15 +731,12 @@ std::vector<Box> draw_egos(AppState& app, const RoadFrame& f, const scenario::Sc
     const ImVec2 ts = text_size(f, eg.planner.c_str());
     const float below = std::min(q.y - f.fpx * 0.1f, f.ruler_y() - ts.y - 2 * f.sc);
     ImVec2 at(q.x + 4, e == 0 ? p.y - f.fpx * 0.9f : below);
-    if (e > 0 && at.y < label_max.y && at.y + ts.y > label_min.y && at.x - 2 < label_max.x &&
-        at.x + ts.x + 2 > label_min.x)
-      at.x = label_max.x + 4 * f.sc;
-    label_min = ImVec2(at.x - 2, at.y);
-    label_max = ImVec2(at.x + ts.x + 2, at.y + ts.y);
-    record_rect(app, "birdseye:ego_label:" + std::to_string(e), label_min, label_max);
-    labels.push_back({label_min, label_max});
-    f.dl->AddRectFilled(ImVec2(at.x - 2, at.y), ImVec2(at.x + ts.x + 2, at.y + ts.y),
-                        IM_COL32(255, 255, 255, 230), 2);
+    auto box_at = [&](ImVec2 a) { return Box{ImVec2(a.x - 2, a.y), ImVec2(a.x + ts.x + 2, a.y + ts.y)}; };
+    if (!labels.empty() && box_at(at).overlaps(labels.back())) at.x = labels.back().max.x + 4 * f.sc;
+    const Box box = box_at(at);
+    record_rect(app, "birdseye:ego_label:" + std::to_string(e), box.min, box.max);
+    labels.push_back(box);
+    f.dl->AddRectFilled(box.min, box.max, IM_COL32(255, 255, 255, 230), 2);
     f.dl->AddText(f.font, f.fpx, at, c, eg.planner.c_str());
   }
   return labels;
