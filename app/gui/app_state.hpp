@@ -403,7 +403,6 @@ void add_recent(AppState& app, const std::string& path);
 void load_state(AppState& app);        // recent files, the speed unit, autosave offer
 void save_preferences(AppState& app);  // the speed unit
 void maybe_autosave(AppState& app);    // periodic, when dirty; removed when clean again
-bool write_autosave(AppState& app);    // this editor's autosave of the document, now
 void recover_autosave(AppState& app);  // opens the offered autosave (a crashed editor's)
 void discard_orphaned_autosave(AppState& app);  // deletes the offered autosave
 void discard_autosave(AppState& app);  // deletes this editor's autosave

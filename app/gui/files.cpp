@@ -129,6 +129,19 @@ void save_recent(const AppState& app) {
   write_atomic(recent_path(app), text, &err);
 }
 
+// This editor's autosave of the document, now: its path file, then the scenario.
+bool write_autosave(AppState& app) {
+  ensure_state_dir(app);
+  std::string err;
+  // Written even when invalid (it is the user's work); recovery shows validation errors.
+  const std::string text = scenario::scenario_to_json(app.doc.scenario).dump(2) + "\n";
+  const std::string base = own_autosave_base(app);
+  if (!write_atomic(base + ".path", app.doc.path + "\n", &err) || !write_atomic(base + ".json", text, &err))
+    return false;
+  app.autosave_written = true;
+  return true;
+}
+
 }  // namespace
 
 void show_error(AppState& app, const std::string& title, const std::string& text) {
@@ -317,18 +330,6 @@ void maybe_autosave(AppState& app) {
   app.last_autosave = now;
   app.autosaved_generation = app.generation;
   write_autosave(app);
-}
-
-bool write_autosave(AppState& app) {
-  ensure_state_dir(app);
-  std::string err;
-  // Written even when invalid (it is the user's work); recovery shows validation errors.
-  const std::string text = scenario::scenario_to_json(app.doc.scenario).dump(2) + "\n";
-  const std::string base = own_autosave_base(app);
-  if (!write_atomic(base + ".path", app.doc.path + "\n", &err) || !write_atomic(base + ".json", text, &err))
-    return false;
-  app.autosave_written = true;
-  return true;
 }
 
 void recover_autosave(AppState& app) {
