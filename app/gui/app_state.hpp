@@ -26,6 +26,7 @@
 
 #include "merge/dmdp/planner.hpp"
 #include "field_labels.hpp"
+#include "frame_wake.hpp"
 #include "redraw.hpp"
 #include "sweep.hpp"
 #include "merge/scenario/scenario.hpp"
@@ -85,7 +86,9 @@ struct JobRunner;
 
 class PlanWorker {
  public:
-  PlanWorker();   // starts the thread (not copyable: it owns it)
+  /// Starts the thread (not copyable: it owns it). `wake`, if set, is woken whenever an estimate,
+  /// a partial or a finished outcome is there to take.
+  explicit PlanWorker(std::shared_ptr<FrameWake> wake = nullptr);
   ~PlanWorker();  // cancels the running job and joins
 
   /// Replaces any pending request; a running job of an older generation is cancelled at its next
@@ -122,6 +125,8 @@ class PlanWorker {
   bool map_only(JobRunner& job);
   void publish_partial(PlanOutcome o);
   void set_progress(const std::string& stage, double t_s, std::int64_t states);
+  void wake_frames() const;
+  std::shared_ptr<FrameWake> wake_;
   mutable std::mutex mu_;
   std::condition_variable cv_;
   bool stop_ = false, has_job_ = false, running_ = false;
@@ -244,6 +249,7 @@ struct AppState {
   scenario::Scenario draft;     // widgets edit this copy during a frame
   bool gesture_open = false;    // an undo step is open for the active widget
   std::uint64_t generation = 0; // of doc.scenario; bumped on every committed change
+  std::shared_ptr<FrameWake> frame_wake;  // woken by the workers (before them: they hold it)
   std::unique_ptr<PlanWorker> worker;
   std::optional<PlanOutcome> result;    // newest accepted outcome (may be older than generation)
   std::optional<PlanOutcome> live;      // partial outcome of planned_generation (drawn over result)
@@ -407,6 +413,9 @@ void recover_autosave(AppState& app);  // opens the offered autosave (a crashed 
 void discard_orphaned_autosave(AppState& app);  // deletes the offered autosave
 void discard_autosave(AppState& app);  // deletes this editor's autosave
 void clean_exit(AppState& app);        // removes this editor's autosave
+/// Ends on a signal: a clean exit if nothing is unsaved; else the document autosaved now and
+/// this editor's lock released, so that the next editor offers to recover it.
+void exit_keeping_work(AppState& app);
 std::string default_state_dir();
 
 // ---- The frame (ui.cpp) ------------------------------------------------------------------------

@@ -41,7 +41,8 @@ void push_undo(AppState& app, const scenario::Scenario& before) {
 }
 }  // namespace
 
-AppState::AppState() : worker(std::make_unique<PlanWorker>()) {}
+AppState::AppState()
+    : frame_wake(std::make_shared<FrameWake>()), worker(std::make_unique<PlanWorker>(frame_wake)) {}
 
 AppState::~AppState() {
   worker.reset();

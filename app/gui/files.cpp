@@ -380,6 +380,15 @@ void clean_exit(AppState& app) {
   app.instance_lock.reset(-1);
 }
 
+void exit_keeping_work(AppState& app) {
+  if (!app.doc.dirty) {
+    clean_exit(app);
+    return;
+  }
+  write_autosave(app);
+  app.instance_lock.reset(-1);  // unheld: the next editor offers the autosave
+}
+
 void FileLock::reset(int new_fd) {
   if (fd >= 0) ::close(fd);
   fd = new_fd;

@@ -103,6 +103,7 @@ struct Probe {
   int updates = 0;
   double frame_ms = 0;  // [ms] the frames' own time (drawing and rendering), summed
   int frames = 0;
+  int frames_drawn = 0;  // app.redraw.frames_drawn after the last frame
   Clock::time_point frame_start = Clock::now(), t_first_change, t_last_change, t_release;
 
   void on_frame(AppState& app) {
@@ -119,10 +120,15 @@ struct Probe {
       mark = app.script_mark;
     }
     if (active) observe(app, now);
-    // Pace the frames like a 60 Hz display.
+    // Pace the frames like the window on a 60 Hz display: a drawn frame's buffer swap waits for
+    // the display; after a frame that drew nothing, the window waits for events as long, and a
+    // worker's result is one (FrameWake).
     const auto next = frame_start + std::chrono::duration_cast<Clock::duration>(
                                         std::chrono::duration<double>(kFramePeriodS));
-    if (Clock::now() < next) std::this_thread::sleep_until(next);
+    const bool drawn = app.redraw.frames_drawn != frames_drawn;
+    frames_drawn = app.redraw.frames_drawn;
+    if (drawn) std::this_thread::sleep_until(next);
+    else app.frame_wake->wait_until(next);
     frame_start = Clock::now();
   }
 

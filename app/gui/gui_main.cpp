@@ -2,6 +2,7 @@
 #include <iostream>
 
 #include "gui.hpp"
+#include "termination.hpp"
 
 namespace merge::gui {
 
@@ -17,6 +18,7 @@ int run_gui(const std::vector<std::string>& args) {
     std::cout << kGuiHelp;
     return 0;
   }
+  install_termination_handlers();
   return o.offscreen ? run_offscreen(o) : run_window(o);
 }
 

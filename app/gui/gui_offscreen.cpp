@@ -13,6 +13,7 @@
 #include "redraw.hpp"
 #include "render/gl_loader.hpp"
 #include "script.hpp"
+#include "termination.hpp"
 
 namespace merge::gui {
 
@@ -61,7 +62,8 @@ int prepare_script(ScriptRunner& script, const GuiOptions& o, AppState& app) {
 }
 
 // While the script waits, frames start at most every kWaitFramePeriod, as a display's would: a
-// frame that took longer starts the next at once (a fixed sleep would add to every slow frame).
+// frame that took longer starts the next at once (a fixed sleep would add to every slow frame),
+// and so does a worker's result (FrameWake), as it ends the window's wait for events.
 constexpr auto kWaitFramePeriod = std::chrono::milliseconds(15);
 
 // One frame at 30 frames/s of simulated time; returns false when the script has finished. The
@@ -78,8 +80,9 @@ bool run_frame(AppState& app, ScriptRunner& script, int W, int H,
   app.frame_dt = io.DeltaTime;
   script.before_frame(app, io);
   if (script.finished()) return false;
-  if (script.waiting()) std::this_thread::sleep_until(*last_start + kWaitFramePeriod);
+  if (script.waiting()) app.frame_wake->wait_until(*last_start + kWaitFramePeriod);
   *last_start = std::chrono::steady_clock::now();
+  app.frame_wake->clear();
   FrameCause cause;
   cause.input = input_changed(gate, io);
   ImGui_ImplOpenGL3_NewFrame();
@@ -118,11 +121,17 @@ int run_app(const GuiOptions& o, render::PlotAssets assets,
   ScriptRunner script;
   int rc = prepare_script(script, o, app);
   auto last_start = std::chrono::steady_clock::now();
-  while (!app.quit_now && run_frame(app, script, W, H, on_frame, &last_start)) {
+  while (!app.quit_now && termination_signal() == 0 &&
+         run_frame(app, script, W, H, on_frame, &last_start)) {
   }
   if (script.failed()) rc = 1;
   if (app.ffmpeg.joinable()) app.ffmpeg.join();
-  if (rc != 2) clean_exit(app);
+  if (const int sig = termination_signal(); sig != 0) {
+    exit_keeping_work(app);
+    rc = 128 + sig;
+  } else if (rc != 2) {
+    clean_exit(app);
+  }
   if (on_exit) on_exit(app);
   ImGui_ImplOpenGL3_Shutdown();
   return rc;

@@ -18,6 +18,7 @@
 #include "render/gl_loader.hpp"
 #include "redraw.hpp"
 #include "script.hpp"
+#include "termination.hpp"
 
 namespace merge::gui {
 
@@ -125,7 +126,8 @@ bool g_window_damaged = true;
 void on_window_refresh(GLFWwindow*) { g_window_damaged = true; }
 
 // Waits for events when nothing moves (no plan running, no playback, export, script or
-// dialog), and for a display frame's time after a frame that was not drawn, polls otherwise;
+// dialog), and for a display frame's time after a frame that was not drawn, polls otherwise
+// (a worker's result is an event: FrameWake);
 // the close button asks first when there are unsaved changes.
 void handle_events(GLFWwindow* window, AppState& app, const ScriptRunner& script, bool last_drawn) {
   const bool idle = plan_idle(app) && !app.play.playing && !app.exp.active && !script.active() &&
@@ -197,12 +199,14 @@ int run_app(GLFWwindow* window, const GuiOptions& o, render::PlotAssets assets) 
   int fw = 0, fh = 0;
   app.capture = [&fw, &fh] { return render::gl_read_image(fw, fh); };
   glfwSetWindowRefreshCallback(window, on_window_refresh);
+  // A worker's result ends handle_events' wait: it is drawn in the frame that follows it.
+  app.frame_wake->set_hook([] { glfwPostEmptyEvent(); });
   ScriptRunner script;
   bool drawn = true;
   int rc = load_script_option(script, o.script, app);
   std::string title;
   FullscreenToggle fullscreen{false, 0, 0, o.width, o.height};
-  while (!app.quit_now) {
+  while (!app.quit_now && termination_signal() == 0) {
     handle_events(window, app, script, drawn);
     fullscreen.follow(window, app.want_fullscreen);
     if (!run_frame(window, app, script, &fw, &fh, &drawn)) break;
@@ -212,9 +216,15 @@ int run_app(GLFWwindow* window, const GuiOptions& o, render::PlotAssets assets) 
       glfwSetWindowTitle(window, title.c_str());
     }
   }
+  app.frame_wake->set_hook({});  // the workers outlive the loop; GLFW ends after run_app
   if (script.failed()) rc = 1;
   if (app.ffmpeg.joinable()) app.ffmpeg.join();
-  clean_exit(app);
+  if (const int sig = termination_signal(); sig != 0) {
+    exit_keeping_work(app);
+    rc = 128 + sig;
+  } else {
+    clean_exit(app);
+  }
   ImGui_ImplOpenGL3_Shutdown();
   ImGui_ImplGlfw_Shutdown();
   return rc;

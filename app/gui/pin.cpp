@@ -58,7 +58,7 @@ void unpin(AppState& app) {
 bool compare_with_file(AppState& app, const std::string& path) {
   try {
     const scenario::Scenario s = scenario::load_scenario(path);  // read and validated
-    app.compare_worker = std::make_unique<PlanWorker>();
+    app.compare_worker = std::make_unique<PlanWorker>(app.frame_wake);
     app.compare_worker->submit(s, 1, /*value_map=*/false);
     app.compare_path = path;
     app.status = "Planning " + path + " to compare with...";

@@ -106,6 +106,7 @@ struct JobRunner {
       std::lock_guard<std::mutex> lock(w.mu_);
       w.estimate_ = out;
     }
+    w.wake_frames();
     if (out.estimate.status.ok()) return true;
     out.error = "Refused: " + out.estimate.status.message;
     return false;
@@ -225,7 +226,12 @@ void JobRunner::add_value_map(const std::vector<sim::Run>& runs) {
   out.value_map_pending = false;
 }
 
-PlanWorker::PlanWorker() : thread_([this] { loop(); }) {}
+PlanWorker::PlanWorker(std::shared_ptr<FrameWake> wake)
+    : wake_(std::move(wake)), thread_([this] { loop(); }) {}
+
+void PlanWorker::wake_frames() const {
+  if (wake_) wake_->wake();
+}
 
 PlanWorker::~PlanWorker() {
   {
@@ -306,11 +312,14 @@ bool PlanWorker::busy() const {
 }
 
 void PlanWorker::publish_partial(PlanOutcome o) {
-  std::lock_guard<std::mutex> lock(mu_);
-  if (stopped(o.generation)) return;
-  // The first plan is taken before anything replaces it (the next partial comes a period later).
-  if (partial_ && partial_->preview && partial_->generation == o.generation) return;
-  partial_ = std::move(o);
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    if (stopped(o.generation)) return;
+    // The first plan is taken before anything replaces it (the next partial comes a period later).
+    if (partial_ && partial_->preview && partial_->generation == o.generation) return;
+    partial_ = std::move(o);
+  }
+  wake_frames();
 }
 
 void PlanWorker::set_progress(const std::string& stage, double t_s, std::int64_t states) {
@@ -369,10 +378,13 @@ void PlanWorker::loop() {
       job.out.error = std::string("Planning failed: ") + e.what();
     }
     job.out.compute_ms += ms_since(job.t0);  // a value map adds to its result's time
-    std::lock_guard<std::mutex> lock(mu_);
-    if (!cancelled && !stopped(gen)) done_ = std::move(job.out);
-    running_ = false;
-    progress_.running = false;
+    {
+      std::lock_guard<std::mutex> lock(mu_);
+      if (!cancelled && !stopped(gen)) done_ = std::move(job.out);
+      running_ = false;
+      progress_.running = false;
+    }
+    wake_frames();
   }
 }
 

@@ -386,6 +386,51 @@ TEST(GuiOffscreen, AnEditUndoneRemovesItsAutosave) {
   fs::remove_all(dir);
 }
 
+// SIGTERM (a logout, `kill`) ends the editor at its next frame. With unsaved changes it
+// autosaves them then, the last edit included though the periodic autosave has not caught up,
+// and leaves them for the next editor to offer; with none it exits cleanly, leaving no files.
+TEST(GuiOffscreen, SigtermKeepsTheUnsavedWorkForRecovery) {
+  const std::string dir = temp_dir("sigterm");
+  const std::string scn = write_light(dir);
+  const std::string state = dir + "/state";
+  // The first edit is autosaved at once, the second not for 1000 s.
+  write_text(dir + "/edit.script", "open " + scn + "\nset /ego/v_mps 21\nwait 5\nset /ego/v_mps 22\n"
+             "wait 5\nscreenshot " + dir + "/edited.png\nsleep 600\n");
+  const pid_t pid = spawn({kBinary, "gui", "--offscreen", "--size", "800x600", "--script",
+                           dir + "/edit.script", "--state-dir", state, "--autosave-interval", "1000"});
+  ASSERT_GT(pid, 0);
+  const bool edited = wait_until([&] { return fs::exists(dir + "/edited.png"); }, 120);
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  kill(pid, SIGTERM);
+  const int rc = wait_exit(pid, 60);
+  ASSERT_TRUE(edited);
+  EXPECT_EQ(rc, 128 + SIGTERM);
+  write_text(dir + "/recover.script",
+             "wait 3\n"
+             "assert_state modal == \"Recover unsaved work?\"\n"
+             "click_item Recover\n"
+             "wait 2\n"
+             "assert_model /ego/v_mps == 22\n"
+             "assert_state dirty == true\n"
+             "quit force\n");
+  EXPECT_EQ(wait_exit(spawn_offscreen(dir + "/recover.script", state, false), 120), 0);
+
+  // Nothing unsaved: a clean exit.
+  write_text(dir + "/clean.script", "open " + scn + "\nwait 5\nscreenshot " + dir + "/clean.png\nsleep 600\n");
+  const pid_t p2 = spawn_offscreen(dir + "/clean.script", state, true);
+  ASSERT_GT(p2, 0);
+  const bool opened = wait_until([&] { return fs::exists(dir + "/clean.png"); }, 120);
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  kill(p2, SIGTERM);
+  const int rc2 = wait_exit(p2, 60);
+  ASSERT_TRUE(opened);
+  EXPECT_EQ(rc2, 128 + SIGTERM);
+  const std::string prefix = "autosave-" + std::to_string(p2) + "-";
+  for (const auto& e : fs::directory_iterator(state))
+    EXPECT_NE(e.path().filename().string().rfind(prefix, 0), 0u) << e.path();  // no file left
+  fs::remove_all(dir);
+}
+
 TEST(GuiOffscreen, ExportsPresentationFrames) {
   const std::string dir = temp_dir("export");
   const std::string scn = write_light(dir);

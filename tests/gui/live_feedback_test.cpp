@@ -1,7 +1,7 @@
 // Tests of the GUI's live feedback: the last result stays on screen (marked stale) while the
 // current edit is planned, the road is drawn even without any plan, the first plan is shown
 // before the complete result, Cancel keeps the last complete result, a drag re-plans while it
-// moves, and `merge-studio bench --gui` prints its table.
+// moves, a worker's result wakes the frame loop, and `merge-studio bench --gui` prints its table.
 #include <gtest/gtest.h>
 #include <stdio.h>
 #include <unistd.h>
@@ -106,6 +106,48 @@ TEST(GuiLive, FirstPlanIsShownBeforeTheCompleteResult) {
   ASSERT_EQ(full.size(), 2u);
   EXPECT_NEAR(full[0].t_s[1] - full[0].t_s[0], s.planner.control_period_s, 1e-9);
   EXPECT_GT(full[0].t_s.size(), plan.trajectory.size());
+}
+
+TEST(GuiLive, FrameWakeEndsAWaitUntilCleared) {
+  gui::FrameWake w;
+  auto now = Clock::now();
+  EXPECT_FALSE(w.wait_until(now + std::chrono::milliseconds(20)));
+  EXPECT_GE(Clock::now() - now, std::chrono::milliseconds(20));  // it waited
+  int hooked = 0;
+  w.set_hook([&] { ++hooked; });
+  std::thread t([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    w.wake();
+  });
+  EXPECT_TRUE(w.wait_until(Clock::now() + std::chrono::seconds(60)));  // woken, not timed out
+  t.join();
+  EXPECT_EQ(hooked, 1);
+  EXPECT_TRUE(w.wait_until(Clock::now() + std::chrono::seconds(60)));  // until cleared
+  w.clear();
+  EXPECT_FALSE(w.wait_until(Clock::now() + std::chrono::milliseconds(5)));
+  w.set_hook({});
+  w.wake();
+  EXPECT_EQ(hooked, 1);
+}
+
+TEST(GuiLive, EveryOutcomeOfTheWorkerWakesTheFrameLoop) {
+  // Frames that wait on the FrameWake alone, never on a timeout, see every outcome of a job: a
+  // lost wake-up would leave a wait to time out.
+  gui::AppState app;
+  gui::set_document(app, light_scenario(), "", false);
+  int wakes = 0;
+  for (;;) {
+    app.frame_wake->clear();  // as a frame does before it takes the results
+    gui::poll_worker(app);
+    if (gui::plan_idle(app)) break;
+    ASSERT_TRUE(app.frame_wake->wait_until(Clock::now() + std::chrono::seconds(60)))
+        << "the worker published without a wake-up";
+    ++wakes;
+  }
+  ASSERT_TRUE(app.result && app.result->ok);
+  EXPECT_EQ(app.result->generation, app.generation);
+  EXPECT_GE(app.live_updates, 1);  // the first plan, at least, came before the result
+  EXPECT_GE(wakes, 2);
 }
 
 TEST(GuiLive, CancelKeepsTheLastCompleteResult) {
