@@ -96,6 +96,16 @@ std::string wait_for_autosave(const std::string& state, pid_t pid) {
   return found;
 }
 
+/// Sends SIGTERM to the editor process `pid` once it has written `marker` (a screenshot its
+/// script takes), and returns its exit status as wait_exit does (-3: no marker in time).
+int terminate_once_written(pid_t pid, const std::string& marker) {
+  const bool written = wait_until([&] { return fs::exists(marker); }, 120);
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));  // the PNG complete
+  kill(pid, SIGTERM);
+  const int rc = wait_exit(pid, 60);
+  return written ? rc : -3;
+}
+
 /// Kills a process as a crash would, and reaps it.
 void crash(pid_t pid) {
   kill(pid, SIGKILL);
@@ -399,12 +409,7 @@ TEST(GuiOffscreen, SigtermKeepsTheUnsavedWorkForRecovery) {
   const pid_t pid = spawn({kBinary, "gui", "--offscreen", "--size", "800x600", "--script",
                            dir + "/edit.script", "--state-dir", state, "--autosave-interval", "1000"});
   ASSERT_GT(pid, 0);
-  const bool edited = wait_until([&] { return fs::exists(dir + "/edited.png"); }, 120);
-  std::this_thread::sleep_for(std::chrono::milliseconds(200));
-  kill(pid, SIGTERM);
-  const int rc = wait_exit(pid, 60);
-  ASSERT_TRUE(edited);
-  EXPECT_EQ(rc, 128 + SIGTERM);
+  EXPECT_EQ(terminate_once_written(pid, dir + "/edited.png"), 128 + SIGTERM);
   write_text(dir + "/recover.script",
              "wait 3\n"
              "assert_state modal == \"Recover unsaved work?\"\n"
@@ -419,12 +424,7 @@ TEST(GuiOffscreen, SigtermKeepsTheUnsavedWorkForRecovery) {
   write_text(dir + "/clean.script", "open " + scn + "\nwait 5\nscreenshot " + dir + "/clean.png\nsleep 600\n");
   const pid_t p2 = spawn_offscreen(dir + "/clean.script", state, true);
   ASSERT_GT(p2, 0);
-  const bool opened = wait_until([&] { return fs::exists(dir + "/clean.png"); }, 120);
-  std::this_thread::sleep_for(std::chrono::milliseconds(200));
-  kill(p2, SIGTERM);
-  const int rc2 = wait_exit(p2, 60);
-  ASSERT_TRUE(opened);
-  EXPECT_EQ(rc2, 128 + SIGTERM);
+  EXPECT_EQ(terminate_once_written(p2, dir + "/clean.png"), 128 + SIGTERM);
   const std::string prefix = "autosave-" + std::to_string(p2) + "-";
   for (const auto& e : fs::directory_iterator(state))
     EXPECT_NE(e.path().filename().string().rfind(prefix, 0), 0u) << e.path();  // no file left
