@@ -8,6 +8,7 @@
 
 #include "merge/scenario/scenario_io.hpp"
 #include "render/plot_canvas.hpp"
+#include "typed_number.hpp"
 #include "ui_internal.hpp"
 
 namespace merge::gui::ui {
@@ -84,15 +85,18 @@ void range_and_run(AppState& app) {
   const float w = ImGui::GetContentRegionAvail().x * 0.28f;
   const ShownUnit u = shown_unit(app, sp.pointer);  // typed in the unit shown, kept in the file's
   double from = sp.from * u.factor, to = sp.to * u.factor;
+  const std::string unit = unit_of_label(u.unit);
   // "[from] to [to] Range [unit]", the label on the right as everywhere in the editor
   ImGui::SetNextItemWidth(w);
-  if (typed_number(app, "##sweep from", &from, "%.3f")) sp.from = from / u.factor;
+  if (typed_number(app, "##sweep from", &from, "%.3f", unit.c_str(), "Sweep from"))
+    sp.from = from / u.factor;
   track(app, "Sweep from");
   ImGui::SameLine();
   ImGui::TextUnformatted("to");
   ImGui::SameLine();
   ImGui::SetNextItemWidth(w);
-  if (typed_number(app, "##sweep to", &to, "%.3f")) sp.to = to / u.factor;
+  if (typed_number(app, "##sweep to", &to, "%.3f", unit.c_str(), "Sweep to"))
+    sp.to = to / u.factor;
   track(app, "Sweep to");
   ImGui::SameLine();
   ImGui::Text("Range%s", u.unit.c_str());

@@ -19,8 +19,10 @@ struct SpeedUnit {
 };
 SpeedUnit speed_unit(const AppState& app);
 bool int_field(AppState& app, const char* label, int* v, int lo, int hi);
-/// A typed number alone (tables): applies on Enter or focus loss.
-bool typed_number(AppState& app, const char* id, double* v, const char* fmt);
+/// A typed number alone (tables): applies on Enter or focus loss. `unit` is the values' unit
+/// (typed_number.hpp: it may be typed after the number), `name` names the field in a refusal.
+bool typed_number(AppState& app, const char* id, double* v, const char* fmt, const char* unit = "",
+                  const char* name = nullptr);
 bool typed_integer(AppState& app, const char* id, std::int64_t* v);
 /// A text field that applies on Enter or focus loss; `name` is its name for scripts and errors.
 bool text_field(AppState& app, const char* name, const char* label, std::string* text,

@@ -15,6 +15,7 @@
 #include <cstdio>
 
 #include "field_labels.hpp"
+#include "typed_number.hpp"
 #include "ui_internal.hpp"
 
 namespace merge::gui::ui {
@@ -28,6 +29,12 @@ std::string visible(const char* label) {
   const auto p = s.find("##");
   return p == std::string::npos ? s : s.substr(0, p);
 }
+
+std::string trimmed_copy(const std::string& s) {
+  const auto b = s.find_first_not_of(' ');
+  return b == std::string::npos ? "" : s.substr(b, s.find_last_not_of(' ') - b + 1);
+}
+
 
 // The widths of a row: slider, typed field (the label takes the remaining 40 %).
 struct RowWidths {
@@ -47,7 +54,7 @@ T typing_value(const AppState& app, ImGuiID id, T shown) {
   return app.typing.id == id ? static_cast<T>(app.typing.value) : shown;
 }
 
-// A typed number: true (and *v set) in the frame its field is committed with a new value.
+// A typed integer: true (and *v set) in the frame its field is committed with a new value.
 template <typename T>
 bool typed(AppState& app, const char* id, ImGuiDataType type, T* v, const char* f) {
   const ImGuiID iid = ImGui::GetID(id);
@@ -62,6 +69,30 @@ bool typed(AppState& app, const char* id, ImGuiDataType type, T* v, const char* 
   if (!ImGui::IsItemDeactivatedAfterEdit()) return false;
   if (!std::isfinite(static_cast<double>(buf)) || buf == *v) return false;
   *v = buf;
+  app.own_undo_step = true;
+  return true;
+}
+
+// A typed decimal number in `unit` (typed_number.hpp): true (and *v set) in the frame its field
+// is committed with a new value. Text that is not such a number is refused in the status bar,
+// naming the field (`name`), and the field shows the value again; committing the text shown
+// unchanged changes nothing (not even by the rounding of the format).
+bool typed_decimal(AppState& app, const char* id, double* v, const char* f, const std::string& unit,
+                   const std::string& name) {
+  const ImGuiID iid = ImGui::GetID(id);
+  const std::string shown = fmt(f, *v);
+  std::string buf = app.typing_text.first == iid ? app.typing_text.second : shown;
+  ImGui::InputText(id, &buf, ImGuiInputTextFlags_AutoSelectAll);
+  if (ImGui::IsItemActive()) app.typing_text = {iid, buf};
+  else if (app.typing_text.first == iid) app.typing_text = {};
+  if (!ImGui::IsItemDeactivatedAfterEdit() || buf == shown) return false;
+  const TypedNumber r = read_typed_number(buf, unit);
+  if (!r.ok) {
+    app.status = name + ": " + r.why + "; kept " + trimmed_copy(shown);
+    return false;
+  }
+  if (r.value == *v) return false;
+  *v = r.value;
   app.own_undo_step = true;
   return true;
 }
@@ -106,7 +137,7 @@ bool num(AppState& app, const char* label, double* v, double lo, double hi, cons
   track(app, label);
   ImGui::SameLine(0, w.spacing);
   ImGui::SetNextItemWidth(w.input);
-  ch |= typed(app, "##i", ImGuiDataType_Double, &shown, f);
+  ch |= typed_decimal(app, "##i", &shown, f, unit_of_label(label), visible(label));
   track(app, std::string(label) + "/input");
   ImGui::SameLine(0, w.spacing);
   ImGui::TextUnformatted(visible(label).c_str());
@@ -129,7 +160,7 @@ bool speed(AppState& app, const char* label, double* v_mps, double hi_mps) {
   track(app, label);
   ImGui::SameLine(0, w.spacing);
   ImGui::SetNextItemWidth(w.input);
-  const bool b = typed(app, "##field", ImGuiDataType_Double, &field, u.field_format);
+  const bool b = typed_decimal(app, "##field", &field, u.field_format, u.name, visible(label));
   track(app, std::string(label) + "/input");
   ImGui::SameLine(0, w.spacing);
   ImGui::TextUnformatted(visible(label).c_str());
@@ -164,8 +195,11 @@ bool int_field(AppState& app, const char* label, int* v, int lo, int hi) {
   return ch;
 }
 
-bool typed_number(AppState& app, const char* id, double* v, const char* f) {
-  return typed(app, id, ImGuiDataType_Double, v, f);
+bool typed_number(AppState& app, const char* id, double* v, const char* f, const char* unit,
+                  const char* name) {
+  std::string shown_name = name != nullptr ? name : visible(id);
+  if (name == nullptr) shown_name.erase(0, shown_name.find_first_not_of('#'));  // "##l" -> "l"
+  return typed_decimal(app, id, v, f, unit, shown_name);
 }
 
 bool typed_integer(AppState& app, const char* id, std::int64_t* v) {

@@ -178,6 +178,25 @@ TEST(GuiEditSemantics, SaveAsProposesANewFileNeverTheOpenOne) {
   fs::remove_all(dir);
 }
 
+TEST(GuiEditSemantics, ATypedUnitIsReadNotDropped) {
+  const std::string dir = temp_dir("typedunit");
+  const std::string body = "open " + write_light(dir) + "\nwait 2\n" +
+                           type_into("Ego speed/input", "\"22 m/s\"") + "key enter\n"  // km/h UI
+                           "assert_model /ego/v_mps ~ 22 1e-9\n" +
+                           type_into("Ego speed/input", "abc") + "key enter\nwait 2\n"
+                           "assert_model /ego/v_mps ~ 22 1e-9\n"  // refused, said so
+                           "assert_state status contains \"Ego speed: \"\n"
+                           "assert_state status contains \"is not a number\"\n"
+                           "assert_state undo == 1\n" +
+                           type_into("Ego length [m]/input", "\"5 ft\"") + "key enter\nwait 2\n"
+                           "assert_model /ego/length_m == 5\n"
+                           "assert_state status contains \"the unit here is m\"\n" +
+                           type_into("Ego length [m]/input", "\"6 m\"") + "key enter\n"
+                           "assert_model /ego/length_m == 6\n";
+  EXPECT_EQ(run_script_text(dir, body), 0);
+  fs::remove_all(dir);
+}
+
 TEST(GuiEditSemantics, OneSpeedUnitForTheWholeUi) {
   const std::string dir = temp_dir("unit");
   const std::string body = "open " + write_light(dir) + "\nwait 2\n" +
