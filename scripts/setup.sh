@@ -5,12 +5,13 @@ set -euo pipefail
 PACKAGES=(
   cmake g++ make pkg-config git
   libimgui-dev libglfw3-dev libosmesa6-dev libeigen3-dev nlohmann-json3-dev
-  libgtest-dev libbenchmark-dev libstb-dev libfontconfig1-dev fonts-dejavu-core xvfb
+  libgtest-dev libbenchmark-dev libstb-dev libfontconfig1-dev fonts-dejavu-core xvfb xdotool
   clang libclang-rt-14-dev dpkg-dev
   sumo sumo-tools
   slurm-wlm munge
 )
-# clang and libclang-rt-14-dev build the libFuzzer target (scripts/fuzz.sh, docs/hardening.md);
+# xvfb and xdotool run the window tests: a GLFW window on a virtual display, driven by real X
+# input (tests/gui/gui_test.cpp); clang and libclang-rt-14-dev build the libFuzzer target (scripts/fuzz.sh, docs/hardening.md);
 # libfontconfig1-dev finds the fonts of assets/fonts.json; dpkg-dev gives CPack's Debian package
 # its library dependencies (dpkg-shlibdeps, scripts/package.sh); sumo (libsumocpp, netconvert)
 # and sumo-tools (SUMOConfig.cmake) build the SUMO co-simulation (docs/sumo.md), without them

@@ -121,20 +121,62 @@ struct FullscreenToggle {
   }
 };
 
+// Keys and typed characters, handed to ImGui at most one change of a key a frame. ImGui 1.86
+// reads a key as held or not once a frame, so a key pressed and released between two frames (a
+// quick tap, two taps within a frame while the machine is busy) would be lost, and characters
+// typed right after a shortcut would be applied before it (Ctrl+A, then typing, inserted the text
+// into the old one). Events are queued in the order they came; each frame applies them in that
+// order up to the first release after a press (the keys pressed together are seen together:
+// Ctrl+Z whose Ctrl is released first) or the first that would change a key twice.
+struct InputEvent {
+  bool is_char = false;
+  int key = 0, scancode = 0, action = 0, mods = 0;
+  unsigned int c = 0;
+};
+std::vector<InputEvent> g_input_queue;
+
+void queue_key(GLFWwindow*, int key, int scancode, int action, int mods) {
+  g_input_queue.push_back({false, key, scancode, action, mods, 0});
+}
+void queue_char(GLFWwindow*, unsigned int c) { g_input_queue.push_back({true, 0, 0, 0, 0, c}); }
+
+// Applies this frame's share of the queue.
+void apply_queued_input(GLFWwindow* window) {
+  std::vector<int> changed;  // keys pressed or released in this frame
+  bool pressed = false;      // a key was pressed in this frame
+  std::size_t i = 0;
+  for (; i < g_input_queue.size(); ++i) {
+    const InputEvent& e = g_input_queue[i];
+    if (e.is_char) {
+      ImGui_ImplGlfw_CharCallback(window, e.c);
+      continue;
+    }
+    if (e.action != GLFW_REPEAT) {
+      if (e.action == GLFW_RELEASE && pressed) break;
+      if (std::find(changed.begin(), changed.end(), e.key) != changed.end()) break;
+      changed.push_back(e.key);
+      pressed = pressed || e.action == GLFW_PRESS;
+    }
+    ImGui_ImplGlfw_KeyCallback(window, e.key, e.scancode, e.action, e.mods);
+  }
+  g_input_queue.erase(g_input_queue.begin(), g_input_queue.begin() + static_cast<std::ptrdiff_t>(i));
+}
+
 // Set when the window system asks for the window's contents again (exposed, resized).
 bool g_window_damaged = true;
 void on_window_refresh(GLFWwindow*) { g_window_damaged = true; }
 
-// Waits for events when nothing moves (no plan running, no playback, export, script or
-// dialog), and for a display frame's time after a frame that was not drawn, polls otherwise
-// (a worker's result is an event: FrameWake);
-// the close button asks first when there are unsaved changes.
+// Waits for events when nothing moves (no plan running, no playback, export, script, dialog or
+// queued input), and for a display frame's time after a frame that was not drawn, polls
+// otherwise (a worker's result is an event: FrameWake); then hands this frame's input to ImGui.
+// The close button asks first when there are unsaved changes.
 void handle_events(GLFWwindow* window, AppState& app, const ScriptRunner& script, bool last_drawn) {
   const bool idle = plan_idle(app) && !app.play.playing && !app.exp.active && !script.active() &&
-                    app.modal == Modal::kNone;
+                    app.modal == Modal::kNone && g_input_queue.empty();
   if (idle) glfwWaitEventsTimeout(0.25);
   else if (!last_drawn) glfwWaitEventsTimeout(1.0 / 60.0);
   else glfwPollEvents();
+  apply_queued_input(window);
   if (glfwWindowShouldClose(window) != 0) {
     glfwSetWindowShouldClose(window, GLFW_FALSE);
     app.quit_requested = true;
@@ -195,6 +237,8 @@ int run_app(GLFWwindow* window, const GuiOptions& o, render::PlotAssets assets) 
   init_app(app, opt);
   load_fonts(app);
   ImGui_ImplGlfw_InitForOpenGL(window, true);
+  glfwSetKeyCallback(window, queue_key);  // instead of the backend's: handed on a frame at a time
+  glfwSetCharCallback(window, queue_char);
   ImGui_ImplOpenGL3_Init("#version 330 core");
   int fw = 0, fh = 0;
   app.capture = [&fw, &fh] { return render::gl_read_image(fw, fh); };

@@ -376,6 +376,13 @@ struct ScriptCommands {
     w.what = "sleep";
     r.frames_.push_back(w);
   }
+  // Wall-clock time in which the script leaves the keyboard and mouse to the platform: a test
+  // drives the window with real input (xdotool under Xvfb) meanwhile.
+  static void real_input(ScriptRunner& r, AppState& app, const Tokens& t) {
+    sleep(r, app, t);
+    r.frames_.back().what = "real_input";
+    r.frames_.back().platform_input = true;
+  }
   static void wait_until(ScriptRunner& r, AppState&, const Tokens& t) {
     Frame w;
     if (t[0] == "wait_idle")  // the plans and a sweep, if one runs
@@ -505,7 +512,7 @@ const std::vector<ScriptCommands::Entry>& ScriptCommands::table() {
       {"drag", 4, drag},           {"drag_item", 3, drag_item},
       {"drag_data", 5, drag_data}, {"scroll", 3, scroll},        {"scroll_item", 2, scroll_item},
       {"key", 1, key},             {"type", 1, type},            {"wait", 0, wait},
-      {"sleep", 1, sleep},         {"wait_idle", 0, wait_until}, {"wait_export", 0, wait_until},
+      {"sleep", 1, sleep},         {"real_input", 1, real_input}, {"wait_idle", 0, wait_until}, {"wait_export", 0, wait_until},
       {"screenshot", 1, screenshot}, {"open", 1, open},          {"save", 0, save},
       {"compare", 1, compare_file},
       {"new", 0, new_doc},         {"undo", 0, undo_cmd},        {"redo", 0, redo_cmd},
@@ -554,6 +561,10 @@ void ScriptRunner::before_frame(AppState& app, ImGuiIO& io) {
   // Keys of the previous frame are released.
   for (int k : held_keys_) io.KeysDown[k] = false;
   held_keys_.clear();
+  if (has_current_ && current_.platform_input) {
+    waiting_ = true;
+    return;
+  }
   io.KeyCtrl = io.KeyShift = io.KeyAlt = false;
   io.KeysDown[keys::kLeftControl] = io.KeysDown[keys::kLeftShift] = io.KeysDown[keys::kLeftAlt] = false;
   if (has_current_) {

@@ -46,6 +46,7 @@ class ScriptRunner {
     std::function<bool(AppState&)> until;  // repeat this frame until true
     double timeout_s = 0;
     std::string what;         // for timeouts
+    bool platform_input = false;  // the platform's keyboard and mouse drive this frame
   };
   void fail(const std::string& m);
   void run_command(AppState& app, const std::vector<std::string>& t);

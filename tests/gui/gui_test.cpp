@@ -450,32 +450,50 @@ TEST(GuiOffscreen, ExportsPresentationFrames) {
   fs::remove_all(dir);
 }
 
+// An Xvfb display of its own for the window tests (the first free number from 99), stopped at
+// the end of the test.
+struct XvfbDisplay {
+  static constexpr const char* kXvfb = "/usr/bin/Xvfb";
+  pid_t pid = -1;
+  std::string name;  // ":99"
+  bool up = false;
+
+  XvfbDisplay() {
+    int display = 99;
+    auto socket_of = [](int d) { return std::string("/tmp/.X11-unix/X").append(std::to_string(d)); };
+    auto lock_of = [](int d) { return std::string("/tmp/.X").append(std::to_string(d)).append("-lock"); };
+    while (display < 140 && (fs::exists(lock_of(display)) || fs::exists(socket_of(display))))
+      ++display;
+    name = std::string(":").append(std::to_string(display));
+    pid = spawn({kXvfb, name, "-screen", "0", "1600x900x24", "-nolisten", "tcp"});
+    up = pid > 0 && wait_until([&] { return fs::exists(socket_of(display)); }, 20);
+  }
+  ~XvfbDisplay() {
+    if (pid <= 0) return;
+    kill(pid, SIGTERM);
+    waitpid(pid, nullptr, 0);
+  }
+  std::string env() const { return "DISPLAY=" + name; }
+};
+
 TEST(GuiWindow, OpensAGlfwWindowUnderXvfb) {
-  const char* xvfb = "/usr/bin/Xvfb";
-  if (!fs::exists(xvfb)) GTEST_SKIP() << "Xvfb is not installed (/usr/bin/Xvfb): skipping the window test";
-  int display = 99;
-  auto socket_of = [](int d) { return std::string("/tmp/.X11-unix/X").append(std::to_string(d)); };
-  auto lock_of = [](int d) { return std::string("/tmp/.X").append(std::to_string(d)).append("-lock"); };
-  while (display < 140 && (fs::exists(lock_of(display)) || fs::exists(socket_of(display))))
-    ++display;
-  const std::string disp = std::string(":").append(std::to_string(display));
-  const pid_t x = spawn({xvfb, disp, "-screen", "0", "1600x900x24", "-nolisten", "tcp"});
-  ASSERT_GT(x, 0);
-  const bool up = wait_until(
-      [&] { return fs::exists(socket_of(display)); }, 20);
+  if (!fs::exists(XvfbDisplay::kXvfb)) GTEST_SKIP() << "Xvfb is not installed (/usr/bin/Xvfb): skipping the window test";
   const std::string dir = temp_dir("window");
   const std::string scn = write_light(dir);
   int rc = -3;
-  if (up) {
-    write_text(dir + "/win.script", "wait_idle 120\nwait 5\nscreenshot " + dir +
-                                        "/window.png\nquit force\n");
-    const pid_t p = spawn({kBinary, "gui", "--script", dir + "/win.script", "--state-dir",
-                           dir + "/state", "--size", "1200x700", scn},
-                          {"DISPLAY=" + disp});
-    rc = wait_exit(p, 150);
+  bool up = false;
+  {
+    XvfbDisplay x;
+    up = x.up;
+    if (up) {
+      write_text(dir + "/win.script", "wait_idle 120\nwait 5\nscreenshot " + dir +
+                                          "/window.png\nquit force\n");
+      const pid_t p = spawn({kBinary, "gui", "--script", dir + "/win.script", "--state-dir",
+                             dir + "/state", "--size", "1200x700", scn},
+                            {x.env()});
+      rc = wait_exit(p, 150);
+    }
   }
-  kill(x, SIGTERM);
-  waitpid(x, nullptr, 0);
   ASSERT_TRUE(up) << "Xvfb did not start";
   ASSERT_EQ(rc, 0);
   render::Image img;
@@ -488,5 +506,43 @@ TEST(GuiWindow, OpensAGlfwWindowUnderXvfb) {
     for (int xx = 0; xx < img.width; xx += 2)
       if (render::colour_distance(img.at(xx, y), {196, 214, 178, 255}) < 6) ++grass;
   EXPECT_GT(grass, 2000);
+  fs::remove_all(dir);
+}
+
+// Real keys through X and GLFW: three Ctrl+Z taps sent at once (each pressed and released
+// within microseconds, as xdotool does and a busy machine's frames see them) are three undos.
+// ImGui 1.86 reads a key once a frame; without the window's input queue taps were lost.
+TEST(GuiWindow, QuickKeyTapsAreNotLost) {
+  const char* xdotool = "/usr/bin/xdotool";
+  if (!fs::exists(XvfbDisplay::kXvfb) || !fs::exists(xdotool))
+    GTEST_SKIP() << "Xvfb or xdotool is not installed: skipping the real-input test";
+  const std::string dir = temp_dir("keys");
+  const std::string scn = write_light(dir);
+  // Three edits, then the keyboard is left to X for 5 s; the assertions follow.
+  write_text(dir + "/keys.script",
+             "wait_idle 120\nset /ego/v_mps 21\nwait 3\nset /ego/v_mps 22\nwait 3\n"
+             "set /ego/v_mps 23\nwait 3\nscreenshot " + dir + "/ready.png\nreal_input 5\n"
+             "assert_state undo == 0\nassert_state redo == 3\nassert_model /ego/v_mps == 20\n"
+             "quit force\n");
+  int rc = -3, sent = -3;
+  bool up = false;
+  {
+    XvfbDisplay x;
+    up = x.up;
+    if (up) {
+      const pid_t p = spawn({kBinary, "gui", "--script", dir + "/keys.script", "--state-dir",
+                             dir + "/state", "--size", "1200x700", scn},
+                            {x.env()});
+      if (wait_until([&] { return fs::exists(dir + "/ready.png"); }, 150))
+        sent = wait_exit(spawn({xdotool, "search", "--sync", "--name", "Merge Studio", "windowfocus",
+                                "--sync", "key", "ctrl+z", "ctrl+z", "ctrl+z"},
+                               {x.env()}),
+                         30);
+      rc = wait_exit(p, 150);
+    }
+  }
+  ASSERT_TRUE(up) << "Xvfb did not start";
+  EXPECT_EQ(sent, 0) << "xdotool failed";
+  EXPECT_EQ(rc, 0) << "the script's assertions after the taps failed";
   fs::remove_all(dir);
 }
