@@ -344,6 +344,8 @@ struct AppState {
   std::string compare_path;
   SweepSpec sweep_spec;               // the Sweep tab's field and range
   std::unique_ptr<SweepJob> sweep;    // the running or last sweep
+  std::uint64_t sweep_checked_generation = ~std::uint64_t{0};  // of sweep_stale
+  bool sweep_stale = false;           // the document is no longer the sweep's base or a variant
   int sweep_metric = 0;               // the metric plotted
   std::function<render::Image()> capture;  // reads the current framebuffer (top row first)
   std::atomic<int> mp4_state{0};  // 0 none, 1 encoding, 2 done, 3 failed

@@ -104,8 +104,12 @@ void range_and_run(AppState& app) {
   const bool running = app.sweep && !app.sweep->done();
   ImGui::BeginDisabled(sp.pointer.empty() && !running);
   if (running ? button(app, "Cancel sweep") : button(app, "Run sweep")) {
-    if (running) app.sweep->cancel();
-    else app.sweep = std::make_unique<SweepJob>(app.doc.scenario, sp);
+    if (running) {
+      app.sweep->cancel();
+    } else {
+      app.sweep = std::make_unique<SweepJob>(app.doc.scenario, sp);
+      app.sweep_checked_generation = ~std::uint64_t{0};
+    }
   }
   ImGui::EndDisabled();
   if (!app.sweep) return;
@@ -159,11 +163,28 @@ void sweep_plot(AppState& app, const std::vector<SweepPoint>& pts, const SweepMe
     const ImVec2 q = map.to_pixel(p.value * u.factor, m.of(p));
     const ImVec2 mp = ImGui::GetIO().MousePos;
     if (!std::isfinite(m.of(p)) || std::hypot(q.x - mp.x, q.y - mp.y) > 12 * app.ui_scale) continue;
-    const scenario::Scenario v = sweep_variant(app.doc.scenario, app.sweep->spec().pointer, p.value);
+    // The variant plotted: of the scenario swept, even if the document has changed since.
+    const scenario::Scenario v = sweep_variant(app.sweep->base(), app.sweep->spec().pointer, p.value);
     apply_edit(app, [&](scenario::Scenario& s) { s = v; });
-    app.status = "Opened the variant " + app.sweep->spec().label + " = " + u.quantity(p.value);
+    app.status = "Opened the variant " + app.sweep->spec().label + " = " + u.quantity(p.value) +
+                 (app.sweep_stale ? " of the scenario as it was swept" : "");
     break;
   }
+}
+
+// Says so when the document has changed since the sweep in more than the swept field (an edit,
+// another file): the plot, and the variant a click opens, are of the scenario as it was swept.
+void stale_sweep_note(AppState& app) {
+  if (app.sweep_checked_generation != app.generation) {
+    app.sweep_checked_generation = app.generation;
+    app.sweep_stale = !is_variant_of(app.doc.scenario, app.sweep->base(), app.sweep->spec().pointer);
+  }
+  if (!app.sweep_stale) return;
+  ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(0.70f, 0.25f, 0.0f, 1.0f));
+  ImGui::TextWrapped("The scenario has changed since this sweep: the plot, and the variant a click "
+                     "opens, are of the scenario as it was swept. Run the sweep again for this one.");
+  ImGui::PopStyleColor();
+  track(app, "sweep stale note");
 }
 
 }  // namespace
@@ -179,6 +200,7 @@ void panel_sweep(AppState& app) {
   ImGui::Combo("##sweep_metric", &app.sweep_metric, names, static_cast<int>(std::size(kMetrics)));
   track(app, "Sweep metric");
   if (!app.sweep) return;
+  stale_sweep_note(app);
   const std::vector<SweepPoint> pts = app.sweep->points();
   sweep_plot(app, pts, kMetrics[static_cast<std::size_t>(std::clamp(app.sweep_metric, 0, 4))]);
   const ShownUnit u = shown_unit(app, app.sweep->spec().pointer);

@@ -106,6 +106,7 @@ nlohmann::json state_value(const AppState& app, const std::string& key) {
   if (key == "pinned") return app.pin.active;
   if (key == "pinned_source") return app.pin.source;
   if (key == "sweep_points") return app.sweep ? app.sweep->points().size() : 0;
+  if (key == "sweep_stale") return app.sweep_stale;
   if (key == "plan_ok") return app.result && app.result->ok;
   if (key == "plan_error") return app.result ? app.result->error : std::string();
   if (key == "idle") return plan_idle(app);

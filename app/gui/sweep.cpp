@@ -28,6 +28,15 @@ scenario::Scenario sweep_variant(const scenario::Scenario& base, const std::stri
   return scenario::scenario_from_json(j, "sweep");
 }
 
+bool is_variant_of(const scenario::Scenario& s, const scenario::Scenario& base,
+                   const std::string& pointer) {
+  nlohmann::json js = scenario::scenario_to_json(s);
+  const nlohmann::json jb = scenario::scenario_to_json(base);
+  const nlohmann::json::json_pointer p(pointer);
+  if (jb.contains(p) && js.contains(p)) js[p] = jb[p];
+  return js == jb;
+}
+
 namespace {
 
 // One variant's DMDP closed loop, planned with `planner` and `ahead` (kept from point to point: no

@@ -40,6 +40,10 @@ std::vector<double> sweep_values(const SweepSpec& spec);
 scenario::Scenario sweep_variant(const scenario::Scenario& base, const std::string& pointer,
                                  double value);
 
+/// Whether `s` is `base` but for the field at `pointer` (the base itself, or one of its variants).
+bool is_variant_of(const scenario::Scenario& s, const scenario::Scenario& base,
+                   const std::string& pointer);
+
 class SweepJob {
  public:
   SweepJob(scenario::Scenario base, SweepSpec spec);  // starts the thread
@@ -51,6 +55,7 @@ class SweepJob {
   bool done() const { return done_.load(); }
   bool cancelled() const { return cancel_.load(); }
   const SweepSpec& spec() const { return spec_; }
+  const scenario::Scenario& base() const { return base_; }  // the scenario swept
   /// The points finished so far, in the order of the values.
   std::vector<SweepPoint> points() const;
 

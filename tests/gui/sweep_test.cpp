@@ -67,6 +67,33 @@ TEST(GuiSweep, SweepInTheGuiMatchesRunsOfTheVariantsAndOpensOne) {
   fs::remove_all(dir);
 }
 
+// After an edit beyond the swept field the sweep says it is of the scenario as it was swept, and
+// a click opens the variant plotted (of that scenario), not the edited scenario with the value.
+TEST(GuiSweep, AnEditedScenarioMarksTheSweepStaleAndAClickOpensThePlottedVariant) {
+  const std::string dir = temp_dir("sweepstale");
+  const double l0 = light_scenario().ego.l_m;
+  const std::string body = "open " + write_light(dir) + "\nwait_idle 300\n"
+                           "click_item tab:Sweep\nwait 2\n"
+                           "click_item \"sweep field:/ego/v_mps\"\nwait 2\n" +
+                           type_into("Sweep from", "57.6") + "key enter\n" +
+                           type_into("Sweep to", "86.4") + "key enter\n" +
+                           type_into("Values/input", "2") + "key enter\n"
+                           "click_item \"Run sweep\"\nwait 2\nwait_idle 600\n"
+                           "assert_state sweep_stale == false\n"
+                           "click_item \"sweep point:1\"\nwait 2\n"  // a variant: not stale
+                           "assert_state sweep_stale == false\n"
+                           "set /ego/l_m " + std::to_string(l0 + 10) + "\nwait 2\n"
+                           "assert_state sweep_stale == true\n"
+                           "assert_item \"sweep stale note\"\n"
+                           "click_item \"sweep point:0\"\nwait 2\n"
+                           "assert_model /ego/v_mps ~ 16 1e-9\n"
+                           "assert_model /ego/l_m ~ " + std::to_string(l0) + " 1e-9\n"
+                           "assert_state status contains \"as it was swept\"\n"
+                           "assert_state sweep_stale == false\n";
+  EXPECT_EQ(run_script_text(dir, body), 0);
+  fs::remove_all(dir);
+}
+
 // A variant the format refuses is named as the editor names the field, with the units: the
 // light scenario's ego at 30 m/s starts above the 100 km/h limit.
 TEST(GuiSweep, ARefusedVariantNamesTheFieldAsOnScreen) {
