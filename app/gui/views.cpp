@@ -116,20 +116,36 @@ void spinner(float r, std::uint32_t colour) {
 
 namespace {
 
-// "re-planning...", "simulating...": the top right corner of a view whose result is not the
-// current edit's complete one.
-void draw_badge_text(ImDrawList* dl, ImVec2 p0, ImVec2 p1, const std::string& msg) {
+// A box drawn in a view [px].
+struct Box {
+  ImVec2 min, max;
+  bool overlaps(const Box& o) const {
+    return min.x < o.max.x && o.min.x < max.x && min.y < o.max.y && o.min.y < max.y;
+  }
+};
+
+// "re-planning...", "simulating...": a view whose result is not the current edit's complete one.
+// The badge's box ends at `top_right`; returns the box.
+Box draw_badge_text(ImDrawList* dl, ImVec2 top_right, const std::string& msg) {
   const ImVec2 ts = ImGui::CalcTextSize(msg.c_str());
-  const ImVec2 a(p1.x - ts.x - 14, p0.y + 4);
-  dl->AddRectFilled(a, ImVec2(p1.x - 4, a.y + ts.y + 6), IM_COL32(255, 240, 200, 230), 3);
+  const ImVec2 a(top_right.x - ts.x - 10, top_right.y);
+  const ImVec2 b(top_right.x, a.y + ts.y + 6);
+  dl->AddRectFilled(a, b, IM_COL32(255, 240, 200, 230), 3);
   // render's draw_text, so that an SVG of the figure has the badge's text too
   render::draw_text(dl, ImGui::GetFont(), ImGui::GetFontSize(), ImVec2(a.x + 5, a.y + 3),
                     IM_COL32(120, 60, 0, 255), msg);
+  return {a, b};
 }
 
-void draw_badge(const AppState& app, ImDrawList* dl, ImVec2 p0, ImVec2 p1) {
+// A figure's badge: inside its (first) plot area, at the top right, clear of the title and the
+// legend.
+void draw_badge(const AppState& app, ImDrawList* dl, const render::FigureLayout& layout, ImVec2 p1) {
   const std::string msg = stale_badge(app);
-  if (!msg.empty()) draw_badge_text(dl, p0, p1, msg);
+  if (msg.empty()) return;
+  const ImVec2 corner = layout.panels.empty() ? ImVec2(p1.x - 4, 4)
+                                              : ImVec2(layout.panels[0].max.x - 4,
+                                                       layout.panels[0].min.y + 4);
+  draw_badge_text(dl, corner, msg);
 }
 
 // The playback time as a vertical line in every panel.
@@ -229,10 +245,10 @@ void draw_placeholder(ImDrawList* dl, ImVec2 p0, ImVec2 p1, const char* msg) {
 }
 
 void draw_figure_overlays(const AppState& app, FigureKind k, ImDrawList* dl,
-                          const render::FigureLayout& layout, const render::PlotStyle& st, ImVec2 p0,
-                          ImVec2 p1, bool current) {
+                          const render::FigureLayout& layout, const render::PlotStyle& st,
+                          ImVec2 /*p0*/, ImVec2 p1, bool current) {
   draw_time_line(app, k, dl, layout, st);
-  if (current) draw_badge(app, dl, p0, p1);  // the badge is about the current result
+  if (current) draw_badge(app, dl, layout, p1);  // the badge is about the current result
 }
 
 namespace {
@@ -502,6 +518,7 @@ struct RoadFrame {
   ImDrawList* dl;
   ImVec2 a, b;      // the view's corners [px]
   float sc;         // scale of lines and offsets
+  bool large;       // presentation mode's view
   ImFont* font;
   float fpx;        // font size [px]
   double x0_m;      // position at the left edge
@@ -530,6 +547,7 @@ RoadFrame frame_of_view(const AppState& app, ImDrawList* dl, ImVec2 a, ImVec2 b,
   f.a = a;
   f.b = b;
   f.sc = large ? 1.7f * app.ui_scale : app.ui_scale;
+  f.large = large;
   f.font = large ? app.fonts.plot_large.tick : app.fonts.plot.tick;
   f.fpx = large ? app.fonts.plot_large.tick_px : app.fonts.plot.tick_px;
   return f;
@@ -574,8 +592,8 @@ float car_rear_px(const RoadFrame& f, double l_m, double length_m, float half_px
   return std::min(f.X(l_m - length_m), f.X(l_m) - 4.4f * half_px);
 }
 
-ImVec2 text_size(const RoadFrame& f, const char* text) {
-  return f.font != nullptr ? f.font->CalcTextSizeA(f.fpx, 1e9f, 0, text) : ImVec2(0, 0);
+ImVec2 text_size(const RoadFrame& f, const char* text, float wrap_px = 0) {
+  return f.font != nullptr ? f.font->CalcTextSizeA(f.fpx, 1e9f, wrap_px, text) : ImVec2(0, 0);
 }
 
 constexpr std::uint32_t kAsphalt = IM_COL32(95, 95, 100, 255);
@@ -645,7 +663,7 @@ void draw_markers_and_ruler(AppState& app, const RoadFrame& f, const scenario::R
     f.dl->AddLine(ImVec2(f.X(l), ry), ImVec2(f.X(l), ry + 6 * f.sc), IM_COL32(40, 40, 40, 255),
                   1.5f);
     char buf[32];
-    std::snprintf(buf, sizeof buf, "%.0f m", l);
+    std::snprintf(buf, sizeof buf, "%.0f m", l == 0.0 ? 0.0 : l);  // not "-0 m"
     if (f.X(l) + 2 + label_w(f, buf) > f.b.x) continue;  // the tick alone where its label is cut
     f.dl->AddText(f.font, f.fpx, ImVec2(f.X(l) + 2, ry + 4 * f.sc), IM_COL32(40, 40, 40, 255), buf);
   }
@@ -690,16 +708,8 @@ void draw_vehicles(AppState& app, const RoadFrame& f, const render::FigureData& 
   }
 }
 
-// The egos at time t: DMDP filled, IDM outlined; a red frame at an unsafe step.
-// A box drawn in the view [px].
-struct Box {
-  ImVec2 min, max;
-  bool overlaps(const Box& o) const {
-    return min.x < o.max.x && o.min.x < max.x && min.y < o.max.y && o.min.y < max.y;
-  }
-};
-
-// The egos and their planners' labels; returns the labels' boxes.
+// The egos at time t (DMDP filled, IDM outlined; a red frame at an unsafe step) and their
+// planners' labels; returns the labels' boxes.
 std::vector<Box> draw_egos(AppState& app, const RoadFrame& f, const scenario::Scenario& s,
                            const render::FigureData& d, double t) {
   std::vector<Box> labels;
@@ -747,13 +757,17 @@ std::vector<Box> draw_egos(AppState& app, const RoadFrame& f, const scenario::Sc
 // narrow for both. Laid out before the road, which goes below them.
 struct Overlays {
   std::string readout;
+  float wrap_px = 0;  // the readout's lines wrap at this width
   ImVec2 readout_min, readout_max;
+  const char* legend_title = nullptr;  // kLegendTitle or kLegendTitleShort
   ImVec2 legend_at;  // the legend's first text
   ImVec2 legend_min, legend_max;
   float bottom() const { return std::max(readout_max.y, legend_max.y); }
 };
 
+// The legend's title, and the short one where the view is too narrow for it.
 constexpr const char* kLegendTitle = "zones (ego front bounds):";
+constexpr const char* kLegendTitleShort = "zones:";
 const char* const kLegendNames[] = {"caution", "prohibited"};
 
 float legend_swatch_px(const RoadFrame& f) { return f.fpx * 1.2f; }
@@ -762,19 +776,27 @@ float legend_gap_px(const RoadFrame& f) { return 6 * f.sc; }
 Overlays overlay_layout(const AppState& app, const RoadFrame& f, const render::FigureData& d,
                         double t) {
   Overlays o;
+  o.legend_title = kLegendTitle;
   const SpeedUnit u = speed_unit(app);
   o.readout = fmt("t = %.1f s", t);
+  // What went wrong in an unsafe run only where no outcome banner says it (presentation mode).
   for (const auto& eg : d.egos)
     o.readout += "\n" + eg.planner + fmt(": l = %.1f m", interp(eg.t_s, eg.l_m, t)) +
                  fmt(", v = %.1f ", interp(eg.t_s, eg.v_mps, t) * u.factor) + u.name +
                  (eg.merged && t >= eg.merge_t_s ? ", merged" : "") +
-                 (eg.safety_note.empty() ? "" : "\n  UNSAFE: " + eg.safety_note);
-  const ImVec2 ts = text_size(f, o.readout.c_str());
+                 (eg.safety_note.empty() || !f.large ? "" : "\n  UNSAFE: " + eg.safety_note);
+  o.wrap_px = f.b.x - f.a.x - 28;
+  const ImVec2 ts = text_size(f, o.readout.c_str(), o.wrap_px);
   o.readout_min = ImVec2(f.a.x + 6, f.a.y + 6);
   o.readout_max = ImVec2(f.a.x + 14 + ts.x, f.a.y + 12 + ts.y);
-  float width = text_size(f, kLegendTitle).x;
+  float keys = 0;
   for (const char* name : kLegendNames)
-    width += 2 * legend_gap_px(f) + legend_swatch_px(f) + text_size(f, name).x;
+    keys += 2 * legend_gap_px(f) + legend_swatch_px(f) + text_size(f, name).x;
+  float width = text_size(f, kLegendTitle).x + keys;
+  if (width > f.b.x - f.a.x - 24) {
+    o.legend_title = kLegendTitleShort;
+    width = text_size(f, kLegendTitleShort).x + keys;
+  }
   o.legend_at = ImVec2(f.b.x - width - 16, f.a.y + 9);
   if (o.legend_at.x < f.a.x + 24 + ts.x) o.legend_at = ImVec2(f.a.x + 10, f.a.y + 18 + ts.y);
   o.legend_min = ImVec2(o.legend_at.x - 4, o.legend_at.y - 3);
@@ -782,19 +804,30 @@ Overlays overlay_layout(const AppState& app, const RoadFrame& f, const render::F
   return o;
 }
 
+// Where the bird's-eye view's badge ends (its top right corner): left of the zones legend where
+// the top row has room between the readout and the legend, else in the bottom right corner, over
+// the ruler's last label rather than the lanes.
+ImVec2 badge_corner(const RoadFrame& f, const Overlays& o, const std::string& badge) {
+  const ImVec2 ts = ImGui::CalcTextSize(badge.c_str());
+  const bool legend_on_top_row = o.legend_min.y < o.readout_max.y - 1 && o.legend_min.x > o.readout_max.x;
+  if (legend_on_top_row && o.legend_min.x - 16 - ts.x > o.readout_max.x + 6)
+    return ImVec2(o.legend_min.x - 6, o.legend_min.y);
+  return ImVec2(f.b.x - 6, f.b.y - ts.y - 10);
+}
+
 void draw_overlays(AppState& app, const RoadFrame& f, const Overlays& o) {
   f.dl->AddRectFilled(o.readout_min, o.readout_max, IM_COL32(255, 255, 255, 220), 3);
   record_rect(app, "birdseye:readout", o.readout_min, o.readout_max);
   f.dl->AddText(f.font, f.fpx, ImVec2(f.a.x + 10, f.a.y + 9), IM_COL32(20, 20, 20, 255),
-                o.readout.c_str());
+                o.readout.c_str(), nullptr, o.wrap_px);
   // "zones (ego front bounds): [swatch] caution [swatch] prohibited"
   const std::uint32_t colours[] = {render::with_alpha(app.theme().palette.yellow, 170),
                                    render::with_alpha(app.theme().palette.reddish_purple, 210)};
   f.dl->AddRectFilled(o.legend_min, o.legend_max, IM_COL32(255, 255, 255, 220), 3);
   record_rect(app, "birdseye:legend", o.legend_min, o.legend_max);
   ImVec2 p = o.legend_at;
-  f.dl->AddText(f.font, f.fpx, p, IM_COL32(20, 20, 20, 255), kLegendTitle);
-  p.x += text_size(f, kLegendTitle).x;
+  f.dl->AddText(f.font, f.fpx, p, IM_COL32(20, 20, 20, 255), o.legend_title);
+  p.x += text_size(f, o.legend_title).x;
   const float sw = legend_swatch_px(f), gap = legend_gap_px(f);
   for (std::size_t i = 0; i < 2; ++i) {
     p.x += 2 * gap;
@@ -910,8 +943,11 @@ void draw_birdseye(AppState& app, ImDrawList* dl, ImVec2 a, ImVec2 b, bool large
   dl->Flags = saved_flags;
   dl->PopClipRect();
   draw_overlays(app, f, overlays);
-  if (at_t0) draw_badge_text(dl, a, b, "no plan: the scenario at t = 0 (see the status bar)");
-  else draw_badge(app, dl, a, b);
+  const std::string badge =
+      at_t0 ? std::string("no plan: the scenario at t = 0 (see the status bar)") : stale_badge(app);
+  if (badge.empty()) return;
+  const Box box = draw_badge_text(dl, badge_corner(f, overlays, badge), badge);
+  record_rect(app, "birdseye:badge", box.min, box.max);
 }
 
 void view_birdseye(AppState& app, ImVec2 size, bool large) {

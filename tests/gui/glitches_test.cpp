@@ -176,29 +176,38 @@ TEST(GuiGlitches, SpeedLimitCanvasKeepsClearOfTheScrollbars) {
   }
 }
 
-// At UI scales 1 and 1.5 (1600x900), in the editor and in presentation mode: every car is wider
-// than tall, and the readout and the zone legend cover neither each other nor the vehicles'
-// labels, the markers and the ruler; the speed-limit sign is there, clear of the ruler and of
-// the egos' labels.
+// At UI scales 1 and 1.5 (1600x900), in the editor and in presentation mode, also with an unsafe
+// run (whose readout says so in presentation mode): every car is wider than tall, and the readout
+// and the zone legend cover neither each other nor the vehicles' labels, the markers and the
+// ruler; the speed-limit sign is there, clear of the ruler and of the egos' labels.
 TEST(GuiGlitches, BirdseyeCarsAreLandscapeAndOverlaysLeaveTheLabelsFree) {
+  // light.json with the ego 60 m further: the IDM ego enters a prohibited zone
+  const std::string unsafe = "set /ego/l_m 60\nwait_idle 300\n";
   for (const char* scale : {"1", "1.5"}) {
     for (const char* mode : {"", "presentation on\nwait 3\n"}) {
-      for (const char* t : {"0", "6"}) {  // at 0 s the ramp is at its lowest
+      for (const char* t : {"0", "6", "0 unsafe"}) {  // at 0 s the ramp is at its lowest
+        const bool is_unsafe = std::string(t) == "0 unsafe";
         const std::string dir = temp_dir("overlays");
-        write_text(dir + "/t.script", "open " + write_light(dir) + "\nwait_idle 300\nui_scale " + scale +
-                                          "\nwait 3\n" + mode + "seek " + t + "\nwait 3\n");
+        write_text(dir + "/t.script", "open " + write_light(dir) + "\nwait_idle 300\n" +
+                                          (is_unsafe ? unsafe : "") + "ui_scale " + scale +
+                                          "\nwait 3\n" + mode + "seek " + (is_unsafe ? "0" : t) +
+                                          "\nwait 3\n");
         merge::gui::GuiOptions o = script_options(dir + "/t.script", dir + "/state");
         o.width = 1600;
         o.height = 900;
         std::vector<merge::gui::BirdseyeState::Car> cars;
         std::map<std::string, Rect> r;
+        bool any_unsafe = false;
         ASSERT_EQ(merge::gui::run_offscreen(o, [&](merge::gui::AppState& app) {
                     cars = app.birdseye.cars;
+                    if (app.result)
+                      for (const auto& e : app.result->figures.egos) any_unsafe |= !e.safety_note.empty();
                     for (const auto& [k, v] : app.items)
                       if (k.rfind("birdseye:", 0) == 0 && v.frame == app.frame) r[k] = v;
                   }),
                   0);
         const std::string what = std::string("scale ") + scale + (*mode ? ", presentation" : "") + ", t = " + t;
+        ASSERT_EQ(any_unsafe, is_unsafe) << what;
         ASSERT_FALSE(cars.empty()) << what;
         for (const auto& c : cars) EXPECT_GT(c.max.x - c.min.x, c.max.y - c.min.y) << what << " " << c.id;
         std::vector<std::string> covered = {"birdseye:markers", "birdseye:ruler"};
@@ -221,6 +230,36 @@ TEST(GuiGlitches, BirdseyeCarsAreLandscapeAndOverlaysLeaveTheLabelsFree) {
         fs::remove_all(dir);
       }
     }
+  }
+}
+
+// While an edit is planned, the bird's-eye view's badge ("simulating...") covers neither the
+// readout, the zone legend, nor the vehicles' labels, at UI scales 1 and 1.5.
+TEST(GuiGlitches, TheBirdseyeBadgeLeavesTheLegendAndLabelsFree) {
+  for (const char* scale : {"1", "1.5"}) {
+    const std::string dir = temp_dir("badge");
+    // the script ends two frames after the edit: its closed loops are still running
+    write_text(dir + "/t.script", "open " + write_light(dir) + "\nwait_idle 300\nui_scale " + scale +
+                                      "\nwait 3\nset /ego/v_mps 21\nwait 2\n");
+    merge::gui::GuiOptions o = script_options(dir + "/t.script", dir + "/state");
+    o.width = 1600;
+    o.height = 900;
+    std::map<std::string, Rect> r;
+    std::vector<merge::gui::BirdseyeState::Car> cars;
+    ASSERT_EQ(merge::gui::run_offscreen(o, [&](merge::gui::AppState& app) {
+                cars = app.birdseye.cars;
+                for (const auto& [k, v] : app.items)
+                  if (k.rfind("birdseye:", 0) == 0 && v.frame == app.frame) r[k] = v;
+              }),
+              0);
+    ASSERT_TRUE(r.count("birdseye:badge")) << scale << ": no badge while planning";
+    std::vector<std::string> free = {"birdseye:readout", "birdseye:legend"};
+    for (const auto& c : cars) free.push_back("birdseye:label:" + c.id);
+    for (const auto& k : free) {
+      ASSERT_TRUE(r.count(k)) << scale << " " << k;
+      EXPECT_FALSE(overlap(r["birdseye:badge"], r[k])) << scale << ": the badge over " << k;
+    }
+    fs::remove_all(dir);
   }
 }
 
