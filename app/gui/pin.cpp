@@ -2,6 +2,7 @@
 // figure draws A's egos faint and dashed under the current ones, and the Metrics tab gives A's
 // values and the differences (current minus A). A is the current result, or another scenario
 // file's, planned in the background by a worker of its own.
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -22,11 +23,22 @@ bool leading_number(const std::string& text, double* v) {
   return end != s;
 }
 
+// The decimals of the number a metric's text starts with ("24.10 m" -> 2, "182" -> 0).
+int decimals_of(const std::string& text) {
+  const auto dot = text.find('.');
+  if (dot == std::string::npos || text.find_first_not_of("+-0123456789") < dot) return 0;
+  const auto end = text.find_first_not_of("0123456789", dot + 1);
+  return static_cast<int>((end == std::string::npos ? text.size() : end) - dot - 1);
+}
+
+// The difference of two metric texts, with as many decimals as the more precise of them: a count
+// stays whole ("+182"), a time in tenths keeps tenths.
 std::string delta_text(const std::string& now, const std::string& a) {
   double x = 0, y = 0;
   if (!leading_number(now, &x) || !leading_number(a, &y)) return now == a ? "" : "changed";
+  const int d = std::min(3, std::max(decimals_of(now), decimals_of(a)));
   char b[32];
-  std::snprintf(b, sizeof b, "%+.2f", x - y);
+  std::snprintf(b, sizeof b, "%+.*f", d, x - y);
   return b;
 }
 

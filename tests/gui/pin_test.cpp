@@ -55,6 +55,25 @@ TEST(GuiPin, PinnedResultIsDrawnAsGhostsAndComparedInTheMetrics) {
 
 // "Compare with file": another scenario file is planned in the background and pinned as A; the
 // open document is untouched, A is that file's own closed loop, and a bad file names itself.
+// The Metrics tab's differences keep the precision of the values they compare: a count whole,
+// a time in tenths, a distance in hundredths; text that is no number is "changed" or blank.
+TEST(GuiPin, DifferencesKeepThePrecisionOfTheirValues) {
+  render::MetricTable now, a;
+  now.columns = a.columns = {"DMDP"};
+  auto row = [](const char* name, const char* v) { return render::MetricTable::Row{name, {v}}; };
+  now.rows = {row("fallbacks", "182"), row("merge time [s]", "11.4"), row("gap [m]", "24.10 / 1.5"),
+              row("front", "v2"), row("same", "v1")};
+  a.rows = {row("fallbacks", "0"), row("merge time [s]", "10.9"), row("gap [m]", "30.00 / 2.0"),
+            row("front", "v1"), row("same", "v1")};
+  const render::MetricTable t = gui::compared_metrics(now, a);
+  ASSERT_EQ(t.rows.size(), 5u);
+  const std::vector<std::string> deltas = {"+182", "+0.5", "-5.90", "changed", ""};
+  for (std::size_t i = 0; i < deltas.size(); ++i) {
+    ASSERT_EQ(t.rows[i].values.size(), 3u);  // now, A, the difference
+    EXPECT_EQ(t.rows[i].values[2], deltas[i]) << t.rows[i].name;
+  }
+}
+
 TEST(GuiPin, AnotherFileIsPinnedAsAWithItsOwnRun) {
   const std::string dir = temp_dir("compare");
   scenario::Scenario other = light_scenario();
