@@ -177,6 +177,7 @@ struct ExportJob {
   int max_frames = 0;  // 0 = the whole playback
   bool mp4 = true;
   std::string status;
+  double resume_t_s = 0;  // [s] the playback time before the export, set again after it
 };
 
 enum class Modal { kNone, kError, kOpen, kSaveAs, kQuit, kRecover, kCompare };

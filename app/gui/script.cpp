@@ -446,6 +446,7 @@ struct ScriptCommands {
   }
   static void export_frames(ScriptRunner&, AppState& app, const Tokens& t) {
     app.exp = ExportJob{};
+    app.exp.resume_t_s = app.play.t_s;
     app.exp.dir = t[1];
     app.exp.fps = t.size() > 2 ? to_num(t[2]) : 20;
     app.exp.max_frames = arg_int_or(t, 3, 0);

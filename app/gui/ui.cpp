@@ -113,6 +113,7 @@ void start_export_here(AppState& app) {
   fs::path base = app.doc.path.empty() ? fs::current_path() : fs::path(app.doc.path).parent_path();
   const std::string name = app.doc.scenario.name.empty() ? "playback" : app.doc.scenario.name;
   app.exp = ExportJob{};
+  app.exp.resume_t_s = app.play.t_s;
   app.exp.dir = (base / (name + "_frames")).string();
   app.exp.active = true;
   app.exp.frames = 0;  // computed in after_render
@@ -527,7 +528,7 @@ void after_render(AppState& app) {
   if (e.frame >= e.frames) {
     e.active = false;
     e.status = "Exported " + std::to_string(e.frames) + " frames to " + e.dir;
-    app.play.t_s = 0;
+    app.play.t_s = e.resume_t_s;
     if (e.mp4 && ffmpeg_available()) {
       if (app.ffmpeg.joinable()) app.ffmpeg.join();
       const std::string cmd = "ffmpeg -y -loglevel error -framerate " + std::to_string(static_cast<int>(e.fps)) +

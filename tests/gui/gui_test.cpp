@@ -435,8 +435,9 @@ TEST(GuiOffscreen, ExportsPresentationFrames) {
   const std::string dir = temp_dir("export");
   const std::string scn = write_light(dir);
   write_text(dir + "/export.script",
-             "open " + scn + "\nwait_idle 120\nexport " + dir + "/frames 5 4\n"
-             "wait_export 120\nassert_state export_frames == 4\n");
+             "open " + scn + "\nwait_idle 120\nseek 4.35\nwait 2\nexport " + dir + "/frames 5 4\n"
+             "wait_export 120\nassert_state export_frames == 4\n"
+             "assert_state t ~ 4.35 1e-9\n");  // the playback time it had before
   ASSERT_EQ(run_script(dir + "/export.script", dir + "/state"), 0);
   for (int i = 0; i < 4; ++i) {
     char name[32];
