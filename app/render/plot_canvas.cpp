@@ -163,6 +163,18 @@ ImVec2 text_size(ImFont* font, float px, const std::string& text) {
                                                text.c_str() + text.size());
 }
 
+std::string fitted_text(ImFont* font, float px, const std::string& text, float max_w) {
+  if (text_size(font, px, text).x <= max_w) return text;
+  const std::string ellipsis = "\xE2\x80\xA6";
+  for (std::size_t n = text.size(); n-- > 0;) {
+    if ((static_cast<unsigned char>(text[n]) & 0xC0) == 0x80) continue;  // inside a character
+    std::string cut = text.substr(0, n);
+    while (!cut.empty() && cut.back() == ' ') cut.pop_back();
+    if (text_size(font, px, cut + ellipsis).x <= max_w) return cut + ellipsis;
+  }
+  return std::string();
+}
+
 namespace {
 // Whole pixels keep glyphs sharp and the output independent of sub-pixel layout noise.
 void add_text(ImDrawList* dl, ImFont* font, float px, ImVec2 pos, std::uint32_t colour,
@@ -257,16 +269,7 @@ void PlotCanvas::place_plot_area(const DataBounds::Fitted& limits) {
                            ? s(st.tick_len_px) + f.tick_px + f.label_px + 2.5f * pad
                            : s(st.tick_len_px) + pad;
   const float left = left_margin_ > 0 ? left_margin_ : needed_left_margin(limits.y);
-  float legend_w = legend_width_ > 0 ? legend_width_ : needed_legend_width();
-  const float canvas_w = rect_max_.x - rect_min_.x;
-  legend_below_ = legend_width_ <= 0 && legend_w > kMaxLegendShare * canvas_w;
-  if (legend_below_) {  // ... unless the plot would keep less than 40 % of its height
-    // Columns as wide as the widest entry (a column needs no frame padding of its own).
-    legend_columns_ = std::max(1, static_cast<int>((canvas_w - pad) / (legend_w - pad)));
-    const float plot_h = (rect_max_.y - rect_min_.y) - top - bottom;
-    legend_below_ = legend_below_height() < 0.6f * plot_h;
-  }
-  if (legend_below_) legend_w = 0;
+  const float legend_w = place_legend((rect_max_.y - rect_min_.y) - top - bottom);
   const float right = pad + reserve_right_ + (legend_w > 0 ? legend_w + pad : s(24.0f));
   const float below = legend_below_height();
   map_.x = limits.x;
@@ -390,26 +393,60 @@ float PlotCanvas::legend_row_px() const {
   return std::max(style_.fonts.tick_px * 1.45f, s(22.0f));
 }
 
-float PlotCanvas::legend_below_height() const {
-  if (!legend_below_ || legend_.empty()) return 0.0f;
-  const int rows = (static_cast<int>(legend_.size()) + legend_columns_ - 1) / legend_columns_;
-  return legend_row_px() * static_cast<float>(rows) + s(style_.pad_px) * 1.2f;
+float PlotCanvas::place_legend(float plot_h) {
+  const float legend_w = legend_width_ > 0 ? legend_width_ : needed_legend_width();
+  legend_below_ = legend_width_ <= 0 && legend_w > kMaxLegendShare * (rect_max_.x - rect_min_.x);
+  if (!legend_below_) return legend_w;
+  // Columns as wide as the widest entry (a column needs no frame padding of its own).
+  lay_out_legend_below(legend_w - s(style_.pad_px), plot_h);
+  return 0.0f;
 }
 
-// The legend under the x-axis label: entries in reading order, legend_columns_ a row.
+// As many columns of column_w as the canvas holds, their rows closer where they would take more
+// than kMaxLegendBelowShare of plot_h (down to 1.1 lines of text), more and narrower columns
+// where that is not enough, and where even those are too many rows, the last slot says how many
+// entries are left out.
+void PlotCanvas::lay_out_legend_below(float column_w, float plot_h) {
+  const float pad = s(style_.pad_px), width = rect_max_.x - rect_min_.x - 2 * pad;
+  const int n = static_cast<int>(legend_.size());
+  const float max_h = std::max(0.0f, kMaxLegendBelowShare * plot_h - pad * 1.2f);
+  const float tightest = style_.fonts.tick_px * 1.1f;
+  const int max_rows = std::max(1, static_cast<int>(max_h / tightest));
+  const int narrowest = static_cast<int>(width / (s(54.0f) + 4 * style_.fonts.tick_px));
+  const int fit = std::max(1, static_cast<int>((width + pad) / column_w));
+  legend_columns_ =
+      std::min({std::max(fit, (n + max_rows - 1) / max_rows), std::max(fit, narrowest), n});
+  legend_rows_ = std::min((n + legend_columns_ - 1) / legend_columns_, max_rows);
+  legend_row_below_ =
+      std::clamp(max_h / static_cast<float>(legend_rows_), tightest, legend_row_px());
+}
+
+float PlotCanvas::legend_below_height() const {
+  if (!legend_below_ || legend_.empty()) return 0.0f;
+  return legend_row_below_ * static_cast<float>(legend_rows_) + s(style_.pad_px) * 1.2f;
+}
+
+// The legend under the x-axis label: entries in reading order, legend_columns_ a row, each text
+// shortened to its column; "+N more" in the last slot for the entries that have no room.
 void PlotCanvas::draw_legend_below() {
   const Fonts& f = style_.fonts;
-  const float pad = s(style_.pad_px), row = legend_row_px();
+  const float pad = s(style_.pad_px), row = legend_row_below_;
   const float col_w = (rect_max_.x - rect_min_.x - 2 * pad) / static_cast<float>(legend_columns_);
   const ImVec2 a(rect_min_.x + pad, rect_max_.y - legend_below_height());
-  for (std::size_t i = 0; i < legend_.size(); ++i) {
-    const float x = a.x + col_w * static_cast<float>(i % static_cast<std::size_t>(legend_columns_));
-    const float y = a.y + row * static_cast<float>(i / static_cast<std::size_t>(legend_columns_));
+  const std::size_t cols = static_cast<std::size_t>(legend_columns_);
+  const std::size_t slots = std::min(legend_.size(), cols * static_cast<std::size_t>(legend_rows_));
+  for (std::size_t i = 0; i < slots; ++i) {
+    const float x = a.x + col_w * static_cast<float>(i % cols);
+    const float y = a.y + row * static_cast<float>(i / cols);
+    const bool more = i + 1 == slots && slots < legend_.size();
     const ImVec2 sa(x, y + row * 0.15f), sb(x + s(44.0f), y + row * 0.85f);
-    draw_legend_swatch(legend_[i], sa, sb);
-    const ImVec2 sz = text_size(f.tick, f.tick_px, legend_[i].text);
-    draw_text(dl_, f.tick, f.tick_px, ImVec2(sb.x + s(10.0f), y + (row - sz.y) * 0.5f),
-              style_.text, legend_[i].text);
+    if (!more) draw_legend_swatch(legend_[i], sa, sb);
+    const std::string text =
+        more ? std::string("+").append(std::to_string(legend_.size() - i)).append(" more")
+             : fitted_text(f.tick, f.tick_px, legend_[i].text, col_w - s(54.0f) - pad);
+    const ImVec2 sz = text_size(f.tick, f.tick_px, text);
+    draw_text(dl_, f.tick, f.tick_px, ImVec2(more ? x : sb.x + s(10.0f), y + (row - sz.y) * 0.5f),
+              style_.text, text);
   }
 }
 
@@ -709,22 +746,27 @@ void PlotCanvas::colour_bar(double lo, double hi, const std::string& label) {
 void PlotCanvas::annotate(double x, double y, const std::string& text, ImVec2 offset,
                           std::uint32_t colour) {
   const Fonts& f = style_.fonts;
-  const ImVec2 sz = text_size(f.tick, f.tick_px, text);
+  // keep the label inside the plot area (shortened where the plot is narrower)
+  const std::string shown = fitted_text(f.tick, f.tick_px, text, map_.max.x - map_.min.x - 8);
+  const ImVec2 sz = text_size(f.tick, f.tick_px, shown);
   ImVec2 p = add(map_.to_pixel(x, y), ImVec2(s(offset.x), s(offset.y)));
   if (offset.y < 0) p.y -= sz.y;
   if (offset.x < 0) p.x -= sz.x;
-  // keep the label inside the plot area
-  p.x = std::clamp(p.x, map_.min.x + 4, map_.max.x - sz.x - 4);
-  p.y = std::clamp(p.y, map_.min.y + 4, map_.max.y - sz.y - 4);
+  p.x = std::max(map_.min.x + 4, std::min(p.x, map_.max.x - sz.x - 4));
+  p.y = std::max(map_.min.y + 4, std::min(p.y, map_.max.y - sz.y - 4));
   dl_->AddRectFilled(ImVec2(p.x - 4, p.y - 2), ImVec2(p.x + sz.x + 4, p.y + sz.y + 2),
                      with_alpha(style_.background, 215), s(3.0f));
-  draw_text(dl_, f.tick, f.tick_px, p, colour != 0 ? colour : style_.text, text);
+  draw_text(dl_, f.tick, f.tick_px, p, colour != 0 ? colour : style_.text, shown);
 }
 
-void PlotCanvas::corner_text(const std::vector<std::string>& lines) {
-  if (lines.empty()) return;
+// (lines shortened where the plot area is narrower than they are)
+void PlotCanvas::corner_text(const std::vector<std::string>& all_lines) {
+  if (all_lines.empty()) return;
   const Fonts& f = style_.fonts;
   const float pad = s(style_.pad_px);
+  std::vector<std::string> lines;
+  for (const auto& l : all_lines)
+    lines.push_back(fitted_text(f.tick, f.tick_px, l, map_.max.x - map_.min.x - 4 * pad));
   float w = 0;
   for (const auto& l : lines) w = std::max(w, text_size(f.tick, f.tick_px, l).x);
   const float row = f.tick_px * 1.3f;

@@ -112,8 +112,8 @@ class PlotCanvas {
   /// Forces the left margin (so stacked panels align); 0 = computed.
   void set_left_margin(float px) { left_margin_ = px; }
   /// Forces the legend column width (so stacked panels align); 0 = computed. A computed legend
-  /// wider than 30 % of the canvas is drawn below the plot area instead, in columns, when the
-  /// plot keeps at least 40 % of its height.
+  /// wider than 30 % of the canvas is drawn below the plot area instead, in columns, taking at
+  /// most 40 % of the height the plot and the legend share (docs/figures.md, "Legends").
   void set_legend_width(float px) { legend_width_ = px; }
 
   void add_legend_line(std::string text, const SeriesStyle& s);
@@ -188,11 +188,19 @@ class PlotCanvas {
   /// Nice y ticks over y in the labels' unit, returned in data units.
   std::vector<double> y_ticks_of(const Range& y, int target, double* step) const;
   bool clipping_ = false;
-  // A legend wider than kMaxLegendShare of the canvas goes below the plot, in columns.
+  // A legend wider than kMaxLegendShare of the canvas goes below the plot, in columns, and takes
+  // at most kMaxLegendBelowShare of the height of the plot and the legend together: closer rows,
+  // then more, narrower columns (their text shortened) where its rows would take more.
   static constexpr float kMaxLegendShare = 0.3f;
+  static constexpr float kMaxLegendBelowShare = 0.4f;
   bool legend_below_ = false;
-  int legend_columns_ = 1;
+  int legend_columns_ = 1, legend_rows_ = 1;  // below the plot
+  float legend_row_below_ = 0;                 // [px] the rows' spacing below the plot
   float legend_row_px() const;
+  /// [px] The legend's width beside the plot, or 0 when it goes below it (laid out for a plot
+  /// and legend `plot_h` high together).
+  float place_legend(float plot_h);
+  void lay_out_legend_below(float column_w, float plot_h);
   float legend_below_height() const;  // [px] of the legend below the plot (0 beside it)
   void draw_legend_below();
   void draw_legend_beside();
@@ -200,6 +208,9 @@ class PlotCanvas {
 
 /// Draws text with a font of the style (null = current font) at `px` size.
 ImVec2 text_size(ImFont* font, float px, const std::string& text);
+/// The text, or as much of it as fits `max_w` [px] followed by an ellipsis (nothing when not
+/// even the ellipsis fits); cut between UTF-8 characters.
+std::string fitted_text(ImFont* font, float px, const std::string& text, float max_w);
 /// [px] How far a band's edge may lie from the straight edge of the quad drawn instead of it:
 /// a band (a zone over time) sampled once a control period is mostly straight on screen, and
 /// each sample dropped saves the rasteriser two triangles. (Strokes keep their samples: the

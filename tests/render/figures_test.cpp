@@ -336,6 +336,71 @@ TEST_F(RenderTest, AShortLegendBesideThePlotKeepsEveryEntry) {
   EXPECT_EQ(entries, 4);
 }
 
+namespace {
+
+// The synthetic data with a pinned run's ghosts and an unsafe step: 12 legend entries in the
+// position-time figure, and a box of four merge lines ("A: DMDP merges: ...").
+mr::FigureData data_with_twelve_legend_entries() {
+  mr::FigureData d = mr::testing::synthetic_figure_data();
+  for (std::size_t i = 0; i < 2; ++i) {
+    mr::EgoTrack g = d.egos[i];
+    g.ghost = true;
+    g.planner = "A: " + g.planner;
+    d.egos.push_back(g);
+  }
+  d.egos[0].unsafe_t_s = {3.0};
+  d.egos[0].unsafe_l_m = {mr::testing::dmdp_l(3.0)};
+  return d;
+}
+
+// The style with its fonts and lines `k` times as large.
+mr::PlotStyle scaled(mr::PlotStyle st, float k) {
+  st.scale *= k;
+  st.fonts.tick_px *= k;
+  st.fonts.label_px *= k;
+  st.fonts.title_px *= k;
+  return st;
+}
+
+}  // namespace
+
+// A legend of many entries never takes the plot's room: in canvases the size of the GUI's
+// side-by-side panes and of presentation mode (at UI scale 1 and 1.5), the plot area keeps at
+// least 55 % of the canvas's width and 35 % of its height, and the merge box stays inside it.
+TEST_F(RenderTest, AManyEntryLegendLeavesThePlotItsShare) {
+  const mr::FigureData d = data_with_twelve_legend_entries();
+  const mr::PlotStyle base = mr::make_style(*ctx_);
+  const float unit = 1.0f / base.scale;  // the GUI's plot style at UI scale 1
+  struct Case { ImVec2 size; float k; };
+  const Case cases[] = {{{560, 500}, unit},        {{760, 560}, unit}, {{840, 780}, 1.3f * unit},
+                        {{560, 500}, 1.5f * unit}, {{940, 520}, unit}};
+  for (const Case& c : cases) {
+    const mr::PlotStyle st = scaled(base, c.k);
+    const ImVec2 lo(10, 10), hi(10 + c.size.x, 10 + c.size.y);
+    std::vector<mr::SvgText> texts;
+    mr::FigureLayout layout;
+    ctx_->render([&](ImDrawList* dl, float, float) {
+      const mr::TextRecorder rec(&texts, st.fonts.title);
+      layout = mr::plot_figure(mr::FigureKind::kPositionTime, dl, lo, hi, d, st);
+    }, 1);
+    const std::string what = std::to_string(c.size.x) + "x" + std::to_string(c.size.y) +
+                             " at scale " + std::to_string(st.scale);
+    ASSERT_EQ(layout.panels.size(), 1u);
+    const mr::AxisMap& m = layout.panels[0];
+    EXPECT_GE(m.max.x - m.min.x, 0.55f * c.size.x) << what;
+    EXPECT_GE(m.max.y - m.min.y, 0.35f * c.size.y) << what;
+    int merge_lines = 0;
+    for (const mr::SvgText& t : texts) {
+      if (t.text.find("merges:") == std::string::npos) continue;
+      ++merge_lines;
+      const float w = mr::text_size(st.fonts.tick, t.px, t.text).x;
+      EXPECT_GE(t.pos.x, m.min.x) << what << ": " << t.text;
+      EXPECT_LE(t.pos.x + w, m.max.x) << what << ": " << t.text << " is cut off";
+    }
+    EXPECT_EQ(merge_lines, 4) << what;
+  }
+}
+
 TEST(RenderUnits, NiceTicksAndLabels) {
   double step = 0;
   const auto t = mr::nice_ticks({0.0, 20.0}, 5, &step);
