@@ -81,6 +81,19 @@ bool compare(const nlohmann::json& v, const std::string& op, const std::string& 
   throw std::runtime_error("operator " + op + " needs a number, got " + v.dump());
 }
 
+// The share of its figure's width (or height) a figure's plot area takes, 0..1; null when the
+// figure was not drawn.
+nlohmann::json plot_share(const AppState& app, const std::string& name, bool width) {
+  const auto plot = app.plots.find(name);
+  const auto figure = app.items.find(name);
+  if (plot == app.plots.end() || figure == app.items.end()) return nullptr;
+  const render::AxisMap& p = plot->second;
+  const auto& f = figure->second;
+  const float whole = width ? f.max.x - f.min.x : f.max.y - f.min.y;
+  if (!(whole > 0)) return nullptr;
+  return (width ? p.max.x - p.min.x : p.max.y - p.min.y) / whole;
+}
+
 nlohmann::json state_value(const AppState& app, const std::string& key) {
   if (key == "dirty") return app.doc.dirty;
   if (key == "undo") return app.doc.undo.size();
@@ -134,6 +147,8 @@ nlohmann::json state_value(const AppState& app, const std::string& key) {
     const auto it = app.plots.find(key.substr(11));
     return it != app.plots.end() ? nlohmann::json(it->second.y.hi) : nlohmann::json();
   }
+  if (key.rfind("plot_width_share:", 0) == 0) return plot_share(app, key.substr(17), true);
+  if (key.rfind("plot_height_share:", 0) == 0) return plot_share(app, key.substr(18), false);
   if (key == "vehicles_seen") {  // the other vehicles of the DMDP run (SUMO: its flows too)
     const auto* d = app.result ? &app.result->figures : nullptr;
     if (d == nullptr) return 0;

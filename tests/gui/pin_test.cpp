@@ -166,3 +166,29 @@ TEST(GuiPin, SideBySidePanesShareTheirAxesAndOnlyTheCurrentOneEdits) {
   EXPECT_NEAR(line_x[1], pane_now.to_pixel(0, 0).x - both.min.x, 1.6);
   fs::remove_all(dir);
 }
+
+// A pinned run's ghosts make the position-time legend long (11 entries here, 12 with an unsafe
+// step of A): at 1600x900 the plot area still keeps most of its figure's width in the tab, side
+// by side (at UI scale 1 and 1.5) and in presentation mode: the legend goes below the plot, in
+// columns. (It took 70 % of a side-by-side pane's width beside the plot.)
+TEST(GuiPin, APinnedRunsLongLegendLeavesThePlotItsShare) {
+  const std::string dir = temp_dir("pinlegend");
+  auto keeps = [](const std::string& pane, const char* height) {
+    return "assert_state plot_width_share:" + pane + " >= 0.6\n"
+           "assert_state plot_height_share:" + pane + " >= " + height + "\n";
+  };
+  write_text(dir + "/t.script",
+             "open " + write_light(dir) + "\nwait_idle 300\n"
+             "click_item \"Pin as A\"\nwait 1\nset /ego/l_m 60\nwait_idle 300\nwait 2\n" +
+             keeps("figure:position", "0.45") + "click_item \"Side by side\"\nwait 3\n" +
+             keeps("figure:position:A", "0.45") + keeps("figure:position", "0.45") +
+             "ui_scale 1.5\nwait 3\n" +  // (the panes are 270 px high: title and axes take half)
+             keeps("figure:position:A", "0.3") + keeps("figure:position", "0.3") +
+             "ui_scale 1\nclick_item \"Side by side\"\nwait 2\npresentation on\nwait 3\n" +
+             keeps("presentation:position", "0.5"));
+  merge::gui::GuiOptions o = script_options(dir + "/t.script", dir + "/state");
+  o.width = 1600;
+  o.height = 900;
+  EXPECT_EQ(merge::gui::run_offscreen(o), 0);
+  fs::remove_all(dir);
+}
