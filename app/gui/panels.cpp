@@ -351,15 +351,19 @@ bool speed_limit_row(AppState& app, std::size_t i) {
   ImGui::TableNextColumn();
   ImGui::SetNextItemWidth(-1);
   double l = pts[i].l_m;
+  const ImVec2 l_cell = ImGui::GetCursorScreenPos();
   if (typed_number(app, "##l", &l, "%.1f")) pts[i].l_m = l;
   track(app, name + " l");
+  mark_error(app, name + " l", l_cell);
   if (ImGui::IsItemActivated()) app.selected_point = static_cast<int>(i);
   ImGui::TableNextColumn();
   ImGui::SetNextItemWidth(-1);
   double shown = pts[i].v_mps * speed_unit(app).factor;
+  const ImVec2 v_cell = ImGui::GetCursorScreenPos();
   if (typed_number(app, "##v", &shown, app.speeds_in_kmh ? "%.1f" : "%.2f"))
     pts[i].v_mps = std::max(0.0, shown / speed_unit(app).factor);
   track(app, name + " v");
+  mark_error(app, name + " v", v_cell);
   ImGui::TableNextColumn();
   ImGui::Text("%.2f", pts[i].v_mps);
   ImGui::TableNextColumn();

@@ -27,6 +27,8 @@ bool text_field(AppState& app, const char* name, const char* label, std::string*
                 const char* hint = nullptr);
 /// The widget named `name`, drawn in the current field scope, is the one the error is about.
 bool is_error_field(const AppState& app, const std::string& name);
+/// When it is: a red outline from `min` to the last item's corner, the reason as its tooltip.
+void mark_error(AppState& app, const std::string& name, ImVec2 min);
 /// Button + track.
 bool button(AppState& app, const char* label, ImVec2 size = ImVec2(0, 0));
 

@@ -66,7 +66,8 @@ bool typed(AppState& app, const char* id, ImGuiDataType type, T* v, const char* 
   return true;
 }
 
-// The red outline and the reason of the field named by the validation error.
+}  // namespace
+
 void mark_error(AppState& app, const std::string& name, ImVec2 min) {
   if (!is_error_field(app, name)) return;
   const ImVec2 max(ImGui::GetItemRectMax().x, ImGui::GetItemRectMax().y);
@@ -78,8 +79,6 @@ void mark_error(AppState& app, const std::string& name, ImVec2 min) {
     app.field_error.scroll_to = false;
   }
 }
-
-}  // namespace
 
 bool is_error_field(const AppState& app, const std::string& name) {
   const FieldError& e = app.field_error;

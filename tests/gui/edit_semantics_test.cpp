@@ -7,7 +7,6 @@
 
 #include <filesystem>
 
-#include "render/image.hpp"
 #include "script_fixture.hpp"
 
 namespace fs = std::filesystem;
@@ -114,16 +113,31 @@ TEST(GuiEditSemantics, ErrorNamesTheOnScreenFieldAndOutlinesIt) {
     field = app.items["Length [m]"];
   });
   ASSERT_EQ(rc, 0);
-  render::Image img;
-  std::string err;
-  ASSERT_TRUE(render::read_png(shot, &img, &err)) << err;
-  // The red outline around the field's row (the slider's rectangle, a few px outside it).
-  int red = 0;
-  const int y0 = static_cast<int>(field.min.y) - 4, y1 = static_cast<int>(field.max.y) + 4;
-  for (int y = std::max(0, y0); y <= std::min(img.height - 1, y1); ++y)
-    for (int x = std::max(0, static_cast<int>(field.min.x) - 4); x < img.width / 2; ++x)
-      if (render::colour_distance(img.at(x, y), {210, 30, 30, 255}) < 40) ++red;
-  EXPECT_GT(red, 100);
+  EXPECT_GT(red_pixels_around(shot, field), 100);  // the outline around the field's row
+  fs::remove_all(dir);
+}
+
+// The speed-limit table's cells are outlined like the other fields.
+TEST(GuiEditSemantics, ErrorInTheSpeedLimitTableOutlinesItsCell) {
+  const std::string dir = temp_dir("limiterror");
+  const std::string shot = dir + "/error.png";
+  const std::string body = "open " + write_light(dir) + "\nwait 2\n"
+                           "click_item \"tab:Speed limit\"\nwait 2\n"
+                           "click_item \"Add point\"\nwait 2\n" +
+                           type_into("point 1 l", "-5") +  // before point 0, at 0 m
+                           "key enter\nwait 2\n"
+                           "assert_state validation_error contains \"Speed limit table, point 1 l: "
+                           "positions must be strictly increasing\"\n"
+                           "assert_state error_field == \"point 1 l\"\n"
+                           "screenshot " + shot + "\n";
+  gui::AppState::Rect cell{}, other{};
+  const int rc = run_script_text(dir, body, [&](gui::AppState& app) {
+    cell = app.items["point 1 l"];
+    other = app.items["point 1 v"];
+  });
+  ASSERT_EQ(rc, 0);
+  EXPECT_GT(red_pixels_around(shot, cell), 100);
+  EXPECT_LT(red_pixels_around(shot, other), 20);  // the cell named, not the next one
   fs::remove_all(dir);
 }
 

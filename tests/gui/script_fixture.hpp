@@ -3,6 +3,7 @@
 // by the real UI offscreen (OSMesa, no DISPLAY).
 #include <stdlib.h>
 
+#include <algorithm>
 #include <fstream>
 #include <functional>
 #include <sstream>
@@ -12,6 +13,7 @@
 #include "app_state.hpp"
 #include "gui.hpp"
 #include "merge/scenario/scenario_io.hpp"
+#include "render/image.hpp"
 
 namespace merge_test {
 
@@ -79,6 +81,23 @@ inline int run_script_text(const std::string& dir, const std::string& body,
   const std::string script = dir + "/test.script";
   write_text(script, body);
   return run_script(script, dir + "/state", on_exit);
+}
+
+/// The pixels of a screenshot in the red of the error outline within 4 px of an item's
+/// rectangle (-1: the file cannot be read).
+inline int red_pixels_around(const std::string& png, const merge::gui::AppState::Rect& r) {
+  merge::render::Image img;
+  std::string err;
+  if (!merge::render::read_png(png, &img, &err)) return -1;
+  int red = 0;
+  const int x0 = std::max(0, static_cast<int>(r.min.x) - 4);
+  const int x1 = std::min(img.width - 1, static_cast<int>(r.max.x) + 4);
+  const int y0 = std::max(0, static_cast<int>(r.min.y) - 4);
+  const int y1 = std::min(img.height - 1, static_cast<int>(r.max.y) + 4);
+  for (int y = y0; y <= y1; ++y)
+    for (int x = x0; x <= x1; ++x)
+      if (merge::render::colour_distance(img.at(x, y), {210, 30, 30, 255}) < 40) ++red;
+  return red;
 }
 
 }  // namespace merge_test
