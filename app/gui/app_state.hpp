@@ -269,6 +269,8 @@ struct AppState {
   int results_accepted = 0;
   std::string validation_error;         // of doc.scenario, "" when valid
   FieldError field_error;               // the field it names, outlined in the editor
+  std::string edited_pointer;           // the field last typed into that sets others (the total
+                                        // flow: every lane's), "" none; its errors name it
 
   // Edit semantics (widgets.cpp).
   struct Typing { ImGuiID id = 0; double value = 0; };

@@ -20,7 +20,7 @@ void after_change(AppState& app) {
   } catch (const scenario::ScenarioError& e) {
     // Named as on screen ("Vehicle v2 > Speed: must be >= 0"), the pointer in brackets.
     const bool same = app.field_error.pointer == e.pointer();
-    app.field_error = field_of_pointer(app.doc.scenario, e.pointer(), e.reason());
+    app.field_error = field_of_error(app.doc.scenario, e, app.edited_pointer);
     app.field_error.scroll_to = !same;
     // A new error about another vehicle selects it, so that its outlined field is on screen.
     if (!same && app.field_error.vehicle >= 0) app.selected_vehicle = app.field_error.vehicle;

@@ -14,7 +14,7 @@ namespace {
 
 struct FieldRow {
   const char* pattern;  // a pointer, '#' standing for any index
-  const char* label;    // the widget's label as drawn
+  const char* label;    // the widget's label as drawn; '#' the index, '@' the index + 1
   const char* tab;
 };
 
@@ -71,6 +71,28 @@ constexpr FieldRow kFields[] = {
     {"/idm/delta", "Exponent delta", "Planner"},
     {"/idm/min_gap_m", "Jam distance s0 [m]", "Planner"},
     {"/idm/max_decel_mps2", "Max decel [m/s\xc2\xb2]", "Planner"},
+    {"/traffic/main_lanes", "Main lanes", "Traffic"},
+    {"/traffic/lane_flows_vph", "Total flow [veh/h]", "Traffic"},
+    {"/traffic/lane_flows_vph/0", "Lane 1 (target) [veh/h]", "Traffic"},
+    {"/traffic/lane_flows_vph/#", "Lane @ [veh/h]", "Traffic"},
+    {"/traffic/seed", "Seed", "Traffic"},
+    {"/traffic/warmup_s", "Warm-up [s]", "Traffic"},
+    {"/traffic/step_s", "SUMO step [s]", "Traffic"},
+    {"/traffic/speed/mean_mps", "Mean speed", "Traffic"},
+    {"/traffic/speed/dev_mps", "Speed dev.", "Traffic"},
+    {"/traffic/speed/min_mps", "Speed dev.", "Traffic"},  // mean - 3 dev
+    {"/traffic/speed/max_mps", "Speed dev.", "Traffic"},  // mean + 3 dev
+    {"/traffic/car_following/accel_mps2", "Accel. [m/s\xc2\xb2]", "Traffic"},
+    {"/traffic/car_following/decel_mps2", "Decel. [m/s\xc2\xb2]", "Traffic"},
+    {"/traffic/car_following/emergency_decel_mps2", "Emergency decel. [m/s\xc2\xb2]", "Traffic"},
+    {"/traffic/car_following/tau_s", "Headway tau [s]", "Traffic"},
+    {"/traffic/car_following/min_gap_m", "Min. gap [m]", "Traffic"},
+    {"/traffic/car_following/length_m", "Length [m]", "Traffic"},
+    {"/traffic/car_following/delta", "Exponent delta", "Traffic"},
+    {"/traffic/car_following/sigma", "Imperfection sigma", "Traffic"},
+    {"/traffic/cooperative/time_gap_s", "Yield time gap [s]", "Traffic"},
+    {"/traffic/cooperative/space_gap_m", "Yield space gap [m]", "Traffic"},
+    {"/traffic/cooperative/max_decel_mps2", "Yield max decel. [m/s\xc2\xb2]", "Traffic"},
 };
 
 bool is_index(const std::string& seg) {
@@ -101,8 +123,9 @@ bool match(const FieldRow& row, const std::vector<std::string>& seg, std::vector
 }
 
 std::string with_index(std::string label, const std::vector<int>& idx) {
-  const auto p = label.find('#');
-  if (p != std::string::npos && !idx.empty()) label.replace(p, 1, std::to_string(idx[0]));
+  const auto p = label.find_first_of("#@");
+  if (p != std::string::npos && !idx.empty())
+    label.replace(p, 1, std::to_string(idx[0] + (label[p] == '@' ? 1 : 0)));
   return label;
 }
 
@@ -150,6 +173,17 @@ FieldError field_of_pointer(const scenario::Scenario& s, const std::string& poin
   return f;
 }
 
+FieldError field_of_error(const scenario::Scenario& s, const scenario::ScenarioError& e,
+                          const std::string& edited) {
+  FieldError f = field_of_pointer(s, e.pointer(), e.reason());
+  if (!edited.empty() && e.pointer().rfind(edited + "/", 0) == 0 && !f.label.empty()) {
+    FieldError whole = field_of_pointer(s, edited, f.label + " " + e.reason());
+    whole.pointer = e.pointer();  // the precise field stays in brackets
+    f = whole;
+  }
+  return f;
+}
+
 namespace {
 
 // The row's pointer with each '#' replaced by every index the scenario has there.
@@ -173,6 +207,7 @@ std::vector<FieldChoice> numeric_fields(const scenario::Scenario& s) {
   const nlohmann::json j = scenario::scenario_to_json(s);
   std::vector<FieldChoice> out;
   for (const FieldRow& row : kFields) {
+    if (std::string(row.tab) == "Traffic") continue;  // SUMO's settings: not swept
     std::vector<std::string> pointers;
     expand(j, "", row.pattern, &pointers);
     for (const std::string& p : pointers) {

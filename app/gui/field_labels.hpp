@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "merge/scenario/scenario.hpp"
+#include "merge/scenario/scenario_io.hpp"
 
 namespace merge::gui {
 
@@ -24,6 +25,13 @@ struct FieldError {
 /// The field of `pointer` in s; a pointer with no widget keeps its pointer as `where`.
 FieldError field_of_pointer(const scenario::Scenario& s, const std::string& pointer,
                             const std::string& reason);
+
+/// The field of a refused scenario s. `edited`: the pointer of the field the user typed into
+/// when its value set others (the total flow sets every lane's flow); an error about one of
+/// those is named as that field, the part in the reason ("Total flow [veh/h]: Lane 1 (target)
+/// [veh/h] must be >= 0, got -50").
+FieldError field_of_error(const scenario::Scenario& s, const scenario::ScenarioError& e,
+                          const std::string& edited = "");
 
 /// A validation error as the editor shows it: "Vehicle v2 > Length [m]: must be > 0, got 0
 /// (/vehicles/1/length_m)", the pointer in brackets where the label is not the pointer itself.

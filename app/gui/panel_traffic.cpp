@@ -72,13 +72,16 @@ void flows(AppState& app, scenario::TrafficSpec& t) {
   }
   double total = t.total_flow_vph();
   const double n = static_cast<double>(std::max<std::size_t>(1, t.lane_flows_vph.size()));
-  if (num(app, "Total flow [veh/h]", &total, 0, kMaxLaneFlowVph * n, "%.0f"))
+  if (num(app, "Total flow [veh/h]", &total, 0, kMaxLaneFlowVph * n, "%.0f")) {
     std::fill(t.lane_flows_vph.begin(), t.lane_flows_vph.end(), total / n);
+    app.edited_pointer = "/traffic/lane_flows_vph";  // a lane's error is the total's
+  }
   ImGui::TextDisabled("   split equally; or one flow a lane:");
   for (std::size_t i = 0; i < t.lane_flows_vph.size(); ++i) {
     const std::string label = i == 0 ? std::string("Lane 1 (target) [veh/h]")
                                      : "Lane " + std::to_string(i + 1) + " [veh/h]";
-    num(app, label.c_str(), &t.lane_flows_vph[i], 0, kMaxLaneFlowVph, "%.0f");
+    if (num(app, label.c_str(), &t.lane_flows_vph[i], 0, kMaxLaneFlowVph, "%.0f"))
+      app.edited_pointer.clear();
   }
   radio_pair(app, "Arrivals", &t.arrivals, scenario::Arrivals::kRegular, "regular",
              scenario::Arrivals::kRandom, "random");
@@ -87,6 +90,7 @@ void flows(AppState& app, scenario::TrafficSpec& t) {
 /// The seed (typed, or the next one) and the warm-up.
 void seed_and_time(AppState& app, scenario::TrafficSpec& t) {
   const float w = ImGui::GetContentRegionAvail().x;
+  const ImVec2 start = ImGui::GetCursorScreenPos();
   ImGui::SetNextItemWidth(w * 0.40f);
   typed_integer(app, "##seed", &t.seed);
   track(app, "Seed");
@@ -94,6 +98,7 @@ void seed_and_time(AppState& app, scenario::TrafficSpec& t) {
   if (button(app, "Next seed")) t.seed = t.seed >= kMaxSeed || t.seed < 0 ? 0 : t.seed + 1;
   ImGui::SameLine();
   ImGui::TextUnformatted("Seed");
+  mark_error(app, "Seed", start);
   num(app, "Warm-up [s]", &t.warmup_s, 0, 600, "%.0f");
   num(app, "SUMO step [s]", &t.step_s, 0.01, 1, "%.2f");
 }

@@ -1,6 +1,7 @@
 // The Traffic panel, driven by a script offscreen: the paper's scenario 1 switched to SUMO by
 // clicking, its flow and seed typed, undo, the Krauss model and cooperative yielding clicked, a
-// refused value, the SUMO run and the saved block.
+// refused value, the SUMO run and the saved block; refused values named and outlined as on
+// screen.
 #include <gtest/gtest.h>
 #include <stdlib.h>
 
@@ -108,5 +109,43 @@ TEST(GuiTraffic, SwitchToSumoEditFlowAndSeedUndoRunAndSave) {
   EXPECT_DOUBLE_EQ(saved.traffic.total_flow_vph(), 1800.0);
   EXPECT_EQ(saved.traffic.car_following.model, scenario::CarFollowModel::kKrauss);
   EXPECT_TRUE(saved.traffic.cooperation.enabled);
+  fs::remove_all(dir);
+}
+
+// A refused total flow or seed names the field typed into and outlines it; the total's message
+// names the lane flow it gave too, and the pointer stays precise. (No SUMO run: the validation
+// is the same with either engine.)
+TEST(GuiTraffic, RefusedTotalFlowAndSeedNameTheFieldsTypedInto) {
+  const std::string dir = merge_test::temp_dir("traffic_errors");
+  const std::string scn = write_light_scenario1(dir), script = dir + "/errors.script";
+  const std::string flow_png = dir + "/flow.png", seed_png = dir + "/seed.png";
+  std::ofstream(script)
+      << "open " << scn << "\nwait 2\n"
+      << "click_item \"tab:Traffic\"\nwait 2\n"
+      << merge_test::type_into("Total flow [veh/h]/input", "-100") << "key enter\nwait 2\n"
+      << "assert_state validation_error == \"Total flow [veh/h]: Lane 1 (target) [veh/h] must be "
+         ">= 0, got -50 (/traffic/lane_flows_vph/0)\"\n"
+         "assert_state error_field == \"Total flow [veh/h]\"\n"
+         "screenshot " << flow_png << "\n"
+      << "key ctrl+z\nwait 1\n"
+      << merge_test::type_into("Seed", "3000000000") << "key enter\nwait 2\n"
+      << "assert_state validation_error == \"Seed: must be in [0, 2147483647], got 3000000000 "
+         "(/traffic/seed)\"\n"
+         "assert_state error_field == Seed\n"
+         "screenshot " << seed_png << "\n"
+      << "key ctrl+z\nwait 1\n"
+      << merge_test::type_into("Lane 2 [veh/h]/input", "-5") << "key enter\nwait 2\n"
+      << "assert_state validation_error == \"Lane 2 [veh/h]: must be >= 0, got -5 "
+         "(/traffic/lane_flows_vph/1)\"\n";
+  gui::AppState::Rect total{}, seed{};
+  const int rc = run_script(script, dir + "/state", [&](gui::AppState& app) {
+    total = app.items["Total flow [veh/h]"];
+    seed = app.items["Seed"];
+  });
+  ASSERT_EQ(rc, 0);
+  EXPECT_GT(merge_test::red_pixels_around(flow_png, total), 100);
+  EXPECT_LT(merge_test::red_pixels_around(flow_png, seed), 20);
+  EXPECT_GT(merge_test::red_pixels_around(seed_png, seed), 100);
+  EXPECT_LT(merge_test::red_pixels_around(seed_png, total), 20);
   fs::remove_all(dir);
 }
