@@ -24,7 +24,7 @@ void after_change(AppState& app) {
     app.field_error.scroll_to = !same;
     // A new error about another vehicle selects it, so that its outlined field is on screen.
     if (!same && app.field_error.vehicle >= 0) app.selected_vehicle = app.field_error.vehicle;
-    app.validation_error = on_screen_error(app.field_error);
+    app.validation_error = on_screen_error(app.field_error, app.speeds_in_kmh);
   }
   const int n = static_cast<int>(app.doc.scenario.vehicles.size());
   if (app.selected_vehicle >= n) app.selected_vehicle = n - 1;

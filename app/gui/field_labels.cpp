@@ -1,6 +1,7 @@
 // The table of the scenario's JSON pointers and the labels of their widgets.
 #include "field_labels.hpp"
 
+#include <cstdio>
 #include <cstdlib>
 #include <vector>
 
@@ -129,6 +130,12 @@ std::string with_index(std::string label, const std::vector<int>& idx) {
   return label;
 }
 
+std::string speed_text(double v_mps, bool kmh) {
+  char b[48];
+  std::snprintf(b, sizeof b, kmh ? "%.4g km/h" : "%.4g m/s", kmh ? v_mps * 3.6 : v_mps);
+  return b;
+}
+
 // "Vehicle v2 > Change 1 > " for the list entries of the pointer.
 std::string place(const scenario::Scenario& s, const FieldError& f) {
   std::string p;
@@ -143,8 +150,14 @@ std::string place(const scenario::Scenario& s, const FieldError& f) {
 
 }  // namespace
 
-std::string on_screen_error(const FieldError& f) {
-  std::string text = f.where + ": " + f.reason;
+std::string shown_reason(const FieldError& f, bool speeds_in_kmh) {
+  if (!f.bound) return f.reason;
+  return "must be <= " + f.bound_where + " = " + speed_text(f.bound->limit_mps, speeds_in_kmh) +
+         ", got " + speed_text(f.bound->got_mps, speeds_in_kmh);
+}
+
+std::string on_screen_error(const FieldError& f, bool speeds_in_kmh) {
+  std::string text = f.where + ": " + shown_reason(f, speeds_in_kmh);
   if (f.where != f.pointer && !f.pointer.empty()) text += " (" + f.pointer + ")";
   return text;
 }
@@ -180,6 +193,11 @@ FieldError field_of_error(const scenario::Scenario& s, const scenario::ScenarioE
     FieldError whole = field_of_pointer(s, edited, f.label + " " + e.reason());
     whole.pointer = e.pointer();  // the precise field stays in brackets
     f = whole;
+  }
+  if (e.bound()) {
+    const FieldError b = field_of_pointer(s, e.bound()->pointer, "");
+    f.bound = e.bound();
+    f.bound_where = b.tab.empty() ? b.where : b.where + " (" + b.tab + " tab)";
   }
   return f;
 }

@@ -2,6 +2,7 @@
 // The on-screen names of the scenario's fields: a validation error names a JSON pointer of the
 // file format ("/vehicles/1/v_mps"); the editor shows it as the label the user sees ("Vehicle
 // v2 > Speed"), outlines that field and scrolls it into view.
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -20,6 +21,8 @@ struct FieldError {
   int vehicle = -1;          // the vehicle it belongs to (index), -1 none
   int change = -1;           // the scripted speed change it belongs to (index), -1 none
   bool scroll_to = false;    // scroll the field into view once
+  std::optional<scenario::SpeedBound> bound;  // a speed over the limit another field sets
+  std::string bound_where;   // that field as on screen: "Speed cap (Planner tab)"
 };
 
 /// The field of `pointer` in s; a pointer with no widget keeps its pointer as `where`.
@@ -33,9 +36,13 @@ FieldError field_of_pointer(const scenario::Scenario& s, const std::string& poin
 FieldError field_of_error(const scenario::Scenario& s, const scenario::ScenarioError& e,
                           const std::string& edited = "");
 
+/// The reason in the UI's speed unit where it compares speeds ("must be <= Speed cap (Planner
+/// tab) = 126 km/h, got 150 km/h"), else the validation's own.
+std::string shown_reason(const FieldError& f, bool speeds_in_kmh);
+
 /// A validation error as the editor shows it: "Vehicle v2 > Length [m]: must be > 0, got 0
 /// (/vehicles/1/length_m)", the pointer in brackets where the label is not the pointer itself.
-std::string on_screen_error(const FieldError& f);
+std::string on_screen_error(const FieldError& f, bool speeds_in_kmh);
 
 /// A numeric field of the scenario, for sweeps.
 struct FieldChoice {

@@ -100,8 +100,12 @@ void range_and_run(AppState& app) {
   const bool running = app.sweep && !app.sweep->done();
   ImGui::BeginDisabled(sp.pointer.empty() && !running);
   if (running ? button(app, "Cancel sweep") : button(app, "Run sweep")) {
-    if (running) app.sweep->cancel();
-    else app.sweep = std::make_unique<SweepJob>(app.doc.scenario, sp);
+    if (running) {
+      app.sweep->cancel();
+    } else {
+      sp.speeds_in_kmh = app.speeds_in_kmh;  // the refused values' messages in the UI's unit
+      app.sweep = std::make_unique<SweepJob>(app.doc.scenario, sp);
+    }
   }
   ImGui::EndDisabled();
   if (!app.sweep) return;

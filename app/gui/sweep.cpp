@@ -32,12 +32,12 @@ namespace {
 
 // One variant's DMDP closed loop, planned with `planner` and `ahead` (kept from point to point: no
 // warm-up).
-SweepPoint run_variant(const scenario::Scenario& base, const std::string& pointer, double value,
+SweepPoint run_variant(const scenario::Scenario& base, const SweepSpec& spec, double value,
                        dmdp::Planner& planner, sim::PlanAhead& ahead) {
   SweepPoint pt;
   pt.value = value;
   try {
-    const scenario::Scenario s = sweep_variant(base, pointer, value);
+    const scenario::Scenario s = sweep_variant(base, spec.pointer, value);
     sim::SimOptions o;
     o.dmdp_planner = &planner;
     o.plan_ahead = &ahead;
@@ -51,7 +51,7 @@ SweepPoint run_variant(const scenario::Scenario& base, const std::string& pointe
     pt.rms_jerk_mps3 = m.rms_jerk_mps3;
     pt.min_ttc_s = m.safety.min_ttc_s;
   } catch (const scenario::ScenarioError& e) {  // named as the editor names it
-    pt.error = on_screen_error(field_of_pointer(base, e.pointer(), e.reason()));
+    pt.error = on_screen_error(field_of_error(base, e), spec.speeds_in_kmh);
   } catch (const std::exception& e) {
     pt.error = e.what();
   }
@@ -78,7 +78,7 @@ void SweepJob::run() {
   sim::PlanAhead ahead;
   for (double v : sweep_values(spec_)) {
     if (cancel_.load()) break;
-    SweepPoint pt = run_variant(base_, spec_.pointer, v, planner, ahead);
+    SweepPoint pt = run_variant(base_, spec_, v, planner, ahead);
     std::lock_guard<std::mutex> lock(mu_);
     points_.push_back(std::move(pt));
   }

@@ -19,6 +19,7 @@ struct SweepSpec {
   std::string label;        // "Vehicle v2 > Speed"
   double from = 0, to = 1;  // in the field's own unit (the format's: m, m/s, s, ...)
   int count = 5;            // values, evenly spaced, ends included (2 .. kMaxSweepPoints)
+  bool speeds_in_kmh = true;  // the unit of the speeds in the refused values' messages
 };
 inline constexpr int kMaxSweepPoints = 50;
 

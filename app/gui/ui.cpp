@@ -157,7 +157,11 @@ void menu(AppState& app) {
     track(app, "Speeds in km/h");
     if (ImGui::MenuItem("Speeds in m/s", nullptr, !app.speeds_in_kmh)) app.speeds_in_kmh = false;
     track(app, "Speeds in m/s");
-    if (was_kmh != app.speeds_in_kmh) save_preferences(app);  // kept for the next start
+    if (was_kmh != app.speeds_in_kmh) {
+      save_preferences(app);  // kept for the next start
+      if (!app.validation_error.empty())  // its speeds in the new unit
+        app.validation_error = on_screen_error(app.field_error, app.speeds_in_kmh);
+    }
     float s = app.ui_scale;
     ImGui::SetNextItemWidth(140);
     ImGui::SliderFloat("UI scale", &s, 0.75f, 2.5f, "%.2f");

@@ -73,7 +73,8 @@ void mark_error(AppState& app, const std::string& name, ImVec2 min) {
   const ImVec2 max(ImGui::GetItemRectMax().x, ImGui::GetItemRectMax().y);
   ImGui::GetWindowDrawList()->AddRect(ImVec2(min.x - 2, min.y - 2), ImVec2(max.x + 2, max.y + 2),
                                       IM_COL32(210, 30, 30, 255), 3.0f, 0, 2.0f * app.ui_scale);
-  if (ImGui::IsMouseHoveringRect(min, max)) ImGui::SetTooltip("%s", app.field_error.reason.c_str());
+  if (ImGui::IsMouseHoveringRect(min, max))
+    ImGui::SetTooltip("%s", shown_reason(app.field_error, app.speeds_in_kmh).c_str());
   if (app.field_error.scroll_to) {
     ImGui::SetScrollHereY(0.5f);
     app.field_error.scroll_to = false;

@@ -141,6 +141,22 @@ TEST(GuiEditSemantics, ErrorInTheSpeedLimitTableOutlinesItsCell) {
   fs::remove_all(dir);
 }
 
+// The ego above the planner's speed cap: the cap by its label, both speeds in the UI's unit.
+TEST(GuiEditSemantics, SpeedCapErrorInTheUisSpeedUnit) {
+  const std::string dir = temp_dir("caperror");
+  const std::string body = "open " + write_light(dir) + "\nwait 2\n" +
+                           type_into("Ego speed/input", "150") + "key enter\nwait 2\n"
+                           "assert_state validation_error == \"Ego speed: must be <= Speed cap "
+                           "(Planner tab) = 126 km/h, got 150 km/h (/ego/v_mps)\"\n"
+                           "assert_state error_field == \"Ego speed\"\n"
+                           "click_item menu:View\nwait 2\n"
+                           "click_item \"Speeds in m/s\"\nwait 2\n"
+                           "assert_state validation_error == \"Ego speed: must be <= Speed cap "
+                           "(Planner tab) = 35 m/s, got 41.67 m/s (/ego/v_mps)\"\n";
+  EXPECT_EQ(run_script_text(dir, body), 0);
+  fs::remove_all(dir);
+}
+
 TEST(GuiEditSemantics, StatusBarTellsTheLastEditNotAnEarlierUndo) {
   const std::string dir = temp_dir("status");
   const std::string body = "open " + write_light(dir) + "\nwait 2\n"

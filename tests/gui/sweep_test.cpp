@@ -86,3 +86,23 @@ TEST(GuiSweep, ARefusedVariantNamesTheFieldAsOnScreen) {
   EXPECT_NE(pts[1].error.find("27.78 m/s (100.008 km/h), got 30 m/s (108 km/h"), std::string::npos) << pts[1].error;
   EXPECT_NE(pts[1].error.find("(/ego/v_mps)"), std::string::npos) << pts[1].error;
 }
+
+// A variant above the planner's speed cap names the cap by its label and tells both speeds in
+// the UI's unit (the light scenario's ego starts at 20 m/s).
+TEST(GuiSweep, ARefusedVariantTellsTheSpeedCapInTheUisUnit) {
+  gui::SweepSpec sp;
+  sp.pointer = "/planner/lattice/v_cap_mps";
+  sp.from = 10;
+  sp.to = 15;
+  sp.count = 2;
+  for (const bool kmh : {true, false}) {
+    sp.speeds_in_kmh = kmh;
+    gui::SweepJob job(light_scenario(), sp);
+    for (int i = 0; i < 600 && !job.done(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    ASSERT_TRUE(job.done());
+    const std::vector<gui::SweepPoint> pts = job.points();
+    ASSERT_EQ(pts.size(), 2u);
+    EXPECT_EQ(pts[0].error, kmh ? "Ego speed: must be <= Speed cap (Planner tab) = 36 km/h, got 72 km/h (/ego/v_mps)"
+                                : "Ego speed: must be <= Speed cap (Planner tab) = 10 m/s, got 20 m/s (/ego/v_mps)");
+  }
+}

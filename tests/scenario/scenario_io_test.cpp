@@ -146,10 +146,32 @@ TEST(ScenarioIo, ValidationErrorsNameFilePointerAndReason) {
   expect_error(j, "/sim/duration_s", "> 0");
   j = base();
   j["ego"]["v_mps"] = 50;
-  expect_error(j, "/ego/v_mps", "v_cap");
+  expect_error(j, "/ego/v_mps", "must be <= planner v_cap_mps = 35 m/s (126 km/h), got 50 m/s (180 km/h)");
   j = base();
   j["road"]["merge_by_m"] = 10000;
   expect_error(j, "/road/merge_by_m", "merge_start_m");
+}
+
+TEST(ScenarioIo, EgoAboveTheSpeedCapNamesTheCapAndBothSpeeds) {
+  json j = base();
+  j["ego"]["v_mps"] = 50;
+  try {
+    scenario::scenario_from_json(j, "test.json");
+    FAIL() << "accepted an ego above the planner's speed cap";
+  } catch (const scenario::ScenarioError& e) {
+    ASSERT_TRUE(e.bound().has_value()) << e.what();
+    EXPECT_EQ(e.bound()->pointer, "/planner/lattice/v_cap_mps");
+    EXPECT_EQ(e.bound()->limit_mps, 35.0);
+    EXPECT_EQ(e.bound()->got_mps, 50.0);
+  }
+  j = base();
+  j["ego"]["length_m"] = 0;  // other refusals name no speed bound
+  try {
+    scenario::scenario_from_json(j, "test.json");
+    FAIL() << "accepted a zero length";
+  } catch (const scenario::ScenarioError& e) {
+    EXPECT_FALSE(e.bound().has_value()) << e.what();
+  }
 }
 
 TEST(ScenarioIo, FileErrors) {

@@ -21,12 +21,14 @@ namespace merge::scenario {
 
 using nlohmann::json;
 
-ScenarioError::ScenarioError(std::string file, std::string pointer, std::string reason)
+ScenarioError::ScenarioError(std::string file, std::string pointer, std::string reason,
+                             std::optional<SpeedBound> bound)
     : std::runtime_error(file + ": " + (pointer.empty() ? std::string("/") : pointer) + ": " +
                          reason),
       file_(std::move(file)),
       pointer_(std::move(pointer)),
-      reason_(std::move(reason)) {}
+      reason_(std::move(reason)),
+      bound_(std::move(bound)) {}
 
 namespace {
 
@@ -225,8 +227,11 @@ void check_ego(const Checker& c, const Ego& ego, const dmdp::LatticeParams& latt
                     {"a_mps2", Rule::kFinite, ego.a_mps2},
                     {"length_m", Rule::kPositive, ego.length_m}});
   if (ego.v_mps > lattice.v_cap_mps)
-    c.fail("/ego/v_mps", "must be <= planner v_cap_mps = " + fmt(lattice.v_cap_mps) + ", got " +
-                             fmt(ego.v_mps));
+    throw ScenarioError(c.file, "/ego/v_mps",
+                        "must be <= planner v_cap_mps = " + fmt(lattice.v_cap_mps) + " m/s (" +
+                            fmt(lattice.v_cap_mps * 3.6) + " km/h), got " + fmt(ego.v_mps) +
+                            " m/s (" + fmt(ego.v_mps * 3.6) + " km/h)",
+                        SpeedBound{"/planner/lattice/v_cap_mps", lattice.v_cap_mps, ego.v_mps});
   if (std::abs(ego.a_mps2) > lattice.a_max_mps2)
     c.fail("/ego/a_mps2", "|a| must be <= planner a_max_mps2 = " + fmt(lattice.a_max_mps2) +
                               ", got " + fmt(ego.a_mps2));

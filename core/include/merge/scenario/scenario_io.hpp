@@ -14,16 +14,26 @@
 
 namespace merge::scenario {
 
+/// A speed above the one another field allows: that field and both speeds, so that an editor
+/// can tell them in the unit it shows (the reason gives m/s and km/h).
+struct SpeedBound {
+  std::string pointer;  // the field that sets the limit ("/planner/lattice/v_cap_mps")
+  double limit_mps = 0, got_mps = 0;
+};
+
 /// A refused scenario: the JSON pointer of the offending field and why.
 class ScenarioError : public std::runtime_error {
  public:
-  ScenarioError(std::string file, std::string pointer, std::string reason);
+  ScenarioError(std::string file, std::string pointer, std::string reason,
+                std::optional<SpeedBound> bound = std::nullopt);
   const std::string& file() const { return file_; }
   const std::string& pointer() const { return pointer_; }  // "" for the whole document
   const std::string& reason() const { return reason_; }
+  const std::optional<SpeedBound>& bound() const { return bound_; }  // a speed over a limit
 
  private:
   std::string file_, pointer_, reason_;
+  std::optional<SpeedBound> bound_;
 };
 
 /// Parses and validates a scenario from JSON. `file` only names the source in errors.
