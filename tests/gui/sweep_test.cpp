@@ -17,6 +17,26 @@ namespace fs = std::filesystem;
 using namespace merge;
 using namespace merge_test;
 
+namespace {
+
+/// The points of two values, from..to, of the light scenario's field at `pointer`, once both
+/// are finished (within 2 min).
+std::vector<gui::SweepPoint> two_points(const std::string& pointer, double from, double to,
+                                        bool kmh = true) {
+  gui::SweepSpec sp;
+  sp.pointer = pointer;
+  sp.from = from;
+  sp.to = to;
+  sp.count = 2;
+  sp.speeds_in_kmh = kmh;
+  gui::SweepJob job(light_scenario(), sp);
+  for (int i = 0; i < 1200 && !job.done(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  EXPECT_TRUE(job.done());
+  return job.points();
+}
+
+}  // namespace
+
 TEST(GuiSweep, ValuesAreEvenlySpacedEndsIncluded) {
   gui::SweepSpec sp;
   sp.from = 10;
@@ -70,15 +90,7 @@ TEST(GuiSweep, SweepInTheGuiMatchesRunsOfTheVariantsAndOpensOne) {
 // A variant the format refuses is named as the editor names the field, with the units: the
 // light scenario's ego at 30 m/s starts above the 100 km/h limit.
 TEST(GuiSweep, ARefusedVariantNamesTheFieldAsOnScreen) {
-  gui::SweepSpec sp;
-  sp.pointer = "/ego/v_mps";
-  sp.from = 20;
-  sp.to = 30;
-  sp.count = 2;
-  gui::SweepJob job(light_scenario(), sp);
-  for (int i = 0; i < 1200 && !job.done(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  ASSERT_TRUE(job.done());
-  const std::vector<gui::SweepPoint> pts = job.points();
+  const std::vector<gui::SweepPoint> pts = two_points("/ego/v_mps", 20, 30);
   ASSERT_EQ(pts.size(), 2u);
   EXPECT_EQ(pts[0].error, "");
   EXPECT_EQ(pts[1].error.rfind("Ego speed: must be <= the speed limit", 0), 0u) << pts[1].error;
@@ -90,17 +102,8 @@ TEST(GuiSweep, ARefusedVariantNamesTheFieldAsOnScreen) {
 // A variant above the planner's speed cap names the cap by its label and tells both speeds in
 // the UI's unit (the light scenario's ego starts at 20 m/s).
 TEST(GuiSweep, ARefusedVariantTellsTheSpeedCapInTheUisUnit) {
-  gui::SweepSpec sp;
-  sp.pointer = "/planner/lattice/v_cap_mps";
-  sp.from = 10;
-  sp.to = 15;
-  sp.count = 2;
   for (const bool kmh : {true, false}) {
-    sp.speeds_in_kmh = kmh;
-    gui::SweepJob job(light_scenario(), sp);
-    for (int i = 0; i < 600 && !job.done(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(100));
-    ASSERT_TRUE(job.done());
-    const std::vector<gui::SweepPoint> pts = job.points();
+    const std::vector<gui::SweepPoint> pts = two_points("/planner/lattice/v_cap_mps", 10, 15, kmh);
     ASSERT_EQ(pts.size(), 2u);
     EXPECT_EQ(pts[0].error, kmh ? "Ego speed: must be <= Speed cap (Planner tab) = 36 km/h, got 72 km/h (/ego/v_mps)"
                                 : "Ego speed: must be <= Speed cap (Planner tab) = 10 m/s, got 20 m/s (/ego/v_mps)");
