@@ -107,6 +107,7 @@ void range_and_run(AppState& app) {
     if (running) {
       app.sweep->cancel();
     } else {
+      sp.speeds_in_kmh = app.speeds_in_kmh;  // the refused values' messages in the UI's unit
       app.sweep = std::make_unique<SweepJob>(app.doc.scenario, sp);
       app.sweep_checked_generation = ~std::uint64_t{0};
     }
