@@ -57,7 +57,7 @@ void pin_figures(AppState& app, const render::FigureData& d, const std::string& 
 void pin_result(AppState& app) {
   const render::FigureData* d = ui::figures(app);
   if (d == nullptr) return;
-  pin_figures(app, *d, "the current result");
+  pin_figures(app, *d, "the pinned result");  // the current one until the next edit
   app.status = "Pinned the current result as A";
 }
 
