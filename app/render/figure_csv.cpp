@@ -31,9 +31,14 @@ void series(std::string& out, const std::string& name, const std::vector<double>
 
 std::string ego_name(const EgoTrack& e) { return "ego (" + e.planner + ")"; }
 
+// The position or the velocity over time; the velocity figure also draws the speed limit at the
+// first ego's position (plot_velocity_time.cpp), under the name its legend gives it.
 void time_series(std::string& out, const FigureData& d, bool position) {
   for (const auto& e : d.egos) series(out, ego_name(e), e.t_s, position ? e.l_m : e.v_mps);
   for (const auto& v : d.vehicles) series(out, v.name, v.t_s, position ? v.l_m : v.v_mps);
+  if (!position && !d.egos.empty())
+    series(out, "v_max at the ego (" + d.egos.front().planner + ")", d.egos.front().t_s,
+           d.egos.front().v_max_mps);
 }
 
 void speed_over_position(std::string& out, const FigureData& d) {

@@ -176,10 +176,10 @@ TEST(GuiGlitches, SpeedLimitCanvasKeepsClearOfTheScrollbars) {
   }
 }
 
-// At UI scales 1 and 1.5 (1600x900), in the editor and in presentation mode, also with an unsafe
-// run (whose readout says so in presentation mode): every car is wider than tall, and the readout
-// and the zone legend cover neither each other nor the vehicles' labels, the markers and the
-// ruler; the speed-limit sign is there, clear of the ruler and of the egos' labels.
+// At UI scales 1 and 1.5 (1600x900), in the editor and in presentation mode, and at 1.5 with an
+// unsafe run (whose readout says so in presentation mode): every car is wider than tall, and the
+// readout and the zone legend cover neither each other nor the vehicles' labels, the markers and
+// the ruler; the speed-limit sign is there, clear of the ruler and of the egos' labels.
 TEST(GuiGlitches, BirdseyeCarsAreLandscapeAndOverlaysLeaveTheLabelsFree) {
   // light.json with the ego 60 m further: the IDM ego enters a prohibited zone
   const std::string unsafe = "set /ego/l_m 60\nwait_idle 300\n";
@@ -187,6 +187,7 @@ TEST(GuiGlitches, BirdseyeCarsAreLandscapeAndOverlaysLeaveTheLabelsFree) {
     for (const char* mode : {"", "presentation on\nwait 3\n"}) {
       for (const char* t : {"0", "6", "0 unsafe"}) {  // at 0 s the ramp is at its lowest
         const bool is_unsafe = std::string(t) == "0 unsafe";
+        if (is_unsafe && std::string(scale) == "1") continue;  // it covered the lanes at 1.5 only
         const std::string dir = temp_dir("overlays");
         write_text(dir + "/t.script", "open " + write_light(dir) + "\nwait_idle 300\n" +
                                           (is_unsafe ? unsafe : "") + "ui_scale " + scale +

@@ -48,6 +48,21 @@ TEST(FigureCsv, PositionFigureListsEverySampleOnceWithItsUnits) {
   EXPECT_EQ(r[5], "\"v1: lead, fast\",1,72");
 }
 
+// The velocity figure draws the speed limit at the first ego's position: its CSV has it too,
+// under the legend's name.
+TEST(FigureCsv, VelocityFigureListsTheSpeedLimitAtTheEgo) {
+  mr::FigureData d = two_tracks();
+  d.egos[0].v_max_mps = {27.5, 27.5, 25};
+  const auto r = rows(mr::figure_csv(mr::FigureKind::kVelocityTime, d));
+  ASSERT_EQ(r.size(), 1u + 3u + 2u + 3u);
+  EXPECT_EQ(r[0], "series,t_s,v_mps");
+  EXPECT_EQ(r[1], "ego (DMDP),0,20");
+  EXPECT_EQ(r[6], "v_max at the ego (DMDP),0,27.5");
+  EXPECT_EQ(r[8], "v_max at the ego (DMDP),1,25");
+  // without a speed limit in the data, no such rows
+  EXPECT_EQ(rows(mr::figure_csv(mr::FigureKind::kVelocityTime, two_tracks())).size(), 1u + 3u + 2u);
+}
+
 TEST(FigureCsv, CalcTimeAndEmptyFigures) {
   const auto r = rows(mr::figure_csv(mr::FigureKind::kCalcTime, two_tracks()));
   ASSERT_EQ(r.size(), 3u);
