@@ -46,10 +46,8 @@ struct ShownUnit {
   std::string unit;  // " [km/h]", for axis labels and headings
   // A file value as a quantity in text: "36 km/h".
   std::string quantity(double file_value) const {
-    std::string plain = unit;
-    plain.erase(std::remove_if(plain.begin(), plain.end(), [](char ch) { return ch == '[' || ch == ']'; }),
-                plain.end());
-    return fmt("%.4g", file_value * factor) + plain;
+    const std::string plain = unit_of_label(unit);
+    return fmt("%.4g", file_value * factor) + (plain.empty() ? "" : " " + plain);
   }
 };
 ShownUnit shown_unit(const AppState& app, const std::string& pointer) {

@@ -19,7 +19,7 @@ std::string lower(std::string s) {
   return s;
 }
 
-// The spellings of a unit a user may type, the canonical one first.
+// Whether `typed` spells `unit` (any case; "kmh", "kph" for km/h, "mps" for m/s, "m/s^2" for m/s²).
 bool is_spelling_of(const std::string& typed, const std::string& unit) {
   const std::string t = lower(typed);
   if (t == lower(unit)) return true;

@@ -30,10 +30,6 @@ std::string visible(const char* label) {
   return p == std::string::npos ? s : s.substr(0, p);
 }
 
-std::string trimmed_copy(const std::string& s) {
-  const auto b = s.find_first_not_of(' ');
-  return b == std::string::npos ? "" : s.substr(b, s.find_last_not_of(' ') - b + 1);
-}
 
 
 // The widths of a row: slider, typed field (the label takes the remaining 40 %).
@@ -88,7 +84,7 @@ bool typed_decimal(AppState& app, const char* id, double* v, const char* f, cons
   if (!ImGui::IsItemDeactivatedAfterEdit() || buf == shown) return false;
   const TypedNumber r = read_typed_number(buf, unit);
   if (!r.ok) {
-    app.status = name + ": " + r.why + "; kept " + trimmed_copy(shown);
+    app.status = name + ": " + r.why + "; kept " + shown;
     return false;
   }
   if (r.value == *v) return false;
