@@ -156,6 +156,7 @@ EgoTrack ego_track(const scenario::Scenario& s, const sim::Run& run) {
   }
   const sim::Metrics m = sim::compute_metrics(run, s);
   e.safety_note = safety_note(m);
+  e.caution_note = caution_text(m);
   e.outcome = outcome_text(m, run);
   return e;
 }
@@ -292,6 +293,24 @@ bool fill_value_map(const scenario::Scenario& s, const sim::StepRecord& step, Fi
 }
 
 }  // namespace
+
+std::string caution_text(const sim::Metrics& m) {
+  const auto& q = m.safety;
+  std::vector<std::string> parts;
+  if (q.prohibited_steps_after_merge > 0)
+    parts.push_back(std::to_string(q.prohibited_steps_after_merge) + " step" +
+                    (q.prohibited_steps_after_merge == 1 ? "" : "s") +
+                    " in a prohibited zone after the merge");
+  if (q.min_rss_margin_front_m < 0)
+    parts.push_back("closer to the leader than its RSS distance, by " +
+                    num(-q.min_rss_margin_front_m, 1) + " m");
+  if (q.min_rss_margin_rear_m < 0)
+    parts.push_back("the follower closer than its RSS distance, by " +
+                    num(-q.min_rss_margin_rear_m, 1) + " m");
+  std::string t;
+  for (const std::string& p : parts) t += (t.empty() ? "" : "; ") + p;
+  return t;
+}
 
 std::string outcome_text(const sim::Metrics& m, const sim::Run& run) {
   std::string t = m.merged ? "merged at " + num(m.merge_time_s, 1) + " s, " +

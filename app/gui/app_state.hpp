@@ -333,6 +333,7 @@ struct AppState {
   int frame = 0;
   float frame_dt = 1.0f / 60.0f;
   ImVec2 banner_px{0, 0};  // [px] the outcome banner's width and the tallest it was at that width
+  std::map<std::string, std::string> banner_text;  // each planner's banner line, as last drawn
   std::string script_mark;      // set by the script command `mark` (bench --gui reads it)
 
   // Export and screenshots (filled by the platform after rendering a frame).

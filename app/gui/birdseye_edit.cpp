@@ -73,8 +73,10 @@ void edit_birdseye(AppState& app, bool hovered, bool active) {
     const int k = vehicle_index(app.draft, car_at(app, io.MousePos));
     if (k < 0) return;
     double& v = app.draft.vehicles[static_cast<std::size_t>(k)].v_mps;
-    const double f = speed_unit(app).factor;  // a wheel step is one unit of the UI's speed unit
-    v = std::max(0.0, std::round(v * f + io.MouseWheel) / f);
+    // A notch is one unit of the UI's speed unit, added to the speed as it is (80.4 km/h becomes
+    // 81.4, not 81), kept to 1e-9 of the unit so that notches up and down come back to it.
+    const double f = speed_unit(app).factor;
+    v = std::max(0.0, std::round((v * f + io.MouseWheel) * 1e9) / 1e9 / f);
     app.selected_vehicle = k;
     app.edit_note = "Speed of " + app.draft.vehicles[static_cast<std::size_t>(k)].id;
   }

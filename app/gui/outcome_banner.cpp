@@ -1,5 +1,5 @@
 // The outcome at a glance, above the figures: one line per planner (merged where and when with
-// its gaps, or why not; fallbacks; safety flags), and the reason in full when nothing could be
+// its gaps, or why not; fallbacks; safety flags; cautions after the merge), and the reason in full when nothing could be
 // planned (an invalid field, a refused lattice, a failed run).
 #include <imgui.h>
 
@@ -24,12 +24,15 @@ void planner_line(AppState& app, const render::EgoTrack& e, std::uint32_t colour
   ImGui::Dummy(ImVec2(h * 0.8f, h));
   ImGui::SameLine(0, 0);
   const bool unsafe = !e.safety_note.empty();
-  const bool merged = e.merged;
-  if (unsafe || !merged) ImGui::PushStyleColor(ImGuiCol_Text, unsafe ? kError : kWarn);
+  const bool caution = !e.caution_note.empty();
+  const bool coloured = unsafe || caution || !e.merged;
+  if (coloured) ImGui::PushStyleColor(ImGuiCol_Text, unsafe ? kError : kWarn);
   std::string text = e.planner + (previous ? " (previous edit): " : ": ") + e.outcome;
   if (unsafe) text += "; UNSAFE: " + e.safety_note;
+  if (caution) text += "; caution: " + e.caution_note;
   ImGui::TextWrapped("%s", text.c_str());
-  if (unsafe || !merged) ImGui::PopStyleColor();
+  if (coloured) ImGui::PopStyleColor();
+  app.banner_text[e.planner] = text;
   track(app, "outcome:" + e.planner);
 }
 

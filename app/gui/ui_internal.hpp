@@ -58,6 +58,8 @@ bool edit_vehicle_figure(AppState& app, const render::FigureData& d, const rende
                          render::FigureView& view, bool pressed, bool active, TrackQuantity q);
 /// The index in the draft of the listed vehicle `id` ("" or not listed: -1, e.g. SUMO's traffic).
 int vehicle_index(const scenario::Scenario& s, const std::string& id);
+/// The number on a speed-limit sign: whole km/h, or one decimal where the limit is not whole.
+std::string speed_sign_text(double v_kmh);
 /// ys(t), linear between the samples of the sorted ts, clamped at the ends; NaN when empty.
 double interp(const std::vector<double>& ts, const std::vector<double>& ys, double t);
 void playback_bar(AppState& app);

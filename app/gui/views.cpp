@@ -839,11 +839,13 @@ void draw_overlays(AppState& app, const RoadFrame& f, const Overlays& o) {
 }
 
 // The speed limit of the ramp: a sign (km/h) below the ramp at each point of the profile, right
-// of the point's line, or left of it where it would cover one of the `labels`; each recorded as
-// "birdseye:sign:<point>".
+// of the point's line, or left of it where it would cover one of the `labels`; a sign that would
+// cover the one before it (points a few metres apart: a step in the limit) goes right of it,
+// and is left out where that is beyond the view. Each recorded as "birdseye:sign:<point>".
 void draw_speed_limit_signs(AppState& app, const RoadFrame& f,
                             const std::vector<dmdp::SpeedLimitPoint>& pts, const std::vector<Box>& labels) {
   const float r = f.sign_r();
+  float previous_right = -FLT_MAX;  // the right edge of the last sign drawn
   for (std::size_t i = 0; i < pts.size(); ++i) {
     const dmdp::SpeedLimitPoint& p = pts[i];
     if (p.l_m < f.x0_m || p.l_m > f.x0_m + f.span_m || p.l_m > f.lane_end_m) continue;
@@ -859,11 +861,15 @@ void draw_speed_limit_signs(AppState& app, const RoadFrame& f,
     };
     const ImVec2 left(c.x - 2 * rr, c.y);
     if (covers_a_label(c) && !covers_a_label(left) && left.x - rr >= f.a.x) c = left;
+    const float gap = 2 * f.sc;
+    if (c.x - rr < previous_right + gap) c.x = previous_right + gap + rr;
+    if (c.x + rr > f.X(f.x0_m + f.span_m)) continue;
+    previous_right = c.x + rr;
     record_rect(app, "birdseye:sign:" + std::to_string(i), ImVec2(c.x - rr, c.y - rr), ImVec2(c.x + rr, c.y + rr));
     f.dl->AddCircleFilled(c, rr, IM_COL32(255, 255, 255, 255));
     f.dl->AddCircle(c, rr, IM_COL32(200, 20, 20, 255), 0, 2.5f * f.sc * rr / r);
-    char buf[16];
-    std::snprintf(buf, sizeof buf, "%.0f", p.v_mps * kKmh);
+    const std::string text = speed_sign_text(p.v_mps * kKmh);
+    const char* buf = text.c_str();
     // the number inside the red ring (three digits would touch it at the ring's own scale)
     float px = f.fpx * rr / r;
     ImVec2 ts = f.font->CalcTextSizeA(px, FLT_MAX, 0.0f, buf);
@@ -912,6 +918,15 @@ const PlanOutcome* birdseye_outcome(AppState& app) {
 }
 
 }  // namespace
+
+// A sign's number: whole km/h, or one decimal where the limit is not whole (86.5, not "86").
+std::string speed_sign_text(double v_kmh) {
+  char buf[16];
+  const double tenths = std::round(v_kmh * 10);
+  if (std::fmod(tenths, 10.0) == 0.0) std::snprintf(buf, sizeof buf, "%.0f", tenths / 10);
+  else std::snprintf(buf, sizeof buf, "%.1f", tenths / 10);
+  return buf;
+}
 
 void draw_birdseye(AppState& app, ImDrawList* dl, ImVec2 a, ImVec2 b, bool large) {
   dl->AddRectFilled(a, b, IM_COL32(196, 214, 178, 255));  // grass

@@ -1,4 +1,5 @@
-// The figures of the paper's scenario 1, from the real simulator, rendered with DISPLAY unset.
+// The figures of the paper's scenario 1, from the real simulator, rendered with DISPLAY unset;
+// the outcome and caution texts of the runs.
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -8,6 +9,7 @@
 
 #include "analysis/figure_data_builder.hpp"
 #include "merge/scenario/scenario_io.hpp"
+#include "merge/sim/metrics.hpp"
 #include "render/render.hpp"
 
 namespace mr = merge::render;
@@ -92,4 +94,47 @@ TEST(OutcomeText, CountsEachKindOfStepApart) {
   m.end_reason = "standstill";
   m.unverified_steps = 3;
   EXPECT_EQ(merge::analysis::outcome_text(m, run), "no merge: stood still; 3 unverified steps");
+}
+
+// After the merge, what is short of the merge rule's distances without being unsafe is named,
+// each with its own figure; nothing when the run kept them (or did not merge: NaN margins).
+TEST(CautionText, NamesEachShortfallAfterTheMerge) {
+  merge::sim::Metrics m;
+  EXPECT_EQ(merge::analysis::caution_text(m), "");  // no merge: the margins are NaN
+  m.safety.min_rss_margin_front_m = 4.8;
+  m.safety.min_rss_margin_rear_m = 0.0;
+  EXPECT_EQ(merge::analysis::caution_text(m), "");  // exactly the RSS distance is kept
+  m.safety.min_rss_margin_rear_m = -3.24;
+  EXPECT_EQ(merge::analysis::caution_text(m), "the follower closer than its RSS distance, by 3.2 m");
+  m.safety.min_rss_margin_front_m = -0.06;
+  m.safety.prohibited_steps_after_merge = 1;
+  EXPECT_EQ(merge::analysis::caution_text(m),
+            "1 step in a prohibited zone after the merge; closer to the leader than its RSS distance, "
+            "by 0.1 m; the follower closer than its RSS distance, by 3.2 m");
+}
+
+// A fast follower (28 m/s from 150 m behind, the ego's target-lane limit 27.78 m/s): the IDM
+// baseline merges ahead of it and the follower comes within its RSS distance, which is no
+// collision and no prohibited zone: safe by the metrics, but its track says so. The DMDP run
+// lets it pass and merges behind it.
+TEST(CautionText, TheIdmRunAheadOfAFastFollowerIsFlagged) {
+  merge::scenario::Scenario s = merge::scenario::load_scenario(
+      std::filesystem::path(MERGE_SOURCE_DIR) / "scenarios/paper_scenario1.json");
+  ASSERT_EQ(s.vehicles.size(), 2u);
+  s.vehicles[1].l_m = -150;
+  s.vehicles[1].v_mps = 28;
+  merge::analysis::FigureOptions fo;
+  fo.value_map = false;
+  std::vector<merge::sim::Run> runs;
+  const mr::FigureData d = merge::analysis::simulate_figure_data(s, fo, &runs);
+  ASSERT_EQ(d.egos.size(), 2u);
+  for (std::size_t i = 0; i < 2; ++i) {
+    const merge::sim::Metrics m = merge::sim::compute_metrics(runs[i], s);
+    ASSERT_TRUE(m.merged) << d.egos[i].planner;
+    EXPECT_FALSE(m.safety.unsafe) << d.egos[i].planner;
+    EXPECT_EQ(d.egos[i].caution_note.empty(), !(m.safety.min_rss_margin_rear_m < 0)) << d.egos[i].planner;
+  }
+  EXPECT_EQ(d.egos[0].caution_note, "") << d.egos[0].planner;
+  EXPECT_NE(d.egos[1].caution_note.find("the follower closer than its RSS distance"), std::string::npos)
+      << d.egos[1].planner << ": " << d.egos[1].caution_note;
 }

@@ -39,8 +39,9 @@ TEST(GuiBirdseyeEdit, ClickSelectsAndDragMovesOneUndoStep) {
 TEST(GuiBirdseyeEdit, CtrlWheelChangesTheSpeedInTheUisUnit) {
   const std::string dir = temp_dir("birdwheel");
   // light.json: v3 at 80 km/h (22.22 m/s). Two notches up in km/h: 82 km/h; then in m/s (the
-  // View menu's unit), one notch down from 22.78 m/s: 22 m/s (whole
-  // m/s). A wheel without Ctrl changes nothing of the vehicle.
+  // View menu's unit), one notch down from 22.78 m/s: 21.78 m/s (one unit off the speed as it
+  // was, not snapped to whole m/s), and one up again: 22.78 m/s. A wheel without Ctrl changes
+  // nothing of the vehicle.
   const std::string body = "open " + write_light(dir) + "\nwait_idle 300\n"
                            "scroll_item car:v3 1 ctrl\nwait 2\nscroll_item car:v3 1 ctrl\nwait 2\n"
                            "assert_state selected_vehicle == 2\n"
@@ -49,7 +50,9 @@ TEST(GuiBirdseyeEdit, CtrlWheelChangesTheSpeedInTheUisUnit) {
                            "assert_model /vehicles/2/v_mps ~ 22.7777778 1e-6\n"
                            "click_item menu:View\nwait 2\nclick_item \"Speeds in m/s\"\nwait 2\n"
                            "scroll_item car:v3 -1 ctrl\nwait 2\n"
-                           "assert_model /vehicles/2/v_mps ~ 22 1e-9\n";
+                           "assert_model /vehicles/2/v_mps ~ 21.7777778 1e-6\n"
+                           "scroll_item car:v3 1 ctrl\nwait 2\n"
+                           "assert_model /vehicles/2/v_mps ~ 22.7777778 1e-6\n";
   EXPECT_EQ(run_script_text(dir, body), 0);
   fs::remove_all(dir);
 }

@@ -2,7 +2,8 @@
 // the value map's readout gives V under the cursor, saving keeps the file's layout, the figures'
 // speeds follow the UI's unit, the file list is opaque, the speed-limit canvas keeps clear of
 // the scrollbars, cars are landscape, the bird's-eye overlays leave the road's labels free at
-// every UI scale, and the figures hold still while an edit's results stream in.
+// every UI scale, the signs of a step in the speed limit sit side by side, and the figures hold
+// still while an edit's results stream in.
 #include <gtest/gtest.h>
 #include <imgui_internal.h>
 
@@ -10,6 +11,7 @@
 
 #include "render/image.hpp"
 #include "script_fixture.hpp"
+#include "ui_internal.hpp"
 
 namespace fs = std::filesystem;
 using namespace merge_test;
@@ -294,3 +296,56 @@ TEST_P(GuiHoldStill, TheFiguresHoldStillWhileAnEditsResultsStreamIn) {
 }
 
 INSTANTIATE_TEST_SUITE_P(GuiGlitches, GuiHoldStill, ::testing::Values(false, true));
+
+// A step in the ramp's limit is two points close together: each sign shows its own number
+// (the second one covered the first), side by side, and a limit that is not whole keeps its
+// decimal (86.5 km/h was signed "86").
+TEST(GuiGlitches, TheSignsOfAStepInTheLimitSitSideBySide) {
+  EXPECT_EQ(merge::gui::ui::speed_sign_text(80.0), "80");
+  EXPECT_EQ(merge::gui::ui::speed_sign_text(86.5), "86.5");
+  EXPECT_EQ(merge::gui::ui::speed_sign_text(24.0277777 * 3.6), "86.5");
+  EXPECT_EQ(merge::gui::ui::speed_sign_text(79.96), "80");
+  const std::string dir = temp_dir("signs");
+  merge::scenario::Scenario s = light_scenario();
+  s.speed_limit.points = {{0.0, 27.78}, {60.0, 27.78}, {60.5, 86.5 / 3.6}};
+  merge::scenario::save_scenario(s, dir + "/step.json");
+  std::map<std::string, Rect> r;
+  ASSERT_EQ(run_script_text(dir, "open " + dir + "/step.json\nwait_idle 300\nwait 2\n",
+                            [&](merge::gui::AppState& app) {
+                              for (const auto& [k, v] : app.items)
+                                if (k.rfind("birdseye:sign:", 0) == 0 && v.frame == app.frame) r[k] = v;
+                            }),
+            0);
+  ASSERT_EQ(r.size(), 3u) << "every point's sign is drawn";
+  for (const auto& [a, ra] : r)
+    for (const auto& [b, rb] : r)
+      if (a < b) {
+        EXPECT_FALSE(overlap(ra, rb)) << a << " covers " << b;
+      }
+  EXPECT_LT(r["birdseye:sign:1"].max.x, r["birdseye:sign:2"].min.x);  // in the profile's order
+  fs::remove_all(dir);
+}
+
+// The banner tells a run that kept clear of every prohibited zone but let the follower come
+// within its RSS distance after the merge (the IDM baseline ahead of a fast follower): in the
+// warning colour, with the shortfall; the DMDP run, which kept the distance, says nothing of it.
+TEST(GuiGlitches, TheBannerTellsAFollowerWithinItsRssDistance) {
+  const std::string dir = temp_dir("caution");
+  merge::scenario::Scenario s =
+      merge::scenario::load_scenario(std::string(MERGE_SOURCE_DIR) + "/scenarios/paper_scenario1.json");
+  s.vehicles.at(1).l_m = -150;
+  s.vehicles.at(1).v_mps = 28;
+  merge::scenario::save_scenario(s, dir + "/fast.json");
+  std::map<std::string, std::string> banner;
+  ASSERT_EQ(run_script_text(dir, "open " + dir + "/fast.json\nwait_idle 300\nwait 2\n",
+                            [&](merge::gui::AppState& app) { banner = app.banner_text; }),
+            0);
+  ASSERT_EQ(banner.size(), 2u);
+  for (const auto& [planner, text] : banner) {
+    const bool idm = planner.find("IDM") != std::string::npos;
+    EXPECT_EQ(text.find("UNSAFE"), std::string::npos) << text;
+    EXPECT_EQ(text.find("caution: the follower closer than its RSS distance, by ") != std::string::npos, idm)
+        << text;
+  }
+  fs::remove_all(dir);
+}
