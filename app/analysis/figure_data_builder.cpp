@@ -302,11 +302,9 @@ std::string caution_text(const sim::Metrics& m) {
                     (q.prohibited_steps_after_merge == 1 ? "" : "s") +
                     " in a prohibited zone after the merge");
   if (q.min_rss_margin_front_m < 0)
-    parts.push_back("closer to the leader than its RSS distance, by " +
-                    num(-q.min_rss_margin_front_m, 1) + " m");
+    parts.push_back("leader within its RSS distance (" + num(-q.min_rss_margin_front_m, 1) + " m short)");
   if (q.min_rss_margin_rear_m < 0)
-    parts.push_back("the follower closer than its RSS distance, by " +
-                    num(-q.min_rss_margin_rear_m, 1) + " m");
+    parts.push_back("follower within its RSS distance (" + num(-q.min_rss_margin_rear_m, 1) + " m short)");
   std::string t;
   for (const std::string& p : parts) t += (t.empty() ? "" : "; ") + p;
   return t;

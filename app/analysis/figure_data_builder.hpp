@@ -39,7 +39,7 @@ std::string outcome_text(const sim::Metrics& m, const sim::Run& run);
 /// What a run did after the merge that is not unsafe (docs/safety.md) but short of what the
 /// merge rule asked at the merge: "" when nothing, else "; "-separated: steps inside a
 /// prohibited zone (too close, no contact), a gap to the leader or from the follower below its
-/// RSS distance ("the follower closer than its RSS distance, by 3.2 m").
+/// RSS distance ("follower within its RSS distance (3.2 m short)").
 std::string caution_text(const sim::Metrics& m);
 
 /// Runs the scenario's planner pair (study::scenario_planner_pair: its DMDP planner, then IDM)

@@ -197,7 +197,9 @@ FieldError field_of_error(const scenario::Scenario& s, const scenario::ScenarioE
   if (e.bound()) {
     const FieldError b = field_of_pointer(s, e.bound()->pointer, "");
     f.bound = e.bound();
-    f.bound_where = b.tab.empty() ? b.where : b.where + " (" + b.tab + " tab)";
+    f.bound_where = !e.bound()->limit_name.empty() ? e.bound()->limit_name
+                    : b.tab.empty()                 ? b.where
+                                                    : b.where + " (" + b.tab + " tab)";
   }
   return f;
 }

@@ -58,7 +58,7 @@ ShownUnit shown_unit(const AppState& app, const std::string& pointer) {
 }
 
 // The field to sweep, from a list of every numeric field; choosing one proposes its value
-// -/+ 50 % as the range.
+// -/+ 50 % as the range, within what the scenario accepts (proposed_range).
 void field_choice(AppState& app, const std::vector<FieldChoice>& fields) {
   SweepSpec& sp = app.sweep_spec;
   ImGui::TextUnformatted(sp.pointer.empty() ? "Field: choose one below" : ("Field: " + sp.label).c_str());
@@ -70,10 +70,9 @@ void field_choice(AppState& app, const std::vector<FieldChoice>& fields) {
     if (!chosen) continue;
     sp.pointer = f.pointer;
     sp.label = f.where;
-    const nlohmann::json j = scenario::scenario_to_json(app.doc.scenario);
-    const double v = j[nlohmann::json::json_pointer(sp.pointer)].get<double>();
-    sp.from = v == 0 ? -1.0 : v * 0.5;
-    sp.to = v == 0 ? 1.0 : v * 1.5;
+    const SweepRange r = proposed_range(app.doc.scenario, sp.pointer);
+    sp.from = r.from;
+    sp.to = r.to;
   }
   ImGui::EndListBox();
 }

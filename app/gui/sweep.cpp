@@ -28,6 +28,40 @@ scenario::Scenario sweep_variant(const scenario::Scenario& base, const std::stri
   return scenario::scenario_from_json(j, "sweep");
 }
 
+namespace {
+
+bool accepted(const scenario::Scenario& base, const std::string& pointer, double value) {
+  try {
+    sweep_variant(base, pointer, value);
+    return true;
+  } catch (const scenario::ScenarioError&) {
+    return false;
+  }
+}
+
+// `end` if the scenario accepts it, else the accepted value nearest to it between `value` (which
+// the scenario has) and `end`, by bisection.
+double nearest_accepted(const scenario::Scenario& base, const std::string& pointer, double value,
+                        double end) {
+  if (accepted(base, pointer, end)) return end;
+  double good = value, bad = end;
+  while (std::abs(bad - good) > 1e-6 * std::abs(end - value)) {
+    const double mid = 0.5 * (good + bad);
+    (accepted(base, pointer, mid) ? good : bad) = mid;
+  }
+  return good;
+}
+
+}  // namespace
+
+SweepRange proposed_range(const scenario::Scenario& base, const std::string& pointer) {
+  const nlohmann::json j = scenario::scenario_to_json(base);
+  const double v = j[nlohmann::json::json_pointer(pointer)].get<double>();
+  const double lo = v == 0 ? -1.0 : v - 0.5 * std::abs(v);
+  const double hi = v == 0 ? 1.0 : v + 0.5 * std::abs(v);
+  return {nearest_accepted(base, pointer, v, lo), nearest_accepted(base, pointer, v, hi)};
+}
+
 bool is_variant_of(const scenario::Scenario& s, const scenario::Scenario& base,
                    const std::string& pointer) {
   nlohmann::json js = scenario::scenario_to_json(s);

@@ -41,6 +41,15 @@ std::vector<double> sweep_values(const SweepSpec& spec);
 scenario::Scenario sweep_variant(const scenario::Scenario& base, const std::string& pointer,
                                  double value);
 
+/// The range a sweep of the field at `pointer` proposes: its value -/+ 50 % (-1 to 1 where it is
+/// 0), each end brought in towards the value, to 1e-6 of the distance, as far as the scenario
+/// refuses it (an ego speed above the limit at its position, a merge start beyond merge-by), so
+/// that every value proposed is a scenario that runs. `from` <= `to`.
+struct SweepRange {
+  double from = 0, to = 0;
+};
+SweepRange proposed_range(const scenario::Scenario& base, const std::string& pointer);
+
 /// Whether `s` is `base` but for the field at `pointer` (the base itself, or one of its variants).
 bool is_variant_of(const scenario::Scenario& s, const scenario::Scenario& base,
                    const std::string& pointer);

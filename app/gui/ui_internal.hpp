@@ -97,6 +97,7 @@ const render::FigureData* figures(const AppState& app);
 /// The badge of figures older or less than the current edit ("" when current and complete).
 std::string stale_badge(const AppState& app);
 void spinner(float radius, std::uint32_t colour);
+/// printf of one number; a number that rounds to zero loses its sign ("0.00", not "-0.00").
 std::string fmt(const char* f, double v);
 
 }  // namespace merge::gui::ui

@@ -117,7 +117,15 @@ bool is_error_field(const AppState& app, const std::string& name) {
 std::string fmt(const char* f, double v) {
   char b[64];
   std::snprintf(b, sizeof b, f, v);
-  return b;
+  std::string out = b;
+  // A value that rounds to zero is printed without its sign ("a = 0.00", not "-0.00").
+  for (std::size_t i = out.find('-'); i != std::string::npos; i = out.find('-', i + 1)) {
+    std::size_t e = i + 1;
+    while (e < out.size() && (out[e] == '0' || out[e] == '.')) ++e;
+    const bool digits_follow = e < out.size() && out[e] >= '1' && out[e] <= '9';
+    if (e > i + 1 && out[i + 1] == '0' && !digits_follow) out.erase(i, 1);
+  }
+  return out;
 }
 
 bool num(AppState& app, const char* label, double* v, double lo, double hi, const char* f,

@@ -105,12 +105,12 @@ TEST(CautionText, NamesEachShortfallAfterTheMerge) {
   m.safety.min_rss_margin_rear_m = 0.0;
   EXPECT_EQ(merge::analysis::caution_text(m), "");  // exactly the RSS distance is kept
   m.safety.min_rss_margin_rear_m = -3.24;
-  EXPECT_EQ(merge::analysis::caution_text(m), "the follower closer than its RSS distance, by 3.2 m");
+  EXPECT_EQ(merge::analysis::caution_text(m), "follower within its RSS distance (3.2 m short)");
   m.safety.min_rss_margin_front_m = -0.06;
   m.safety.prohibited_steps_after_merge = 1;
   EXPECT_EQ(merge::analysis::caution_text(m),
-            "1 step in a prohibited zone after the merge; closer to the leader than its RSS distance, "
-            "by 0.1 m; the follower closer than its RSS distance, by 3.2 m");
+            "1 step in a prohibited zone after the merge; leader within its RSS distance (0.1 m "
+            "short); follower within its RSS distance (3.2 m short)");
 }
 
 // A fast follower (28 m/s from 150 m behind, the ego's target-lane limit 27.78 m/s): the IDM
@@ -135,6 +135,6 @@ TEST(CautionText, TheIdmRunAheadOfAFastFollowerIsFlagged) {
     EXPECT_EQ(d.egos[i].caution_note.empty(), !(m.safety.min_rss_margin_rear_m < 0)) << d.egos[i].planner;
   }
   EXPECT_EQ(d.egos[0].caution_note, "") << d.egos[0].planner;
-  EXPECT_NE(d.egos[1].caution_note.find("the follower closer than its RSS distance"), std::string::npos)
+  EXPECT_NE(d.egos[1].caution_note.find("follower within its RSS distance ("), std::string::npos)
       << d.egos[1].planner << ": " << d.egos[1].caution_note;
 }

@@ -344,7 +344,7 @@ TEST(GuiGlitches, TheBannerTellsAFollowerWithinItsRssDistance) {
   for (const auto& [planner, text] : banner) {
     const bool idm = planner.find("IDM") != std::string::npos;
     EXPECT_EQ(text.find("UNSAFE"), std::string::npos) << text;
-    EXPECT_EQ(text.find("caution: the follower closer than its RSS distance, by ") != std::string::npos, idm)
+    EXPECT_EQ(text.find("caution: follower within its RSS distance (") != std::string::npos, idm)
         << text;
   }
   fs::remove_all(dir);

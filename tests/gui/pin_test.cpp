@@ -201,8 +201,10 @@ TEST(GuiPin, APinnedRunsLongLegendLeavesThePlotItsShare) {
              "click_item \"Pin as A\"\nwait 1\nset /ego/l_m 60\nwait_idle 300\nwait 2\n" +
              keeps("figure:position", "0.45") + "click_item \"Side by side\"\nwait 3\n" +
              keeps("figure:position:A", "0.45") + keeps("figure:position", "0.45") +
-             "ui_scale 1.5\nwait 3\n" +  // (the panes are 270 px high: title and axes take half)
-             keeps("figure:position:A", "0.3") + keeps("figure:position", "0.3") +
+             // (the panes are some 250 px high under the banner's three lines at UI scale 1.5:
+             // title and axes take half of it)
+             "ui_scale 1.5\nwait 3\n" +
+             keeps("figure:position:A", "0.27") + keeps("figure:position", "0.27") +
              "ui_scale 1\nclick_item \"Side by side\"\nwait 2\npresentation on\nwait 3\n" +
              keeps("presentation:position", "0.5"));
   merge::gui::GuiOptions o = script_options(dir + "/t.script", dir + "/state");

@@ -116,14 +116,16 @@ TEST(GuiSweep, AnEditedScenarioMarksTheSweepStaleAndAClickOpensThePlottedVariant
 
 // A variant the format refuses is named as the editor names the field, with the units: the
 // light scenario's ego at 30 m/s starts above the 100 km/h limit.
+// A variant above the ramp's limit at the ego names the field as on screen and tells both speeds
+// in the UI's unit (the file's limit is 27.78 m/s, 100.008 km/h).
 TEST(GuiSweep, ARefusedVariantNamesTheFieldAsOnScreen) {
-  const std::vector<gui::SweepPoint> pts = two_points("/ego/v_mps", 20, 30);
-  ASSERT_EQ(pts.size(), 2u);
-  EXPECT_EQ(pts[0].error, "");
-  EXPECT_EQ(pts[1].error.rfind("Ego speed: must be <= the speed limit", 0), 0u) << pts[1].error;
-  // the file's limit is 27.78 m/s: 100.008 km/h
-  EXPECT_NE(pts[1].error.find("27.78 m/s (100.008 km/h), got 30 m/s (108 km/h"), std::string::npos) << pts[1].error;
-  EXPECT_NE(pts[1].error.find("(/ego/v_mps)"), std::string::npos) << pts[1].error;
+  for (const bool kmh : {true, false}) {
+    const std::vector<gui::SweepPoint> pts = two_points("/ego/v_mps", 20, 30, kmh);
+    ASSERT_EQ(pts.size(), 2u);
+    EXPECT_EQ(pts[0].error, "");
+    EXPECT_EQ(pts[1].error, std::string("Ego speed: must be <= the speed limit at the ego's position, v_max(0 m) = ") +
+                                (kmh ? "100 km/h, got 108 km/h" : "27.78 m/s, got 30 m/s") + " (/ego/v_mps)");
+  }
 }
 
 // A variant above the planner's speed cap names the cap by its label and tells both speeds in
@@ -134,5 +136,33 @@ TEST(GuiSweep, ARefusedVariantTellsTheSpeedCapInTheUisUnit) {
     ASSERT_EQ(pts.size(), 2u);
     EXPECT_EQ(pts[0].error, kmh ? "Ego speed: must be <= Speed cap (Planner tab) = 36 km/h, got 72 km/h (/ego/v_mps)"
                                 : "Ego speed: must be <= Speed cap (Planner tab) = 10 m/s, got 20 m/s (/ego/v_mps)");
+  }
+}
+
+// Choosing a field proposes its value -/+ 50 %, but only values the scenario accepts: the ego
+// speed of paper scenario 1 (80 km/h) up to the ramp's limit at the ego (100 km/h, 27.78 m/s),
+// not 120 km/h, which the sweep then refused; the merge start (200 m) up to merge-by (250 m); a
+// negative field keeps from <= to. Every value of a sweep over the range is a valid scenario.
+TEST(GuiSweep, TheProposedRangeHoldsOnlyValuesTheScenarioAccepts) {
+  const scenario::Scenario s = scenario::load_scenario(kSource + "/scenarios/paper_scenario1.json");
+  ASSERT_DOUBLE_EQ(s.speed_limit.at(s.ego.l_m), 27.78);
+  ASSERT_DOUBLE_EQ(s.road.merge_by_m, 250.0);
+  const gui::SweepRange speed = gui::proposed_range(s, "/ego/v_mps");
+  EXPECT_NEAR(speed.from, s.ego.v_mps / 2, 1e-12);  // 40 km/h is valid: kept as proposed
+  EXPECT_NEAR(speed.to, 27.78, 1e-4);
+  const gui::SweepRange start = gui::proposed_range(s, "/road/merge_start_m");
+  EXPECT_NEAR(start.from, 100.0, 1e-12);
+  EXPECT_NEAR(start.to, 250.0, 1e-3);
+  const gui::SweepRange rear = gui::proposed_range(s, "/vehicles/0/zones/cr_m");
+  EXPECT_LT(rear.from, rear.to);
+  EXPECT_NEAR(rear.from, 1.5 * s.vehicles[0].zones.offsets.cr_m, 1e-12);
+  for (const auto& [pointer, r] : {std::pair{"/ego/v_mps", speed}, std::pair{"/road/merge_start_m", start},
+                                   std::pair{"/vehicles/0/zones/cr_m", rear}}) {
+    gui::SweepSpec sp;
+    sp.pointer = pointer;
+    sp.from = r.from;
+    sp.to = r.to;
+    sp.count = 9;
+    for (double v : gui::sweep_values(sp)) EXPECT_NO_THROW(gui::sweep_variant(s, pointer, v)) << pointer << " = " << v;
   }
 }

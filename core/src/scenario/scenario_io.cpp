@@ -231,7 +231,7 @@ void check_ego(const Checker& c, const Ego& ego, const dmdp::LatticeParams& latt
                         "must be <= planner v_cap_mps = " + fmt(lattice.v_cap_mps) + " m/s (" +
                             fmt(lattice.v_cap_mps * 3.6) + " km/h), got " + fmt(ego.v_mps) +
                             " m/s (" + fmt(ego.v_mps * 3.6) + " km/h)",
-                        SpeedBound{"/planner/lattice/v_cap_mps", lattice.v_cap_mps, ego.v_mps});
+                        SpeedBound{"/planner/lattice/v_cap_mps", lattice.v_cap_mps, ego.v_mps, ""});
   if (std::abs(ego.a_mps2) > lattice.a_max_mps2)
     c.fail("/ego/a_mps2", "|a| must be <= planner a_max_mps2 = " + fmt(lattice.a_max_mps2) +
                               ", got " + fmt(ego.a_mps2));
@@ -242,11 +242,14 @@ void check_ego(const Checker& c, const Ego& ego, const dmdp::LatticeParams& latt
 // the model and refused here, with the limit it breaks.
 void check_start_within_limit(const Checker& c, const Ego& ego, const dmdp::SpeedLimit& limit) {
   const double v_max = limit.at(ego.l_m);
-  if (ego.v_mps > v_max * (1 + 1e-12))
-    c.fail("/ego/v_mps", "must be <= the speed limit at the ego's position, v_max(" + fmt(ego.l_m) +
-                             " m) = " + fmt(v_max) + " m/s (" + fmt(v_max * 3.6) + " km/h), got " +
-                             fmt(ego.v_mps) + " m/s (" + fmt(ego.v_mps * 3.6) +
-                             " km/h; a start above the limit is a prohibited state)");
+  if (ego.v_mps > v_max * (1 + 1e-12)) {
+    const std::string name = "the speed limit at the ego's position, v_max(" + fmt(ego.l_m) + " m)";
+    throw ScenarioError(c.file, "/ego/v_mps",
+                        "must be <= " + name + " = " + fmt(v_max) + " m/s (" + fmt(v_max * 3.6) +
+                            " km/h), got " + fmt(ego.v_mps) + " m/s (" + fmt(ego.v_mps * 3.6) +
+                            " km/h; a start above the limit is a prohibited state)",
+                        SpeedBound{"/speed_limit", v_max, ego.v_mps, name});
+  }
 }
 
 // Inside the merge section the ego runs beside the target lane: a vehicle whose body overlaps the

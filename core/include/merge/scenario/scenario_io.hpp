@@ -17,8 +17,10 @@ namespace merge::scenario {
 /// A speed above the one another field allows: that field and both speeds, so that an editor
 /// can tell them in the unit it shows (the reason gives m/s and km/h).
 struct SpeedBound {
-  std::string pointer;  // the field that sets the limit ("/planner/lattice/v_cap_mps")
+  std::string pointer;  // the field that sets the limit ("/planner/lattice/v_cap_mps", "/speed_limit")
   double limit_mps = 0, got_mps = 0;
+  std::string limit_name;  // "" where `pointer` names it, else what the limit is ("the speed
+                           // limit at the ego's position, v_max(0 m)")
 };
 
 /// A refused scenario: the JSON pointer of the offending field and why.
