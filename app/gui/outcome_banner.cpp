@@ -1,6 +1,6 @@
 // The outcome at a glance, above the figures: one line per planner (merged where and when with
-// its gaps, or why not; fallbacks; safety flags; cautions after the merge), and the reason in full when nothing could be
-// planned (an invalid field, a refused lattice, a failed run).
+// its gaps, or why not; fallbacks; safety flags; cautions after the merge), and the reason in
+// full when nothing could be planned (an invalid field, a refused lattice, a failed run).
 #include <imgui.h>
 
 #include <algorithm>
@@ -48,6 +48,7 @@ void outcome_banner(AppState& app) {
     ImGui::PopStyleColor();
     track(app, "outcome:error");
   }
+  app.banner_text.clear();
   const render::FigureData* d = figures(app);
   if (d == nullptr) return;
   // As tall whatever it says (a line a planner, some wrapped), so that the figures below do not
