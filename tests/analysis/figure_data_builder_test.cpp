@@ -123,6 +123,7 @@ TEST(CautionText, TheIdmRunAheadOfAFastFollowerIsFlagged) {
   ASSERT_EQ(s.vehicles.size(), 2u);
   s.vehicles[1].l_m = -150;
   s.vehicles[1].v_mps = 28;
+  s.planner.lattice.horizon_steps = 10;  // 5 s: a quarter of the plans' cost, the same outcomes
   merge::analysis::FigureOptions fo;
   fo.value_map = false;
   std::vector<merge::sim::Run> runs;

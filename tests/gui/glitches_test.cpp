@@ -335,6 +335,7 @@ TEST(GuiGlitches, TheBannerTellsAFollowerWithinItsRssDistance) {
       merge::scenario::load_scenario(std::string(MERGE_SOURCE_DIR) + "/scenarios/paper_scenario1.json");
   s.vehicles.at(1).l_m = -150;
   s.vehicles.at(1).v_mps = 28;
+  s.planner.lattice.horizon_steps = 10;  // 5 s: cheaper plans, the same outcomes
   merge::scenario::save_scenario(s, dir + "/fast.json");
   std::map<std::string, std::string> banner;
   ASSERT_EQ(run_script_text(dir, "open " + dir + "/fast.json\nwait_idle 300\nwait 2\n",
