@@ -74,8 +74,13 @@ void apply_constant_slices(const ConstantSlice* slices, int count, double* __res
 // best[c] = max(0, max over slices of ra*W[base+c] + gamma*V[base+c]) for c in [0, n), and
 // garbage in best[n .. n + kBlock). Blocks of kBlock cells keep their running maximum in a
 // register (an Eigen fixed-size array: one AVX-512 or two AVX2 registers) across all actions.
-// A block that meets a slice is computed whole: its reads reach at most kBlock - 1 cells past the
-// successor row's ends, into the zero padding, where Q = 0 changes no maximum (Q >= 0).
+// With AVX-512 every slice is taken in every block, its loads masked to the block's cells in
+// [c0, c1]: a masked-off lane reads nothing (it cannot fault, whatever its address) and gives
+// Q = +0, which changes no maximum (Q >= 0), as a skipped slice does. A branch per block and
+// slice instead, taken or not as the slices' ends fall in the row, cost more than the loads
+// it saves. Otherwise a block that meets a slice is computed whole and the others are
+// skipped: its reads reach at most kBlock - 1 cells past the successor row's ends, into the
+// zero padding, where Q = 0 changes no maximum.
 // The maximum of a set does not depend on the order it is taken in, so this equals the plain
 // action-by-action loop bit for bit.
 void row_best(const ActionSlice* slices, int count, const double* W, const double* V,
@@ -85,18 +90,22 @@ void row_best(const ActionSlice* slices, int count, const double* W, const doubl
   static_assert(kBlock == 8, "one AVX-512 register per block");
   const __m512d g = _mm512_set1_pd(gamma);
   const __m512d zero = _mm512_setzero_pd();
+  const __m512i lane = _mm512_set_epi64(7, 6, 5, 4, 3, 2, 1, 0);
   for (std::int64_t b0 = 0; b0 < n; b0 += kBlock) {
     __m512d acc = zero;
+    const __m512i cell = _mm512_add_epi64(_mm512_set1_epi64(b0), lane);
     for (int a = 0; a < count; ++a) {
       const ActionSlice& s = slices[a];
-      if (b0 > s.c1 || b0 + kBlock - 1 < s.c0) continue;  // no successor stored: Q = 0
-      const __m512d v = _mm512_loadu_pd(V + s.base + b0);
+      // the block's cells in [c0, c1]; loads of the others are masked off (and cannot fault)
+      const __mmask8 in = _mm512_cmp_epi64_mask(cell, _mm512_set1_epi64(s.c0), _MM_CMPINT_NLT) &
+                          _mm512_cmp_epi64_mask(cell, _mm512_set1_epi64(s.c1), _MM_CMPINT_LE);
+      const __m512d v = _mm512_maskz_loadu_pd(in, V + s.base + b0);
       __m512d w;
       if (s.att == nullptr) {
-        w = _mm512_loadu_pd(W + s.base + b0);
+        w = _mm512_maskz_loadu_pd(in, W + s.base + b0);
       } else {  // W = V > 0 ? att * rs : 0, as finish_row would have stored it
         const __mmask8 positive = _mm512_cmp_pd_mask(v, zero, _CMP_GT_OQ);
-        w = _mm512_maskz_mul_pd(positive, _mm512_loadu_pd(s.att + b0), _mm512_set1_pd(s.rs));
+        w = _mm512_maskz_mul_pd(positive, _mm512_maskz_loadu_pd(in, s.att + b0), _mm512_set1_pd(s.rs));
       }
       const __m512d q = _mm512_add_pd(_mm512_mul_pd(_mm512_set1_pd(s.ra), w), _mm512_mul_pd(g, v));
       acc = _mm512_max_pd(q, acc);  // acc if equal: the same value either way
@@ -402,7 +411,6 @@ struct RowActions {
   ActionSlice slices[2 * kMaxJerkLevels + 1];
   ConstantSlice constants[2 * kMaxJerkLevels + 1];
   int count_slices = 0, count_constants = 0;
-  bool none() const { return count_slices == 0 && count_constants == 0; }
 };
 
 // The sweep of layer L (time index k) from its successor layer N (nullptr when k = n_t).
@@ -433,8 +441,7 @@ struct LayerSweep {
     }
     if (!terminal) {
       RowActions actions;
-      gather_actions(row, actions, w.pairs);
-      if (actions.none()) {  // Q = 0 for every action and cell
+      if (!gather_actions(row, actions, w.pairs)) {  // Q = 0 for every action and cell
         set_zero_row(L, r);
         return;
       }
@@ -448,14 +455,18 @@ struct LayerSweep {
   // The available actions of a row below n_t are those whose successor row lies in N's grid:
   // the forward pass bounded it by the allowed accelerations and speeds (reachable_set). Keeps
   // those that reach cells of nonzero value, adds the row's state-action pairs to `pairs`, and
-  // marks the row not uniform unless each action gives one Q to all of its cells.
-  void gather_actions(RowInProgress& row, RowActions& a, std::int64_t& pairs) const {
+  // marks the row not uniform unless each action gives one Q to all of its cells. Returns
+  // false if it keeps none. The counts are kept in registers and tested there: tested from
+  // RowActions, GCC read the two 4-byte counts with one 8-byte load, which cannot be forwarded
+  // from the two stores and waits until they reach the cache.
+  bool gather_actions(RowInProgress& row, RowActions& a, std::int64_t& pairs) const {
     const int n_j = ctx.quanta.n_j;
     const double gamma = ctx.params.gamma;
     const int g = row.g;
     const std::int64_t v = row.v, n = row.n;
     bool uniform = row.uniform;
     double uniform_best = row.uniform_best;
+    int count_slices = 0, count_constants = 0;
     const std::int64_t v2_0 = v + 2 * std::int64_t{g};  // successor speed for ij = 0
     const int ij_lo = static_cast<int>(std::max<std::int64_t>({-n_j, N->g_min - g, N->v_min - v2_0}));
     const int ij_hi = static_cast<int>(std::min<std::int64_t>({n_j, N->g_max - g, N->v_max - v2_0}));
@@ -478,7 +489,7 @@ struct LayerSweep {
         const double q = ra * rv2.uniform_w + gamma * rv2.uniform_v;
         if (c0 == 0 && c1 == n - 1) uniform_best = uniform_best > q ? uniform_best : q;
         else uniform = false;
-        a.constants[a.count_constants++] = {c0, c1, q};
+        a.constants[count_constants++] = {c0, c1, q};
       } else {
         uniform = false;
         // successor of cell c (relative) at r2->offset + c + d, its table entry (thinned)
@@ -486,11 +497,14 @@ struct LayerSweep {
         const double* att = rv2.rs >= 0.0
                                 ? N->att_padded.data() + kPad + (d + r2->lo - N->tab_min_cell)
                                 : nullptr;
-        a.slices[a.count_slices++] = {c0, c1, r2->offset + d, ra, att, rv2.rs};
+        a.slices[count_slices++] = {c0, c1, r2->offset + d, ra, att, rv2.rs};
       }
     }
     row.uniform = uniform;
     row.uniform_best = uniform_best;
+    a.count_slices = count_slices;
+    a.count_constants = count_constants;
+    return count_slices + count_constants > 0;
   }
 
   // Zero cells: best = 0 outside the hull [h0, h1] of the actions' slices, so V = 0 there. Sets
