@@ -152,7 +152,7 @@ void set_up_figure(PlotCanvas& c, FigureKind kind, const FigureData& d, const Pl
                    const std::string& x_label, const std::string& y_label) {
   set_title_and_labels(c, kind, d, x_label, y_label);
   for (std::size_t i = 0; i < d.egos.size(); ++i)
-    c.add_legend_line("ego (" + d.egos[i].planner + ")", ego_style(st, d, i));
+    c.add_legend_line(ego_series_name(d.egos[i]), ego_style(st, d, i));
 }
 
 bool later_run(const VehicleTrack& v) { return v.run > 0; }

@@ -29,28 +29,26 @@ void series(std::string& out, const std::string& name, const std::vector<double>
       out += field(name) + "," + num(xs[i]) + "," + num(ys[i]) + "\n";
 }
 
-std::string ego_name(const EgoTrack& e) { return "ego (" + e.planner + ")"; }
-
 // The position or the velocity over time; the velocity figure also draws the speed limit at the
 // first ego's position (plot_velocity_time.cpp), under the name its legend gives it.
 void time_series(std::string& out, const FigureData& d, bool position) {
-  for (const auto& e : d.egos) series(out, ego_name(e), e.t_s, position ? e.l_m : e.v_mps);
+  for (const auto& e : d.egos) series(out, ego_series_name(e), e.t_s, position ? e.l_m : e.v_mps);
   for (const auto& v : d.vehicles) series(out, v.name, v.t_s, position ? v.l_m : v.v_mps);
   if (!position && !d.egos.empty())
-    series(out, "v_max at the ego (" + d.egos.front().planner + ")", d.egos.front().t_s,
+    series(out, speed_limit_series_name(d.egos.front()), d.egos.front().t_s,
            d.egos.front().v_max_mps);
 }
 
 void speed_over_position(std::string& out, const FigureData& d) {
   for (const auto& e : d.egos) {
-    series(out, ego_name(e), e.l_m, e.v_mps);
-    series(out, "v_max at " + ego_name(e), e.l_m, e.v_max_mps);
+    series(out, ego_series_name(e), e.l_m, e.v_mps);
+    series(out, "v_max at " + ego_series_name(e), e.l_m, e.v_max_mps);
   }
 }
 
 void accel_jerk(std::string& out, const FigureData& d) {
-  for (const auto& e : d.egos) series(out, "a " + ego_name(e), e.t_s, e.a_mps2);
-  for (const auto& e : d.egos) series(out, "j " + ego_name(e), e.t_s, e.j_mps3);
+  for (const auto& e : d.egos) series(out, "a " + ego_series_name(e), e.t_s, e.a_mps2);
+  for (const auto& e : d.egos) series(out, "j " + ego_series_name(e), e.t_s, e.j_mps3);
 }
 
 void value_cells(std::string& out, const FigureData& d) {
@@ -69,7 +67,7 @@ std::string figure_csv(FigureKind kind, const FigureData& d) {
     case FigureKind::kAccelJerk: accel_jerk(out, d); break;
     case FigureKind::kValueMap: if (d.has_value_map) value_cells(out, d); break;
     case FigureKind::kCalcTime:
-      for (const auto& e : d.egos) series(out, ego_name(e), e.plan_t_s, e.plan_ms);
+      for (const auto& e : d.egos) series(out, ego_series_name(e), e.plan_t_s, e.plan_ms);
       break;
   }
   if (out.empty()) return "";

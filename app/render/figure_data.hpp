@@ -32,6 +32,13 @@ struct EgoTrack {
   bool ghost = false;   // a pinned earlier result, drawn faint and dashed for comparison
 };
 
+/// The legend's names of an ego's series, which the figures' CSV files use too: "ego (DMDP)",
+/// and the speed limit at its position that the velocity figure draws, "v_max at the ego (DMDP)".
+inline std::string ego_series_name(const EgoTrack& e) { return "ego (" + e.planner + ")"; }
+inline std::string speed_limit_series_name(const EgoTrack& e) {
+  return "v_max at the ego (" + e.planner + ")";
+}
+
 /// A target-lane vehicle: its path and its zone bounds (absolute ego positions) over time.
 struct VehicleTrack {
   std::string name;      // "v1: lead", shown in legends

@@ -48,8 +48,8 @@ void set_up_panels(PlotCanvas& top, PlotCanvas& bottom, const FigureData& d, con
   bottom.set_x_label("time t [s]");
   top.set_x_tick_labels(false);
   for (std::size_t i = 0; i < d.egos.size(); ++i) {
-    top.add_legend_line("ego (" + d.egos[i].planner + ")", ego_style(st, d, i));
-    bottom.add_legend_line("ego (" + d.egos[i].planner + ")", ego_style(st, d, i));
+    top.add_legend_line(ego_series_name(d.egos[i]), ego_style(st, d, i));
+    bottom.add_legend_line(ego_series_name(d.egos[i]), ego_style(st, d, i));
   }
   top.add_legend_line("limit \xC2\xB1" + detail::fmt(d.a_max_mps2, 1) + " m/s\xC2\xB2", st.limit);
   bottom.add_legend_line("limit \xC2\xB1" + detail::fmt(d.j_max_mps3, 1) + " m/s\xC2\xB3", st.limit);

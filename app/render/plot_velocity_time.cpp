@@ -12,7 +12,7 @@ FigureLayout plot_velocity_time(ImDrawList* dl, ImVec2 min, ImVec2 max, const Fi
   const bool has_vmax = !d.egos.empty() && !d.egos.front().v_max_mps.empty();
   SeriesStyle vmax = st.limit;
   vmax.width_px = 2.0f;
-  if (has_vmax) c.add_legend_line("v_max at the ego (" + d.egos.front().planner + ")", vmax);
+  if (has_vmax) c.add_legend_line(speed_limit_series_name(d.egos.front()), vmax);
   detail::add_merge_legend(c, st, d);
 
   DataBounds b;
