@@ -5,12 +5,15 @@ include(GoogleTest)
 # Test programs that render find the source tree's assets/ next to them, as merge-studio does.
 file(CREATE_LINK ${PROJECT_SOURCE_DIR}/assets ${CMAKE_CURRENT_BINARY_DIR}/assets SYMBOLIC)
 
-# merge_add_test_suite(NAME DIR [LABEL label] [TIMEOUT s] [ONE_PROCESS] [FILES pattern]
+# merge_add_test_suite(NAME DIR [LABEL label] [TIMEOUT s] [ONE_PROCESS] [OPTIMISED] [FILES pattern]
 #                      [EXCLUDE regex] LIBS libs...)
 # ONE_PROCESS: one ctest test runs the whole program, so its tests share a costly fixture.
+# OPTIMISED: the suite's own sources keep the build type's optimisation. Without it they compile
+# at -O1 in a Release build (a third less compile time): the code under test is the libraries',
+# which keep theirs; a suite whose own code does heavy work (a brute-force reference) says so.
 # FILES: the sources of DIR matching the pattern (default *.cpp); EXCLUDE: leaves those out.
 function(merge_add_test_suite name dir)
-  cmake_parse_arguments(PARSE_ARGV 2 ARG "ONE_PROCESS" "LABEL;TIMEOUT;FILES;EXCLUDE" "LIBS")
+  cmake_parse_arguments(PARSE_ARGV 2 ARG "ONE_PROCESS;OPTIMISED" "LABEL;TIMEOUT;FILES;EXCLUDE" "LIBS")
   if(NOT ARG_FILES)
     set(ARG_FILES "*.cpp")
   endif()
@@ -28,6 +31,9 @@ function(merge_add_test_suite name dir)
     set(ARG_TIMEOUT 600)
   endif()
   add_executable(${name} ${sources})
+  if(NOT ARG_OPTIMISED)
+    target_compile_options(${name} PRIVATE $<$<CONFIG:Release>:-O1>)
+  endif()
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main merge_warnings)
   target_compile_definitions(${name} PRIVATE
     MERGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" MERGE_BINARY_DIR="${PROJECT_BINARY_DIR}")
@@ -41,7 +47,7 @@ function(merge_add_test_suite name dir)
   endif()
 endfunction()
 
-merge_add_test_suite(test_dmdp dmdp LIBS merge_dmdp)
+merge_add_test_suite(test_dmdp dmdp OPTIMISED LIBS merge_dmdp)
 # internals_test.cpp tests internal pieces of the planner.
 target_include_directories(test_dmdp PRIVATE ${PROJECT_SOURCE_DIR}/core/src/dmdp)
 merge_add_test_suite(test_scenario scenario LIBS merge_scenario)

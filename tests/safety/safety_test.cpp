@@ -13,6 +13,8 @@
 
 #include "merge/scenario/scenario_io.hpp"
 #include "merge/sim/metrics.hpp"
+#include "merge/sim/run_io.hpp"
+#include "merge/study/planner_config.hpp"
 #include "merge/study/safety_campaign.hpp"
 #include "../sanitizers.hpp"
 
@@ -148,4 +150,33 @@ TEST(Safety, RegressionScenariosRunClean) {
     EXPECT_EQ(m.safety.prohibited_steps_after_merge, 0) << e.path();
   }
   EXPECT_GT(files, 0);
+}
+
+// A campaign's workers keep one planner each from scenario to scenario: every run's metrics are
+// what a run of its own, with a fresh planner, gives (plan times aside), whichever worker and
+// whatever scenarios before it.
+TEST(Safety, ACampaignsRunsAreThoseOfFreshPlanners) {
+  study::CampaignOptions o;
+  o.grid = "coarse";
+  o.runs = test::count_for(8, 4);
+  o.first_seed = 50001;
+  o.planners = {planner(sim::PlannerKind::kDmdp), planner(sim::PlannerKind::kIdm)};
+  const auto without_times = [](const sim::Metrics& m) {
+    nlohmann::json j = sim::metrics_to_json(m);
+    for (const char* k : {"plan_ms_min", "plan_ms_avg", "plan_ms_max", "plan_ms_p99"}) j.erase(k);
+    return j;
+  };
+  for (const int jobs : {1, 2}) {
+    o.jobs = jobs;
+    const study::CampaignResult r = study::run_campaign(o);
+    ASSERT_EQ(r.scenarios.size(), static_cast<std::size_t>(o.runs));
+    for (const study::ScenarioOutcome& s : r.scenarios)
+      for (const study::RunOutcome& run : s.runs) {
+        const study::PlannerConfig& p = o.planners[static_cast<std::size_t>(run.planner)];
+        const scenario::Scenario& sc = s.generated.scenario;
+        const sim::Metrics fresh = sim::compute_metrics(study::run_planner(sc, p), study::configured(sc, p));
+        EXPECT_EQ(without_times(run.metrics), without_times(fresh))
+            << "seed " << run.seed << ", " << p.label() << ", " << jobs << " job(s)";
+      }
+  }
 }

@@ -14,26 +14,31 @@ namespace merge::study {
 
 namespace {
 
-bool first_plan_feasible(const scenario::Scenario& s, scenario::PlannerModel model) {
+bool first_plan_feasible(const scenario::Scenario& s, scenario::PlannerModel model,
+                         dmdp::Planner& planner) {
   scenario::Scenario c = s;
   c.planner.model = model;
   c.planner.prediction = {};
-  const dmdp::PlanResult r = dmdp::plan(sim::initial_problem(c), c.planner.lattice);
+  const dmdp::PlanResult r = planner.plan(sim::initial_problem(c), c.planner.lattice);
   return r.status.ok() && r.feasible();
 }
 
-ScenarioOutcome run_one(const CampaignOptions& o, std::uint64_t seed) {
+// `planner` is the worker's, kept from scenario to scenario: its memory is mapped once, not
+// once a plan or a run (the same plans: docs/simulation.md).
+ScenarioOutcome run_one(const CampaignOptions& o, std::uint64_t seed, dmdp::Planner& planner) {
   GeneratorOptions g = o.generator;
   g.grid = reference_grid(o.grid, 1);
   ScenarioOutcome out;
   out.generated = generate_scenario(seed, g);
   const scenario::Scenario& s = out.generated.scenario;
   if (o.initial_feasibility) {
-    out.paper_first_plan_feasible = first_plan_feasible(s, scenario::PlannerModel::kPaper);
-    out.safe_first_plan_feasible = first_plan_feasible(s, scenario::PlannerModel::kSafe);
+    out.paper_first_plan_feasible = first_plan_feasible(s, scenario::PlannerModel::kPaper, planner);
+    out.safe_first_plan_feasible = first_plan_feasible(s, scenario::PlannerModel::kSafe, planner);
   }
+  sim::SimOptions hooks;
+  hooks.dmdp_planner = &planner;
   for (std::size_t i = 0; i < o.planners.size(); ++i) {
-    const sim::Run run = run_planner(s, o.planners[i]);
+    const sim::Run run = run_planner(s, o.planners[i], hooks);
     out.runs.push_back({seed, static_cast<int>(i), sim::compute_metrics(run, configured(s, o.planners[i]))});
   }
   return out;
@@ -88,8 +93,10 @@ CampaignResult run_campaign(const CampaignOptions& o, const std::function<void(i
   r.scenarios.resize(static_cast<std::size_t>(std::max(o.runs, 0)));
   std::atomic<int> next{0}, done{0};
   auto worker = [&] {
+    dmdp::Planner planner;
     for (int i = next++; i < o.runs; i = next++) {
-      r.scenarios[static_cast<std::size_t>(i)] = run_one(o, o.first_seed + static_cast<std::uint64_t>(i));
+      r.scenarios[static_cast<std::size_t>(i)] =
+          run_one(o, o.first_seed + static_cast<std::uint64_t>(i), planner);
       ++done;
     }
   };
