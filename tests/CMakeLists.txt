@@ -5,15 +5,17 @@ include(GoogleTest)
 # Test programs that render find the source tree's assets/ next to them, as merge-studio does.
 file(CREATE_LINK ${PROJECT_SOURCE_DIR}/assets ${CMAKE_CURRENT_BINARY_DIR}/assets SYMBOLIC)
 
-# merge_add_test_suite(NAME DIR [LABEL label] [TIMEOUT s] [ONE_PROCESS] [OPTIMISED] [FILES pattern]
-#                      [EXCLUDE regex] LIBS libs...)
+# merge_add_test_suite(NAME DIR [LABEL label] [TIMEOUT s] [COST c] [ONE_PROCESS] [OPTIMISED]
+#                      [FILES pattern] [EXCLUDE regex] LIBS libs...)
+# COST: ctest -j starts costlier tests first. ctest learns the tests' times after a run, but a
+# clean build has none: a suite of minutes long given a cost starts at once instead of ending last.
 # ONE_PROCESS: one ctest test runs the whole program, so its tests share a costly fixture.
 # OPTIMISED: the suite's own sources keep the build type's optimisation. Without it they compile
 # at -O1 in a Release build (a third less compile time): the code under test is the libraries',
 # which keep theirs; a suite whose own code does heavy work (a brute-force reference) says so.
 # FILES: the sources of DIR matching the pattern (default *.cpp); EXCLUDE: leaves those out.
 function(merge_add_test_suite name dir)
-  cmake_parse_arguments(PARSE_ARGV 2 ARG "ONE_PROCESS;OPTIMISED" "LABEL;TIMEOUT;FILES;EXCLUDE" "LIBS")
+  cmake_parse_arguments(PARSE_ARGV 2 ARG "ONE_PROCESS;OPTIMISED" "LABEL;TIMEOUT;COST;FILES;EXCLUDE" "LIBS")
   if(NOT ARG_FILES)
     set(ARG_FILES "*.cpp")
   endif()
@@ -30,6 +32,9 @@ function(merge_add_test_suite name dir)
   if(NOT ARG_TIMEOUT)
     set(ARG_TIMEOUT 600)
   endif()
+  if(NOT ARG_COST)
+    set(ARG_COST 0)
+  endif()
   add_executable(${name} ${sources})
   if(NOT ARG_OPTIMISED)
     target_compile_options(${name} PRIVATE $<$<CONFIG:Release>:-O1>)
@@ -39,11 +44,11 @@ function(merge_add_test_suite name dir)
     MERGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" MERGE_BINARY_DIR="${PROJECT_BINARY_DIR}")
   if(ARG_ONE_PROCESS)
     add_test(NAME ${name} COMMAND ${name})
-    set_tests_properties(${name} PROPERTIES TIMEOUT ${ARG_TIMEOUT} LABELS ${ARG_LABEL}
+    set_tests_properties(${name} PROPERTIES TIMEOUT ${ARG_TIMEOUT} LABELS ${ARG_LABEL} COST ${ARG_COST}
                          SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
   else()
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
-                         PROPERTIES TIMEOUT ${ARG_TIMEOUT} LABELS ${ARG_LABEL})
+                         PROPERTIES TIMEOUT ${ARG_TIMEOUT} LABELS ${ARG_LABEL} COST ${ARG_COST})
   endif()
 endfunction()
 
@@ -59,7 +64,7 @@ if(TARGET merge_sim)
 endif()
 if(TARGET merge_study)
   # The closed-loop safety campaigns (minutes): `ctest -L safety` runs them alone.
-  merge_add_test_suite(test_safety safety LABEL safety TIMEOUT 1800 LIBS merge_study)
+  merge_add_test_suite(test_safety safety LABEL safety TIMEOUT 1800 COST 100 LIBS merge_study)
 endif()
 if(TARGET merge_render)
   merge_add_test_suite(test_render render LIBS merge_render)
