@@ -15,7 +15,8 @@ file(CREATE_LINK ${PROJECT_SOURCE_DIR}/assets ${CMAKE_CURRENT_BINARY_DIR}/assets
 # which keep theirs; a suite whose own code does heavy work (a brute-force reference) says so.
 # FILES: the sources of DIR matching the pattern (default *.cpp); EXCLUDE: leaves those out.
 function(merge_add_test_suite name dir)
-  cmake_parse_arguments(PARSE_ARGV 2 ARG "ONE_PROCESS;OPTIMISED" "LABEL;TIMEOUT;COST;FILES;EXCLUDE" "LIBS")
+  cmake_parse_arguments(PARSE_ARGV 2 ARG "ONE_PROCESS;OPTIMISED" "LABEL;TIMEOUT;COST;FILES;EXCLUDE"
+                        "LIBS")
   if(NOT ARG_FILES)
     set(ARG_FILES "*.cpp")
   endif()
@@ -44,8 +45,8 @@ function(merge_add_test_suite name dir)
     MERGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" MERGE_BINARY_DIR="${PROJECT_BINARY_DIR}")
   if(ARG_ONE_PROCESS)
     add_test(NAME ${name} COMMAND ${name})
-    set_tests_properties(${name} PROPERTIES TIMEOUT ${ARG_TIMEOUT} LABELS ${ARG_LABEL} COST ${ARG_COST}
-                         SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
+    set_tests_properties(${name} PROPERTIES TIMEOUT ${ARG_TIMEOUT} LABELS ${ARG_LABEL}
+                         COST ${ARG_COST} SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
   else()
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
                          PROPERTIES TIMEOUT ${ARG_TIMEOUT} LABELS ${ARG_LABEL} COST ${ARG_COST})
