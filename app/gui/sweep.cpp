@@ -18,9 +18,10 @@ std::vector<double> sweep_values(const SweepSpec& spec) {
   return v;
 }
 
-scenario::Scenario sweep_variant(const scenario::Scenario& base, const std::string& pointer,
-                                 double value) {
-  nlohmann::json j = scenario::scenario_to_json(base);
+namespace {
+
+// The scenario of `j` (a scenario's JSON) with `value` at `pointer`.
+scenario::Scenario variant_of_json(nlohmann::json j, const std::string& pointer, double value) {
   const nlohmann::json::json_pointer p(pointer);
   const bool integer = j.contains(p) && j[p].is_number_integer();
   if (integer) j[p] = static_cast<std::int64_t>(std::llround(value));
@@ -28,11 +29,9 @@ scenario::Scenario sweep_variant(const scenario::Scenario& base, const std::stri
   return scenario::scenario_from_json(j, "sweep");
 }
 
-namespace {
-
-bool accepted(const scenario::Scenario& base, const std::string& pointer, double value) {
+bool accepted(const nlohmann::json& base, const std::string& pointer, double value) {
   try {
-    sweep_variant(base, pointer, value);
+    variant_of_json(base, pointer, value);
     return true;
   } catch (const scenario::ScenarioError&) {
     return false;
@@ -41,7 +40,7 @@ bool accepted(const scenario::Scenario& base, const std::string& pointer, double
 
 // `end` if the scenario accepts it, else the accepted value nearest to it between `value` (which
 // the scenario has) and `end`, by bisection.
-double nearest_accepted(const scenario::Scenario& base, const std::string& pointer, double value,
+double nearest_accepted(const nlohmann::json& base, const std::string& pointer, double value,
                         double end) {
   if (accepted(base, pointer, end)) return end;
   double good = value, bad = end;
@@ -54,12 +53,17 @@ double nearest_accepted(const scenario::Scenario& base, const std::string& point
 
 }  // namespace
 
+scenario::Scenario sweep_variant(const scenario::Scenario& base, const std::string& pointer,
+                                 double value) {
+  return variant_of_json(scenario::scenario_to_json(base), pointer, value);
+}
+
 SweepRange proposed_range(const scenario::Scenario& base, const std::string& pointer) {
   const nlohmann::json j = scenario::scenario_to_json(base);
   const double v = j[nlohmann::json::json_pointer(pointer)].get<double>();
   const double lo = v == 0 ? -1.0 : v - 0.5 * std::abs(v);
   const double hi = v == 0 ? 1.0 : v + 0.5 * std::abs(v);
-  return {nearest_accepted(base, pointer, v, lo), nearest_accepted(base, pointer, v, hi)};
+  return {nearest_accepted(j, pointer, v, lo), nearest_accepted(j, pointer, v, hi)};
 }
 
 bool is_variant_of(const scenario::Scenario& s, const scenario::Scenario& base,
