@@ -70,7 +70,8 @@ void field_choice(AppState& app, const std::vector<FieldChoice>& fields) {
     if (!chosen) continue;
     sp.pointer = f.pointer;
     sp.label = f.where;
-    const SweepRange r = proposed_range(app.doc.scenario, sp.pointer);
+    const SweepRange r = rounded_inward(proposed_range(app.doc.scenario, sp.pointer),
+                                        shown_unit(app, sp.pointer).factor);
     sp.from = r.from;
     sp.to = r.to;
   }

@@ -66,6 +66,19 @@ SweepRange proposed_range(const scenario::Scenario& base, const std::string& poi
   return {nearest_accepted(j, pointer, v, lo), nearest_accepted(j, pointer, v, hi)};
 }
 
+SweepRange rounded_inward(SweepRange r, double factor) {
+  const double width = r.to - r.from;
+  if (!(width > 0) || !(factor > 0)) return r;
+  for (int decimals = 0; decimals <= 3; ++decimals) {
+    const double scale = std::pow(10.0, decimals) * factor;  // rounding steps per file unit
+    // Inward, and never past the end itself (the division back may land a ulp outside it).
+    const double from = std::max(r.from, std::ceil(r.from * scale - 1e-9) / scale);
+    const double to = std::min(r.to, std::floor(r.to * scale + 1e-9) / scale);
+    if (to - from >= 0.9 * width) return {from, to};
+  }
+  return r;
+}
+
 bool is_variant_of(const scenario::Scenario& s, const scenario::Scenario& base,
                    const std::string& pointer) {
   nlohmann::json js = scenario::scenario_to_json(s);

@@ -50,6 +50,12 @@ struct SweepRange {
 };
 SweepRange proposed_range(const scenario::Scenario& base, const std::string& pointer);
 
+/// `r` with each end brought in to the fewest decimals (0 to 3) of the unit it is shown in
+/// (`factor`: shown units per file unit, 3.6 for km/h) that keep 90 % of its width: 36 to 100
+/// km/h, not 36 to 100.008 (a limit of 27.78 m/s). Within `r`, so a range of values the scenario
+/// accepts stays one; `r` itself where no rounding keeps that width.
+SweepRange rounded_inward(SweepRange r, double factor);
+
 /// Whether `s` is `base` but for the field at `pointer` (the base itself, or one of its variants).
 bool is_variant_of(const scenario::Scenario& s, const scenario::Scenario& base,
                    const std::string& pointer);

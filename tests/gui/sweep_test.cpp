@@ -166,3 +166,52 @@ TEST(GuiSweep, TheProposedRangeHoldsOnlyValuesTheScenarioAccepts) {
     for (double v : gui::sweep_values(sp)) EXPECT_NO_THROW(gui::sweep_variant(s, pointer, v)) << pointer << " = " << v;
   }
 }
+
+// The proposal is shown rounded inwards in the UI's unit: paper scenario 1's ego speed (80 km/h
+// under a limit of 27.78 m/s = 100.008 km/h) proposes 40 to 100 km/h, and every value of a sweep
+// over the rounded range is still accepted. By hand: the fewest decimals that keep 90 % of the
+// width, never outside the range.
+TEST(GuiSweep, TheProposedRangeIsRoundedInwardsInTheUnitShown) {
+  const auto near = [](gui::SweepRange r, double from, double to) {
+    return std::abs(r.from - from) < 1e-9 && std::abs(r.to - to) < 1e-9;
+  };
+  EXPECT_TRUE(near(gui::rounded_inward({10.0, 27.78}, 3.6), 10.0, 100.0 / 3.6));
+  EXPECT_TRUE(near(gui::rounded_inward({0.5, 1.5}, 1.0), 0.5, 1.5));        // 1 to 1 is too narrow
+  EXPECT_TRUE(near(gui::rounded_inward({-52.5, -17.5}, 1.0), -52.0, -18.0));
+  EXPECT_TRUE(near(gui::rounded_inward({0.0125, 0.0375}, 1.0), 0.013, 0.037));
+  EXPECT_TRUE(near(gui::rounded_inward({0.01251, 0.01252}, 1.0), 0.01251, 0.01252));  // kept
+  for (double f : {1.0, 3.6}) {
+    const gui::SweepRange r{12.3456789, 27.7799};
+    const gui::SweepRange q = gui::rounded_inward(r, f);
+    EXPECT_GE(q.from, r.from);
+    EXPECT_LE(q.to, r.to);
+  }
+
+  const scenario::Scenario s = scenario::load_scenario(kSource + "/scenarios/paper_scenario1.json");
+  const gui::SweepRange speed = gui::rounded_inward(gui::proposed_range(s, "/ego/v_mps"), 3.6);
+  EXPECT_NEAR(speed.from * 3.6, 40.0, 1e-9);
+  EXPECT_NEAR(speed.to * 3.6, 100.0, 1e-9);
+  gui::SweepSpec sp;
+  sp.pointer = "/ego/v_mps";
+  sp.from = speed.from;
+  sp.to = speed.to;
+  sp.count = 9;
+  for (double v : gui::sweep_values(sp)) EXPECT_NO_THROW(gui::sweep_variant(s, sp.pointer, v)) << v;
+}
+
+// Choosing the field in the Sweep panel proposes that rounded range (the UI's unit is km/h).
+TEST(GuiSweep, ChoosingAFieldProposesTheRoundedRange) {
+  const std::string dir = temp_dir("sweep_range");
+  const std::string body = "open " + kSource + "/scenarios/paper_scenario1.json\nwait 2\n"
+                           "click_item tab:Sweep\nwait 2\n"
+                           "click_item \"sweep field:/ego/v_mps\"\nwait 2\n";
+  double from = 0, to = 0;
+  ASSERT_EQ(run_script_text(dir, body, [&](gui::AppState& app) {
+              from = app.sweep_spec.from;
+              to = app.sweep_spec.to;
+            }),
+            0);
+  EXPECT_NEAR(from * 3.6, 40.0, 1e-9);
+  EXPECT_NEAR(to * 3.6, 100.0, 1e-9);  // not the limit's 100.008 km/h
+  fs::remove_all(dir);
+}
