@@ -360,3 +360,23 @@ TEST(Simulator, AKnownPlanOfTheFirstProblemIsTakenAndTheRunIsTheSame) {
   EXPECT_TRUE(t.took_known_plan);
   EXPECT_FALSE(t.steps.at(0).feasible);
 }
+
+// When no plan is feasible the fallbacks still keep to the speed limit: paper scenario 2 with
+// the ego at 27 m/s, where v2's acceleration (unforeseen at constant speed) leaves no feasible
+// plan from 1.8 s on. The backup speed changes once went up to 32 m/s under a 27.78 m/s limit.
+TEST(Simulator, FallbacksKeepToTheSpeedLimit) {
+  const scenario::Scenario s = scenario::load_scenario(
+      std::string(MERGE_SOURCE_DIR) + "/tests/data/sim/paper2_fast_ego_accelerating_hinderer.json");
+  sim::SimOptions o;
+  o.planner = sim::PlannerKind::kDmdp;
+  const sim::Run run = sim::simulate(s, o);
+  EXPECT_GT(run.unverified_steps + run.backup_steps, 50);  // the fallbacks are what is tested
+  int above = 0;
+  double worst = 0;
+  for (const sim::StepRecord& st : run.steps) {
+    const double limit = st.merged ? s.road.target_lane_speed_limit_mps : s.speed_limit.at(st.l_m);
+    if (st.v_mps > limit + 1e-9) ++above;
+    worst = std::max(worst, st.v_mps - limit);
+  }
+  EXPECT_EQ(above, 0) << "up to " << worst << " m/s above the limit";
+}

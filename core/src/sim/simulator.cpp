@@ -246,16 +246,16 @@ class SafeDmdp {
 };
 
 // The backup speed changes, gentlest first and, at one acceleration, nearest the speed limit
-// first: every whole m/s from 0 to v_cap, the ego's speed, every vehicle's and the limit here,
-// each at a_max/4, a_max/2 and a_max.
+// first: every whole m/s from 0 to the limit here (and v_cap), the ego's speed, every vehicle's
+// and the limit itself, none above the limit, each at a_max/4, a_max/2 and a_max.
 std::vector<Candidate> SafeDmdp::backups(long k, const LoopState& st,
                                          const std::vector<PredictedVehicle>& pred) const {
   const auto& lat = s_.planner.lattice;
   const double limit = std::min(lat.v_cap_mps, st.merged ? s_.road.target_lane_speed_limit_mps
                                                          : s_.speed_limit.at(st.ego.l_m));
-  std::vector<double> targets{st.ego.v_mps, limit};
-  for (int u = 0; u <= static_cast<int>(lat.v_cap_mps); ++u) targets.push_back(u);
-  for (const PredictedVehicle& p : pred) targets.push_back(std::min(p.v_mps, lat.v_cap_mps));
+  std::vector<double> targets{std::min(st.ego.v_mps, limit), limit};
+  for (int u = 0; u <= static_cast<int>(limit); ++u) targets.push_back(u);
+  for (const PredictedVehicle& p : pred) targets.push_back(std::min(p.v_mps, limit));
   std::stable_sort(targets.begin(), targets.end(), [limit](double a, double b) {
     return std::abs(a - limit) < std::abs(b - limit);
   });
