@@ -157,6 +157,8 @@ EgoTrack ego_track(const scenario::Scenario& s, const sim::Run& run) {
   const sim::Metrics m = sim::compute_metrics(run, s);
   e.safety_note = safety_note(m);
   e.caution_note = caution_text(m);
+  const std::string why = prediction_note(s, run, m);
+  if (!why.empty()) e.caution_note += (e.caution_note.empty() ? "" : "; ") + why;
   e.outcome = outcome_text(m, run);
   return e;
 }
@@ -305,9 +307,27 @@ std::string caution_text(const sim::Metrics& m) {
     parts.push_back("leader within its RSS distance (" + num(-q.min_rss_margin_front_m, 1) + " m short)");
   if (q.min_rss_margin_rear_m < 0)
     parts.push_back("follower within its RSS distance (" + num(-q.min_rss_margin_rear_m, 1) + " m short)");
+  if (m.max_speed_excess_mps > 0.01)
+    parts.push_back("above the speed limit by up to " + num(m.max_speed_excess_mps, 1) + " m/s (" +
+                    num(3.6 * m.max_speed_excess_mps, 1) + " km/h)");
   std::string t;
   for (const std::string& p : parts) t += (t.empty() ? "" : "; ") + p;
   return t;
+}
+
+std::string prediction_note(const scenario::Scenario& s, const sim::Run& run, const sim::Metrics& m) {
+  if (run.planner != sim::PlannerKind::kDmdp) return "";
+  if (s.planner.prediction.kind != scenario::PredictionKind::kConstantSpeed) return "";
+  if (!m.safety.unsafe && m.unverified_steps == 0) return "";
+  const std::string tail = ", which the constant-speed prediction does not foresee";
+  if (s.traffic.engine == scenario::TrafficEngine::kSumo) return "SUMO's vehicles change speed" + tail;
+  std::vector<std::string> ids;
+  for (const scenario::Vehicle& v : s.vehicles)
+    if (v.behaviour.kind != scenario::BehaviourKind::kConstantSpeed) ids.push_back(v.id);
+  if (ids.empty()) return "";
+  std::string t;
+  for (const std::string& id : ids) t += (t.empty() ? "" : ", ") + id;
+  return t + (ids.size() == 1 ? " changes speed" : " change speed") + tail;
 }
 
 std::string outcome_text(const sim::Metrics& m, const sim::Run& run) {

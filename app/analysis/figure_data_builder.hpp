@@ -36,11 +36,19 @@ bool add_value_map(const scenario::Scenario& s, const std::vector<sim::Run>& run
 /// steps"; docs/simulation.md, "Which motion is executed").
 std::string outcome_text(const sim::Metrics& m, const sim::Run& run);
 
-/// What a run did after the merge that is not unsafe (docs/safety.md) but short of what the
-/// merge rule asked at the merge: "" when nothing, else "; "-separated: steps inside a
-/// prohibited zone (too close, no contact), a gap to the leader or from the follower below its
-/// RSS distance ("follower within its RSS distance (3.2 m short)").
+/// What a run did that is not unsafe (docs/safety.md) but short of what the model asks: "" when
+/// nothing, else "; "-separated: after the merge, steps inside a prohibited zone (too close, no
+/// contact), a gap to the leader or from the follower below its RSS distance ("follower within
+/// its RSS distance (3.2 m short)"); at any time, a speed above the limit ("above the speed
+/// limit by up to 1.2 m/s (4.3 km/h)").
 std::string caution_text(const sim::Metrics& m);
+
+/// Why a DMDP run with the constant-speed prediction went wrong, where the scenario tells: the
+/// vehicles that change speed ("v2 changes speed, which the constant-speed prediction does not
+/// foresee"; SUMO's traffic: "SUMO's vehicles change speed, ..."), when the run was unsafe or
+/// had steps no motion verified for; "" otherwise (another planner or prediction, or every
+/// vehicle at constant speed: then the prediction is exact).
+std::string prediction_note(const scenario::Scenario& s, const sim::Run& run, const sim::Metrics& m);
 
 /// Runs the scenario's planner pair (study::scenario_planner_pair: its DMDP planner, then IDM)
 /// and builds the figure data. `runs` (optional) receives the runs.

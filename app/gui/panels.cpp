@@ -427,6 +427,28 @@ void panel_speed_limit(AppState& app) {
 
 // ---- Planner -----------------------------------------------------------------------------------
 
+namespace {
+
+// The closed-loop model and how the DMDP ego predicts the others (docs/simulation.md): the paper
+// model always predicts constant speed.
+void model_and_prediction(AppState& app, scenario::PlannerSettings& ps) {
+  int model = ps.model == scenario::PlannerModel::kPaper ? 1 : 0;
+  if (choice(app, "Model", &model, {"safe (verified motions)", "paper (as published)"}))
+    ps.model = model == 1 ? scenario::PlannerModel::kPaper : scenario::PlannerModel::kSafe;
+  const bool paper = ps.model == scenario::PlannerModel::kPaper;
+  int kind = !paper && ps.prediction.kind == scenario::PredictionKind::kBoundedAcceleration ? 1 : 0;
+  ImGui::BeginDisabled(paper);
+  if (choice(app, "Prediction", &kind, {"constant speed", "bounded acceleration"}))
+    ps.prediction.kind = kind == 1 ? scenario::PredictionKind::kBoundedAcceleration
+                                   : scenario::PredictionKind::kConstantSpeed;
+  ImGui::EndDisabled();
+  if (paper || ps.prediction.kind != scenario::PredictionKind::kBoundedAcceleration) return;
+  num(app, "Pred. max accel [m/s\xc2\xb2]", &ps.prediction.accel_mps2, 0, 5, "%.2f");
+  num(app, "Pred. max brake [m/s\xc2\xb2]", &ps.prediction.decel_mps2, 0, 9, "%.2f");
+}
+
+}  // namespace
+
 void panel_planner(AppState& app) {
   scenario::Scenario& s = app.draft;
   auto& p = s.planner.lattice;
@@ -458,6 +480,8 @@ void panel_planner(AppState& app) {
       p.memory_budget_bytes = static_cast<std::size_t>(mib) << 20;
     num(app, "Control period [s]", &s.planner.control_period_s, 0.02, 1, "%.2f");
   }
+  if (ImGui::CollapsingHeader("DMDP closed loop", ImGuiTreeNodeFlags_DefaultOpen))
+    model_and_prediction(app, s.planner);
   // The estimate of the first plan (computed in the background before the simulations).
   ImGui::Separator();
   if (app.estimate && app.estimate->has_estimate) {

@@ -140,6 +140,10 @@ nlohmann::json state_value(const AppState& app, const std::string& key) {
   if (key == "exporting") return app.exp.active;
   if (key == "export_frames") return app.exp.frames;
   if (key == "mp4") return app.mp4_state.load();
+  if (key.rfind("banner:", 0) == 0) {  // a planner's line of the outcome banner, e.g. banner:DMDP
+    const auto it = app.banner_text.find(key.substr(7));
+    return it != app.banner_text.end() ? it->second : std::string();
+  }
   if (key.rfind("plot_top:", 0) == 0) {  // [px] the top of a figure's plot area, e.g. plot_top:figure:position
     const auto it = app.plots.find(key.substr(9));
     return it != app.plots.end() ? nlohmann::json(it->second.min.y) : nlohmann::json();

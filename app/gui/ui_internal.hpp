@@ -1,5 +1,6 @@
 #pragma once
 // Pieces of draw_ui shared by the UI files (internal to merge_gui).
+#include <initializer_list>
 #include <string>
 
 #include "app_state.hpp"
@@ -33,6 +34,9 @@ bool is_error_field(const AppState& app, const std::string& name);
 void mark_error(AppState& app, const std::string& name, ImVec2 min);
 /// Button + track.
 bool button(AppState& app, const char* label, ImVec2 size = ImVec2(0, 0));
+/// A drop-down of `options` (as wide as the sliders), `*index` the chosen one; true when it
+/// changed. Tracked as `label`, its open list's entries as "label:option" (for scripts).
+bool choice(AppState& app, const char* label, int* index, std::initializer_list<const char*> options);
 
 void panel_scenario(AppState& app);
 void panel_speed_limit(AppState& app);

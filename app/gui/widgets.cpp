@@ -227,6 +227,26 @@ bool text_field(AppState& app, const char* name, const char* label, std::string*
   return true;
 }
 
+bool choice(AppState& app, const char* label, int* index, std::initializer_list<const char*> options) {
+  const int n = static_cast<int>(options.size());
+  const char* shown = *index >= 0 && *index < n ? options.begin()[*index] : "";
+  ImGui::SetNextItemWidth(ImGui::GetContentRegionAvail().x * 0.6f);
+  bool changed = false;
+  const bool open = ImGui::BeginCombo(label, shown);
+  track(app, label);
+  if (!open) return false;
+  for (int i = 0; i < n; ++i) {
+    const char* option = options.begin()[i];
+    if (ImGui::Selectable(option, i == *index) && i != *index) {
+      *index = i;
+      changed = true;
+    }
+    track(app, std::string(label) + ":" + option);
+  }
+  ImGui::EndCombo();
+  return changed;
+}
+
 bool button(AppState& app, const char* label, ImVec2 size) {
   const bool r = ImGui::Button(label, size);
   track(app, label);

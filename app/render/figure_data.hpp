@@ -27,7 +27,7 @@ struct EgoTrack {
   std::vector<double> unsafe_t_s, unsafe_l_m;           // the unsafe steps (a prohibited zone
                                                         // before the merge, the lane end, a collision)
   std::string safety_note;                              // "" when safe, else what went wrong
-  std::string caution_note;  // "" or what fell short after the merge without being unsafe
+  std::string caution_note;  // "" or what fell short without being unsafe, and why, if known
   std::string outcome;  // at a glance: "merged at 7.2 s, 231 m; gap ahead ..." or "no merge: ..."
   bool ghost = false;   // a pinned earlier result, drawn faint and dashed for comparison
 };

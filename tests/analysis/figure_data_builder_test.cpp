@@ -98,6 +98,60 @@ TEST(OutcomeText, CountsEachKindOfStepApart) {
 
 // After the merge, what is short of the merge rule's distances without being unsafe is named,
 // each with its own figure; nothing when the run kept them (or did not merge: NaN margins).
+TEST(CautionText, NamesASpeedAboveTheLimit) {
+  merge::sim::Metrics m;
+  m.max_speed_excess_mps = 0.005;  // within rounding of the limit
+  EXPECT_EQ(merge::analysis::caution_text(m), "");
+  m.max_speed_excess_mps = 6.3;
+  EXPECT_EQ(merge::analysis::caution_text(m), "above the speed limit by up to 6.3 m/s (22.7 km/h)");
+}
+
+// Paper scenario 2's v2 accelerates: the note names it only for a DMDP run with the
+// constant-speed prediction that went wrong (unsafe, or steps nothing verified).
+TEST(PredictionNote, NamesTheVehiclesThatChangeSpeed) {
+  merge::scenario::Scenario s = merge::scenario::load_scenario(
+      std::filesystem::path(MERGE_SOURCE_DIR) / "scenarios/paper_scenario2.json");
+  ASSERT_EQ(s.vehicles[1].id, "v2");
+  ASSERT_EQ(s.vehicles[1].behaviour.kind, merge::scenario::BehaviourKind::kScripted);
+  merge::sim::Run run;
+  run.planner = merge::sim::PlannerKind::kDmdp;
+  merge::sim::Metrics m;
+  EXPECT_EQ(merge::analysis::prediction_note(s, run, m), "");  // nothing went wrong
+  m.unverified_steps = 3;
+  const std::string v2 = "v2 changes speed, which the constant-speed prediction does not foresee";
+  EXPECT_EQ(merge::analysis::prediction_note(s, run, m), v2);
+  m.unverified_steps = 0;
+  m.safety.unsafe = true;
+  EXPECT_EQ(merge::analysis::prediction_note(s, run, m), v2);
+  s.vehicles[0].behaviour = s.vehicles[1].behaviour;
+  EXPECT_EQ(merge::analysis::prediction_note(s, run, m),
+            "v1, v2 change speed, which the constant-speed prediction does not foresee");
+  run.planner = merge::sim::PlannerKind::kIdm;  // predicts nothing
+  EXPECT_EQ(merge::analysis::prediction_note(s, run, m), "");
+  run.planner = merge::sim::PlannerKind::kDmdp;
+  s.planner.prediction.kind = merge::scenario::PredictionKind::kBoundedAcceleration;
+  EXPECT_EQ(merge::analysis::prediction_note(s, run, m), "");
+  s.planner.prediction.kind = merge::scenario::PredictionKind::kConstantSpeed;
+  for (auto& v : s.vehicles) v.behaviour = {};
+  EXPECT_EQ(merge::analysis::prediction_note(s, run, m), "");  // exact prediction
+}
+
+// A real run: the ego at 27 m/s in paper scenario 2 (tests/data/sim) is unsafe with the
+// constant-speed prediction, and its track says why.
+TEST(PredictionNote, TheTrackOfAnUnforeseenAccelerationSaysSo) {
+  const merge::scenario::Scenario s = merge::scenario::load_scenario(
+      std::filesystem::path(MERGE_SOURCE_DIR) / "tests/data/sim/paper2_fast_ego_accelerating_hinderer.json");
+  merge::analysis::FigureOptions fo;
+  fo.value_map = false;
+  std::vector<merge::sim::Run> runs;
+  const mr::FigureData d = merge::analysis::simulate_figure_data(s, fo, &runs);
+  ASSERT_EQ(d.egos.size(), 2u);
+  const merge::sim::Metrics m = merge::sim::compute_metrics(runs[0], s);
+  EXPECT_TRUE(m.safety.unsafe || m.unverified_steps > 0);
+  EXPECT_NE(d.egos[0].caution_note.find("v2 changes speed"), std::string::npos) << d.egos[0].caution_note;
+  EXPECT_EQ(d.egos[1].caution_note.find("changes speed"), std::string::npos) << d.egos[1].caution_note;
+}
+
 TEST(CautionText, NamesEachShortfallAfterTheMerge) {
   merge::sim::Metrics m;
   EXPECT_EQ(merge::analysis::caution_text(m), "");  // no merge: the margins are NaN

@@ -350,3 +350,29 @@ TEST(GuiGlitches, TheBannerTellsAFollowerWithinItsRssDistance) {
   }
   fs::remove_all(dir);
 }
+
+// A DMDP run that fails among vehicles changing speed says which ones and why (the prediction),
+// and the Planner tab switches the prediction to bounded acceleration, one undo step, after
+// which the same scenario merges safely (tests/data/sim: paper scenario 2, the ego at 97 km/h).
+TEST(GuiGlitches, TheBannerNamesWhatThePredictionMissedAndThePlannerTabChangesIt) {
+  const std::string dir = temp_dir("prediction");
+  const std::string file =
+      std::string(MERGE_SOURCE_DIR) + "/tests/data/sim/paper2_fast_ego_accelerating_hinderer.json";
+  const std::string missed = "v2 changes speed, which the constant-speed prediction does not foresee";
+  const std::string body = "open " + file + "\nwait_idle 600\nwait 2\n"
+                           "assert_state banner:DMDP contains \"" + missed + "\"\n"
+                           "assert_state banner:DMDP contains UNSAFE\n"
+                           "click_item tab:Planner\nwait 2\n"
+                           "click_item Prediction\nwait 2\n"
+                           "click_item \"Prediction:bounded acceleration\"\nwait 2\n"
+                           "assert_model /planner/prediction/type == \"bounded\"\n"
+                           "assert_state undo == 1\n"
+                           "wait_idle 600\nwait 2\n";
+  std::map<std::string, std::string> banner;
+  ASSERT_EQ(run_script_text(dir, body, [&](merge::gui::AppState& app) { banner = app.banner_text; }), 0);
+  ASSERT_EQ(banner.count("DMDP"), 1u);
+  EXPECT_EQ(banner["DMDP"].find("UNSAFE"), std::string::npos) << banner["DMDP"];
+  EXPECT_EQ(banner["DMDP"].find("changes speed"), std::string::npos) << banner["DMDP"];
+  EXPECT_EQ(banner["IDM"].find("changes speed"), std::string::npos) << banner["IDM"];
+  fs::remove_all(dir);
+}
