@@ -95,10 +95,8 @@ void vehicle_buttons(AppState& app) {
 
 void zones_editor(AppState& app, scenario::Vehicle& v) {
   int zk = v.zones.kind == scenario::ZoneKind::kOffsets ? 0 : 1;
-  ImGui::SetNextItemWidth(ImGui::GetContentRegionAvail().x * 0.6f);
-  if (ImGui::Combo("Zones", &zk, "offsets (m)\0headway (gap + time gap)\0"))
+  if (choice(app, "Zones", &zk, {"offsets (m)", "headway (gap + time gap)"}))
     v.zones.kind = zk == 0 ? scenario::ZoneKind::kOffsets : scenario::ZoneKind::kHeadway;
-  track(app, "Zones");
   if (v.zones.kind == scenario::ZoneKind::kOffsets) {
     auto& o = v.zones.offsets;
     num(app, "Caution rear [m]", &o.cr_m, -200, 0, "%.1f");
@@ -115,15 +113,13 @@ void zones_editor(AppState& app, scenario::Vehicle& v) {
 
 void behaviour_editor(AppState& app, scenario::Vehicle& v) {
   int bk = v.behaviour.kind == scenario::BehaviourKind::kConstantSpeed ? 0 : 1;
-  ImGui::SetNextItemWidth(ImGui::GetContentRegionAvail().x * 0.6f);
-  if (ImGui::Combo("Behaviour", &bk, "constant speed\0scripted speed changes\0")) {
+  if (choice(app, "Behaviour", &bk, {"constant speed", "scripted speed changes"})) {
     v.behaviour.kind =
         bk == 0 ? scenario::BehaviourKind::kConstantSpeed : scenario::BehaviourKind::kScripted;
     if (bk == 0) v.behaviour.changes.clear();
     if (bk == 1 && v.behaviour.changes.empty())
       v.behaviour.changes.push_back({1.0, v.v_mps + 4.0, 1.5});
   }
-  track(app, "Behaviour");
   if (v.behaviour.kind != scenario::BehaviourKind::kScripted) return;
   auto& ch = v.behaviour.changes;
   int remove = -1;
@@ -465,12 +461,10 @@ void panel_planner(AppState& app) {
     ImGui::TextDisabled("   horizon = %.1f s", p.horizon_steps * p.dt_s);
     num(app, "Decay gamma", &p.gamma, 0.5, 0.999, "%.3f");
     int mode = p.thinning.cell_m > 0 ? 1 : 0;
-    ImGui::SetNextItemWidth(ImGui::GetContentRegionAvail().x * 0.6f);
-    if (ImGui::Combo("Thinning", &mode, "factor (position quanta)\0cell size (m)\0")) {
+    if (choice(app, "Thinning", &mode, {"factor (position quanta)", "cell size (m)"})) {
       if (mode == 1 && p.thinning.cell_m <= 0) p.thinning.cell_m = 0.5;
       if (mode == 0) p.thinning.cell_m = 0;
     }
-    track(app, "Thinning");
     if (mode == 1) num(app, "Cell size [m]", &p.thinning.cell_m, 0.01, 5, "%.2f");
     else int_field(app, "Thinning factor", &p.thinning.factor, 1, 4096);
     const int hw = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));

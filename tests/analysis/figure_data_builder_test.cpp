@@ -131,6 +131,9 @@ TEST(PredictionNote, NamesTheVehiclesThatChangeSpeed) {
   run.planner = merge::sim::PlannerKind::kDmdp;
   s.planner.prediction.kind = merge::scenario::PredictionKind::kBoundedAcceleration;
   EXPECT_EQ(merge::analysis::prediction_note(s, run, m), "");
+  s.planner.model = merge::scenario::PlannerModel::kPaper;  // predicts constant speed whatever
+  EXPECT_NE(merge::analysis::prediction_note(s, run, m), "");
+  s.planner.model = merge::scenario::PlannerModel::kSafe;
   s.planner.prediction.kind = merge::scenario::PredictionKind::kConstantSpeed;
   for (auto& v : s.vehicles) v.behaviour = {};
   EXPECT_EQ(merge::analysis::prediction_note(s, run, m), "");  // exact prediction

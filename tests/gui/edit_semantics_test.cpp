@@ -244,3 +244,30 @@ TEST(GuiEditSemantics, OneSpeedUnitForTheWholeUi) {
   EXPECT_EQ(run_script_text(dir, again), 0);
   fs::remove_all(dir);
 }
+
+// A drop-down's entry is one edit, undone as one: a vehicle's behaviour and zones, picked from
+// their lists as a user does (the list opens on a click, an entry closes it).
+TEST(GuiEdit, ADropDownEntryIsOneUndoableEdit) {
+  const std::string dir = temp_dir("choice");
+  const std::string body = "open " + write_light(dir) + "\nwait 2\n"
+                           "click_item vehicle:v1\nwait 1\n"
+                           "scroll_item \"Vehicle label\" -20\nwait 2\n"  // the editor's end in view
+                           "assert_model /vehicles/0/behaviour/type == \"constant\"\n"
+                           "click_item Behaviour\nwait 2\n"
+                           "click_item \"Behaviour:scripted speed changes\"\nwait 2\n"
+                           "assert_model /vehicles/0/behaviour/type == \"scripted\"\n"
+                           "assert_count /vehicles/0/behaviour/changes 1\n"
+                           "assert_state undo == 1\n"
+                           "click_item Zones\nwait 2\n"
+                           "click_item \"Zones:headway (gap + time gap)\"\nwait 2\n"
+                           "assert_model /vehicles/0/zones/type == \"headway\"\n"
+                           "assert_state undo == 2\n"
+                           "click_item Zones\nwait 2\n"
+                           "click_item \"Zones:headway (gap + time gap)\"\nwait 2\n"
+                           "assert_state undo == 2\n"  // the entry already chosen: no edit
+                           "undo\nwait 2\n"
+                           "assert_model /vehicles/0/zones/type == \"offsets\"\n"
+                           "assert_model /vehicles/0/behaviour/type == \"scripted\"\n";
+  EXPECT_EQ(run_script_text(dir, body), 0);
+  fs::remove_all(dir);
+}
