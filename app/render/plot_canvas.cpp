@@ -345,12 +345,13 @@ void PlotCanvas::draw_axis_labels(float max_tick_w) {
                               (map_.min.y + map_.max.y) * 0.5f),
                        st.text, y_label_);
   }
-  if (!title_.empty()) {
-    const ImVec2 sz = text_size(f.title, f.title_px, title_);
-    draw_text(dl_, f.title, f.title_px,
-              ImVec2(std::max(rect_min_.x + pad, (map_.min.x + map_.max.x - sz.x) * 0.5f),
-                     rect_min_.y + pad),
-              st.text, title_);
+  if (!title_.empty()) {  // over the plot's middle, elided where the canvas is narrower
+    const std::string title =
+        fitted_text(f.title, f.title_px, title_, rect_max_.x - rect_min_.x - 2 * pad);
+    const ImVec2 sz = text_size(f.title, f.title_px, title);
+    const float x = std::max(rect_min_.x + pad,
+                             std::min((map_.min.x + map_.max.x - sz.x) * 0.5f, rect_max_.x - pad - sz.x));
+    draw_text(dl_, f.title, f.title_px, ImVec2(x, rect_min_.y + pad), st.text, title);
   }
 }
 

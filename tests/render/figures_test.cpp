@@ -311,6 +311,30 @@ TEST_F(RenderTest, FiguresDrawNothingOutsideTheirCanvas) {
   }
 }
 
+// A title longer than its canvas is elided, not cut at the canvas's edge: no glyph of any
+// figure (the title's, the legend's, the axes') reaches past the canvas, clip rectangles aside.
+TEST_F(RenderTest, ALongTitleIsElidedWithinItsCanvas) {
+  mr::FigureData d = mr::testing::synthetic_figure_data();
+  d.scenario = "a_scenario_name_long_enough_to_overflow_any_figure_title_at_this_width";
+  const mr::PlotStyle st = mr::make_style(*ctx_);
+  const ImVec2 lo(40, 40), hi(640, 440);
+  for (const mr::FigureKind k : mr::kAllFigures) {
+    if (!mr::figure_available(k, d)) continue;
+    int glyphs_outside = 0;
+    ctx_->render([&](ImDrawList* dl, float, float) {
+      const int first = dl->VtxBuffer.Size;
+      mr::plot_figure(k, dl, lo, hi, d, st);
+      const ImVec2 white = ImGui::GetIO().Fonts->TexUvWhitePixel;
+      for (int i = first; i < dl->VtxBuffer.Size; ++i) {
+        const ImDrawVert& v = dl->VtxBuffer[i];
+        const bool glyph = v.uv.x != white.x || v.uv.y != white.y;
+        if (glyph && (v.pos.x > hi.x + 2 || v.pos.x < lo.x - 2)) ++glyphs_outside;
+      }
+    }, 1);
+    EXPECT_EQ(glyphs_outside, 0) << mr::figure_name(k);
+  }
+}
+
 // A legend beside a plot too short for its rows draws them closer together rather than cutting
 // the last ones off: in a canvas 20 % shorter than its 9 rows at their normal spacing need, every
 // entry's text lies inside the canvas.
