@@ -317,9 +317,7 @@ std::string caution_text(const sim::Metrics& m) {
 
 std::string prediction_note(const scenario::Scenario& s, const sim::Run& run, const sim::Metrics& m) {
   if (run.planner != sim::PlannerKind::kDmdp) return "";
-  const bool constant_speed = s.planner.model == scenario::PlannerModel::kPaper ||  // always
-                              s.planner.prediction.kind == scenario::PredictionKind::kConstantSpeed;
-  if (!constant_speed) return "";
+  if (!s.planner.predicts_constant_speed()) return "";
   if (!m.safety.unsafe && m.unverified_steps == 0) return "";
   const std::string tail = ", which the constant-speed prediction does not foresee";
   if (s.traffic.engine == scenario::TrafficEngine::kSumo) return "SUMO's vehicles change speed" + tail;

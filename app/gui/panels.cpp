@@ -426,19 +426,19 @@ void panel_speed_limit(AppState& app) {
 namespace {
 
 // The closed-loop model and how the DMDP ego predicts the others (docs/simulation.md): the paper
-// model always predicts constant speed.
+// model always predicts constant speed (the drop-down shows that, disabled).
 void model_and_prediction(AppState& app, scenario::PlannerSettings& ps) {
   int model = ps.model == scenario::PlannerModel::kPaper ? 1 : 0;
   if (choice(app, "Model", &model, {"safe (verified motions)", "paper (as published)"}))
     ps.model = model == 1 ? scenario::PlannerModel::kPaper : scenario::PlannerModel::kSafe;
   const bool paper = ps.model == scenario::PlannerModel::kPaper;
-  int kind = !paper && ps.prediction.kind == scenario::PredictionKind::kBoundedAcceleration ? 1 : 0;
+  int kind = ps.predicts_constant_speed() ? 0 : 1;
   ImGui::BeginDisabled(paper);
   if (choice(app, "Prediction", &kind, {"constant speed", "bounded acceleration"}))
     ps.prediction.kind = kind == 1 ? scenario::PredictionKind::kBoundedAcceleration
                                    : scenario::PredictionKind::kConstantSpeed;
   ImGui::EndDisabled();
-  if (paper || ps.prediction.kind != scenario::PredictionKind::kBoundedAcceleration) return;
+  if (ps.predicts_constant_speed()) return;
   num(app, "Pred. max accel [m/s\xc2\xb2]", &ps.prediction.accel_mps2, 0, 5, "%.2f");
   num(app, "Pred. max brake [m/s\xc2\xb2]", &ps.prediction.decel_mps2, 0, 9, "%.2f");
 }

@@ -62,6 +62,12 @@ struct PlannerSettings {
   PlannerModel model = PlannerModel::kSafe;
   PredictionSettings prediction;
 
+  /// Whether the DMDP ego predicts the others at constant speed: the paper model always does,
+  /// whatever `prediction` says.
+  bool predicts_constant_speed() const {
+    return model == PlannerModel::kPaper || prediction.kind == PredictionKind::kConstantSpeed;
+  }
+
   /// The project's reference grid: dt 0.5, dj 0.5, j_max 2, a_max 2, v_cap 35, 10 s horizon,
   /// gamma 0.95, 0.5 m position cells, 2 threads.
   static dmdp::LatticeParams default_lattice() {
