@@ -50,6 +50,10 @@ set_source_files_properties(${MERGE_IMGUI_OPENGL3_SOURCE} PROPERTIES
   COMPILE_OPTIONS "-include;${CMAKE_CURRENT_SOURCE_DIR}/render/gl_backend_prefix.h;-w")
 target_include_directories(merge_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
                                                ${PROJECT_SOURCE_DIR}/core/include)
+# A unity build (scripts/test.sh) keeps the OSMesa context out of the batches: GL/osmesa.h does
+# not compile after the GL loader's declarations.
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/render/osmesa_context.cpp PROPERTIES
+  SKIP_UNITY_BUILD_INCLUSION ON)
 # The backend and gl_loader.cpp include the loader header from a patched copy in the build tree
 # (cmake/PatchImGuiLoader.cmake), found before Debian's own.
 include(${PROJECT_SOURCE_DIR}/cmake/PatchImGuiLoader.cmake)
@@ -80,6 +84,10 @@ add_subdirectory(gui)
 # with a static object) and the GUI library ----------------------------------------------------
 file(GLOB MERGE_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 add_executable(merge-studio ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp ${MERGE_CLI_SOURCES})
+# Each command file names its help text and registration alike: a unity build leaves them apart.
+set(MERGE_CLI_COMMAND_SOURCES ${MERGE_CLI_SOURCES})
+list(FILTER MERGE_CLI_COMMAND_SOURCES INCLUDE REGEX "/cmd_[^/]*\\.cpp$")
+set_source_files_properties(${MERGE_CLI_COMMAND_SOURCES} PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 target_include_directories(merge-studio PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(merge-studio PRIVATE merge_analysis merge_gui merge_warnings)
 target_compile_definitions(merge-studio PRIVATE MERGE_STUDIO_VERSION="${PROJECT_VERSION}")

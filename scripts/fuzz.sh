@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer target (clang, ASan, UBSan) in build/fuzz and runs it for N seconds
-# (default 60), seeded from scenarios/ and tests/data/bad/, corpus in build/fuzz/corpus.
+# (default 60) in one process a core (MERGE_FUZZ_WORKERS, default nproc; their logs
+# build/fuzz/fuzz-*.log), seeded from scenarios/ and tests/data/bad/, sharing build/fuzz/corpus.
 # A crash is copied to tests/data/fuzz/ (tests/hardening/fuzz_regression_test.cpp loads every
 # file there) and the script exits non-zero. Usage: scripts/fuzz.sh [SECONDS] [libFuzzer flags...]
 set -euo pipefail
@@ -18,9 +19,20 @@ export ASAN_OPTIONS=${ASAN_OPTIONS:-halt_on_error=1:detect_leaks=1:abort_on_erro
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-halt_on_error=1:print_stacktrace=1}
 status=0
 # -rss_limit_mb: a plan is refused over its budget (32 MiB here), so 1.5 GB means a real leak.
-"$build/fuzz_scenario" "$build/corpus" scenarios tests/data/bad tests/data/fuzz \
+workers=${MERGE_FUZZ_WORKERS:-$(nproc)}
+rm -f "$build"/fuzz-*.log
+# -jobs/-workers: libFuzzer runs that many processes, each for the whole time, each writing its
+# log to fuzz-JOB.log in the current folder (hence the subshell in build/fuzz).
+(cd "$build" && ./fuzz_scenario corpus "$root/scenarios" "$root/tests/data/bad" \
+  "$root/tests/data/fuzz" -jobs="$workers" -workers="$workers" \
   -max_total_time="$seconds" -max_len=16384 -timeout=20 -rss_limit_mb=1536 \
-  -artifact_prefix="$build/crashes/" -print_final_stats=1 "$@" || status=$?
+  -artifact_prefix="$root/$build/crashes/" -print_final_stats=1 "$@") || status=$?
+for log in "$build"/fuzz-*.log; do
+  [ -e "$log" ] || continue
+  echo "fuzz: $log"
+  grep -E "^(Done|stat::number_of_executed_units|stat::new_units_added)|ERROR|SUMMARY" "$log" ||
+    true
+done
 found=0
 for f in "$build"/crashes/*; do
   [ -e "$f" ] || continue
@@ -33,4 +45,4 @@ if [ "$status" -ne 0 ] || [ "$found" -ne 0 ]; then
   echo "fuzz: FAILED (status $status)" >&2
   exit 1
 fi
-echo "fuzz: no crash in ${seconds}s"
+echo "fuzz: no crash in ${seconds} s on $workers processes"

@@ -2,10 +2,10 @@
 # The test command (CI): installs what is missing, then
 #   1. Release build and the whole suite through ctest;
 #   2. the whole suite again under AddressSanitizer + UndefinedBehaviorSanitizer (build/asan);
-#   3. the libFuzzer target for a short fixed time (scripts/fuzz.sh, build/fuzz).
+#   3. the libFuzzer target for a short fixed time, a process a core (scripts/fuzz.sh, build/fuzz).
 # Exits non-zero on any failure; prints the time of each stage. Usage: scripts/test.sh
 # Environment: MERGE_BUILD_DIR (Release build dir, default build/release), MERGE_FUZZ_SECONDS
-# (default 60), MERGE_SKIP_ASAN=1 / MERGE_SKIP_FUZZ=1 to leave a stage out locally.
+# (default 30, on every core), MERGE_SKIP_ASAN=1 / MERGE_SKIP_FUZZ=1 to leave a stage out locally.
 # Budget: the whole script stays under 30 minutes from a clean checkout on the 2-core CI machine
 # (measured stage times in docs/hardening.md).
 set -euo pipefail
@@ -34,10 +34,11 @@ if [ "${MERGE_SKIP_ASAN:-0}" != 1 ]; then
   # any, are suppressed by scripts/lsan.supp, nothing of ours.
   # -O1 -g1 (line tables): about half the compile time of -O2 -g, with stack traces that name
   # files and lines; the planner's own sources stay at -O2 (core/CMakeLists.txt) so that the
-  # campaigns' hot loop is not slowed down.
+  # campaigns' hot loop is not slowed down. A unity build (batches of a target's sources) takes
+  # 40 % less compiler time; the Release build above compiles every file alone, as users do.
   cmake -S . -B build/asan -DMERGE_STUDIO_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG" "-DCMAKE_C_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG" \
-    -DMERGE_STUDIO_BUILD_BENCH=OFF
+    -DMERGE_STUDIO_BUILD_BENCH=OFF -DCMAKE_UNITY_BUILD=ON
   cmake --build build/asan -j2
   stage "asan build"
   export ASAN_OPTIONS="halt_on_error=1:abort_on_error=1:detect_leaks=1:strict_string_checks=1:detect_stack_use_after_return=1"
@@ -49,7 +50,7 @@ if [ "${MERGE_SKIP_ASAN:-0}" != 1 ]; then
 fi
 
 if [ "${MERGE_SKIP_FUZZ:-0}" != 1 ]; then
-  scripts/fuzz.sh "${MERGE_FUZZ_SECONDS:-60}"
+  scripts/fuzz.sh "${MERGE_FUZZ_SECONDS:-30}"
   stage "fuzz build and run"
 fi
 echo "test.sh: all stages passed in $SECONDS s"

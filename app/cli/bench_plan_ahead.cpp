@@ -24,11 +24,6 @@ bool same_run(const sim::Run& a, const sim::Run& b) {
   return true;
 }
 
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.empty() ? 0.0 : v[v.size() / 2];
-}
-
 struct Timed {
   sim::Run run;
   double ms = 0;

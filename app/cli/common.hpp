@@ -64,6 +64,9 @@ void write_output(const std::string& out, const std::string& text);
 /// A --planners list (safe, dmdp, bounded, paper, idm, sumo); a UsageError names a bad item.
 std::vector<study::PlannerConfig> planner_list(const std::string& list);
 
+/// The median (the mean of the middle two of an even count); NaN when empty.
+double median(std::vector<double> x);
+
 /// Formats a number with `digits` decimals; "-" for NaN, "inf" for infinity.
 std::string fixed(double x, int digits);
 

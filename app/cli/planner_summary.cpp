@@ -33,13 +33,6 @@ double mean(const std::vector<double>& x) {
   return s / static_cast<double>(x.size());
 }
 
-double median(std::vector<double> x) {
-  if (x.empty()) return NAN;
-  std::sort(x.begin(), x.end());
-  const std::size_t n = x.size();
-  return n % 2 ? x[n / 2] : 0.5 * (x[n / 2 - 1] + x[n / 2]);
-}
-
 void add(Pool& p, const sim::Metrics& m) {
   ++p.runs;
   if (m.end_reason == "world_error" || m.end_reason == "planner_error") {

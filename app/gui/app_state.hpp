@@ -12,6 +12,7 @@
 #include <imgui.h>
 
 #include <atomic>
+#include <cfloat>
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
@@ -327,7 +328,13 @@ struct AppState {
   FileLock instance_lock;       // their lock, held while the editor runs
 
   // Script support: named item rectangles and plot mappings of the last frame.
-  struct Rect { ImVec2 min, max; int frame = 0; };
+  /// An item's rectangle [px], the frame it was drawn in and the clip rectangle it was drawn
+  /// under (its panel's visible part: an item scrolled out of view lies outside it).
+  struct Rect {
+    ImVec2 min, max;
+    int frame = 0;
+    ImVec2 clip_min{-FLT_MAX, -FLT_MAX}, clip_max{FLT_MAX, FLT_MAX};
+  };
   std::map<std::string, Rect> items;
   std::map<std::string, render::AxisMap> plots;
   int frame = 0;

@@ -13,8 +13,6 @@ namespace merge::gui::ui {
 
 namespace {
 
-constexpr float kSlopPx = 5.0f;
-
 // The listed vehicle under the pixel m (its box grown by a few px), or "".
 std::string car_at(const AppState& app, ImVec2 m) {
   const float g = 4.0f * app.ui_scale;
@@ -43,7 +41,7 @@ void drag(AppState& app, ImVec2 m) {
   const int k = vehicle_index(app.draft, g.id);
   if (k < 0) return;
   const float dx = m.x - g.press.x, dy = m.y - g.press.y;
-  if (dx * dx + dy * dy > kSlopPx * kSlopPx * app.ui_scale * app.ui_scale) g.moving = true;
+  if (dx * dx + dy * dy > kDragSlopPx * kDragSlopPx * app.ui_scale * app.ui_scale) g.moving = true;
   if (!g.moving) return;
   const double l = g.value0 + static_cast<double>(dx) / std::max(1e-9, b.px_per_m);
   app.draft.vehicles[static_cast<std::size_t>(k)].l_m = std::round(l * 2) / 2;

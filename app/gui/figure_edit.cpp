@@ -15,7 +15,7 @@ namespace merge::gui::ui {
 
 namespace {
 
-constexpr float kSlopPx = 5.0f, kGrabPx = 6.0f;
+constexpr float kGrabPx = 6.0f;
 
 const std::vector<double>& track_of(const render::VehicleTrack& v, TrackQuantity q) {
   return q == TrackQuantity::kPosition ? v.l_m : v.v_mps;
@@ -110,7 +110,7 @@ bool edit_vehicle_figure(AppState& app, const render::FigureData& d, const rende
   }
   const int k = vehicle_index(app.draft, g.id);
   if (k < 0 || !ImGui::IsMouseDown(ImGuiMouseButton_Left)) return false;
-  if (std::abs(m.y - g.press.y) > kSlopPx * app.ui_scale) g.moving = true;
+  if (std::abs(m.y - g.press.y) > kDragSlopPx * app.ui_scale) g.moving = true;
   if (g.moving)
     apply_drag(app, app.draft.vehicles[static_cast<std::size_t>(k)], q, g.speed_change,
                g.value0 + g.map.y_of(m.y) - g.map.y_of(g.press.y));

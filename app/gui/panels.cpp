@@ -13,8 +13,6 @@
 namespace merge::gui::ui {
 
 namespace {
-constexpr double kKmh = 3.6;
-constexpr float kDragSlopPx = 5.0f;  // a press that moves less than this is a click
 constexpr int kMaxHorizonUi = 1000;  // [steps] the horizon field's range
 }  // namespace
 
@@ -281,7 +279,8 @@ void add_point_at(AppState& app, const render::AxisMap& map, ImVec2 m) {
 void drag_point_to(AppState& app, const render::AxisMap& map, ImVec2 m) {
   auto& pts = app.draft.speed_limit.points;
   const double vu = speed_unit(app).factor;
-  const double snap = app.speeds_in_kmh ? 2.0 * kKmh : 10.0;  // steps a m/s: 0.5 km/h, 0.1 m/s
+  // steps a m/s: 0.5 km/h, 0.1 m/s
+  const double snap = app.speeds_in_kmh ? 2.0 * kKmhPerMps : 10.0;
   const std::size_t k = static_cast<std::size_t>(app.drag_point);
   const SpeedLimitDrag& d = app.limit_drag;
   // In data units: the canvas refits its axes as the point moves, the press's pixel would drift.
@@ -329,7 +328,7 @@ void edit_speed_limit_canvas(AppState& app, const render::AxisMap& map, bool hov
     const double l = map.x_of(m.x);
     const double lim = pts.empty() ? 0 : app.draft.speed_limit.at(l);
     ImGui::SetTooltip("l = %.1f m\nv_max(l) = %.1f km/h (%.2f m/s)\ncursor v = %.2f %s", l,
-                      lim * kKmh, lim, map.y_of(m.y), speed_unit(app).name);
+                      lim * kKmhPerMps, lim, map.y_of(m.y), speed_unit(app).name);
   }
   if (app.selected_point >= 0 && ImGui::IsKeyPressed(261 /* Delete */) &&
       !ImGui::IsAnyItemActive() && pts.size() > 1 &&

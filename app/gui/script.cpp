@@ -222,7 +222,14 @@ ImVec2 ScriptRunner::item_point(AppState& app, const std::string& name, float fx
     throw std::runtime_error("no visible item \"" + name + "\"; visible:" + known);
   }
   const auto& r = it->second;
-  return ImVec2(r.min.x + (r.max.x - r.min.x) * fx, r.min.y + (r.max.y - r.min.y) * fy);
+  // The part of the item its panel shows: a user cannot click what is scrolled out of view.
+  const ImVec2 lo(std::max(r.min.x, r.clip_min.x), std::max(r.min.y, r.clip_min.y));
+  const ImVec2 hi(std::min(r.max.x, r.clip_max.x), std::min(r.max.y, r.clip_max.y));
+  if (hi.x - lo.x < 1.0f || hi.y - lo.y < 1.0f)
+    throw std::runtime_error("item \"" + name +
+                             "\" is outside its panel's view (scroll_item the panel first)");
+  const ImVec2 p(r.min.x + (r.max.x - r.min.x) * fx, r.min.y + (r.max.y - r.min.y) * fy);
+  return ImVec2(std::clamp(p.x, lo.x, hi.x - 1.0f), std::clamp(p.y, lo.y, hi.y - 1.0f));
 }
 
 ImVec2 ScriptRunner::data_point(AppState& app, const std::string& plot, double x, double y) {

@@ -21,6 +21,8 @@ void track(AppState& app, const std::string& name) {
   r.min = ImGui::GetItemRectMin();
   r.max = ImGui::GetItemRectMax();
   r.frame = app.frame;
+  r.clip_min = ImGui::GetWindowDrawList()->GetClipRectMin();
+  r.clip_max = ImGui::GetWindowDrawList()->GetClipRectMax();
 }
 
 namespace {

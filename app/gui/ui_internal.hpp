@@ -8,6 +8,12 @@
 
 namespace merge::gui::ui {
 
+/// km/h per m/s.
+inline constexpr double kKmhPerMps = 3.6;
+/// A press that moves less than this (times the UI scale) before its release is a click: it
+/// selects; only a drag beyond it moves what was pressed (the editors of figures and views).
+inline constexpr float kDragSlopPx = 5.0f;
+
 /// A slider and a typed-number field for one quantity shown as value*factor (e.g. 3.6 for km/h).
 bool num(AppState& app, const char* label, double* v, double lo, double hi, const char* fmt,
          double factor = 1.0);

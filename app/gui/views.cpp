@@ -34,7 +34,6 @@ int vehicle_index(const scenario::Scenario& s, const std::string& id) {
 
 namespace {
 using render::FigureKind;
-constexpr double kKmh = 3.6;
 
 bool time_axis(FigureKind k) {
   return k == FigureKind::kPositionTime || k == FigureKind::kVelocityTime ||
@@ -631,7 +630,8 @@ void draw_road(const RoadFrame& f, const scenario::Road& road) {
 
 // Records a drawn rectangle under `name` in app.items (scripts and tests find it there).
 void record_rect(AppState& app, const std::string& name, ImVec2 min, ImVec2 max) {
-  app.items[name] = {min, max, app.frame};
+  app.items[name] = {min, max, app.frame, ImGui::GetWindowDrawList()->GetClipRectMin(),
+                     ImGui::GetWindowDrawList()->GetClipRectMax()};
 }
 
 // A label's width in the view's font [px].
@@ -868,7 +868,7 @@ void draw_speed_limit_signs(AppState& app, const RoadFrame& f,
     record_rect(app, "birdseye:sign:" + std::to_string(i), ImVec2(c.x - rr, c.y - rr), ImVec2(c.x + rr, c.y + rr));
     f.dl->AddCircleFilled(c, rr, IM_COL32(255, 255, 255, 255));
     f.dl->AddCircle(c, rr, IM_COL32(200, 20, 20, 255), 0, 2.5f * f.sc * rr / r);
-    const std::string text = speed_sign_text(p.v_mps * kKmh);
+    const std::string text = speed_sign_text(p.v_mps * kKmhPerMps);
     const char* buf = text.c_str();
     // the number inside the red ring (three digits would touch it at the ring's own scale)
     float px = f.fpx * rr / r;

@@ -22,8 +22,6 @@ namespace merge::gui::ui {
 
 namespace {
 
-constexpr double kKmh = 3.6;
-
 std::string visible(const char* label) {
   std::string s(label);
   const auto p = s.find("##");
@@ -176,7 +174,7 @@ bool speed(AppState& app, const char* label, double* v_mps, double hi_mps) {
 }
 
 SpeedUnit speed_unit(const AppState& app) {
-  if (app.speeds_in_kmh) return {kKmh, "km/h", "%.1f km/h", "%.1f km/h"};
+  if (app.speeds_in_kmh) return {kKmhPerMps, "km/h", "%.1f km/h", "%.1f km/h"};
   return {1.0, "m/s", "%.2f m/s", "%.2f m/s"};
 }
 

@@ -245,6 +245,24 @@ TEST(GuiEditSemantics, OneSpeedUnitForTheWholeUi) {
   fs::remove_all(dir);
 }
 
+// The script runner clicks as a user does: an item scrolled out of its panel's view is not there
+// to click (the click would land on whatever is drawn at its place), until the panel scrolls.
+TEST(GuiScript, AnItemScrolledOutOfItsPanelIsNotClickedUntilItScrollsIntoView) {
+  const std::string dir = temp_dir("scrolled");
+  const std::string open = "open " + write_light(dir) + "\nwait 2\nclick_item vehicle:v1\nwait 1\n";
+  ::testing::internal::CaptureStderr();
+  const int hidden = run_script_text(dir, open + "click_item Behaviour\nwait 2\n");
+  const std::string err = ::testing::internal::GetCapturedStderr();
+  EXPECT_NE(hidden, 0);
+  EXPECT_NE(err.find("item \"Behaviour\" is outside its panel's view"), std::string::npos) << err;
+  EXPECT_EQ(run_script_text(dir, open + "scroll_item \"Vehicle label\" -20\nwait 2\n"
+                                        "click_item Behaviour\nwait 2\n"
+                                        "click_item \"Behaviour:scripted speed changes\"\nwait 2\n"
+                                        "assert_model /vehicles/0/behaviour/type == \"scripted\"\n"),
+            0);
+  fs::remove_all(dir);
+}
+
 // A drop-down's entry is one edit, undone as one: a vehicle's behaviour and zones, picked from
 // their lists as a user does (the list opens on a click, an entry closes it).
 TEST(GuiEdit, ADropDownEntryIsOneUndoableEdit) {

@@ -25,6 +25,7 @@ using namespace merge;
 
 namespace {
 
+using merge_test::kBinary;
 using merge_test::kSource;
 using merge_test::light_scenario;
 using merge_test::read_text;
@@ -32,8 +33,6 @@ using merge_test::run_script;
 using merge_test::temp_dir;
 using merge_test::write_light;
 using merge_test::write_text;
-
-const std::string kBinary = std::string(MERGE_BINARY_DIR) + "/merge-studio";
 
 bool wait_until(const std::function<bool()>& f, double seconds) {
   const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);

@@ -22,31 +22,15 @@
 #include "merge/sim/problem_builder.hpp"
 #include "merge/sim/simulator.hpp"
 #include "render/image.hpp"
+#include "script_fixture.hpp"
 
 namespace fs = std::filesystem;
 using namespace merge;
+using namespace merge_test;
 
 namespace {
 
-const std::string kSource = MERGE_SOURCE_DIR;
-const std::string kBinary = std::string(MERGE_BINARY_DIR) + "/merge-studio";
 using Clock = std::chrono::steady_clock;
-
-std::string temp_dir(const std::string& name) {
-  std::string t = "/tmp/merge_live_" + name + "_XXXXXX";
-  std::vector<char> b(t.begin(), t.end());
-  b.push_back('\0');
-  const char* d = mkdtemp(b.data());
-  return d != nullptr ? std::string(d) : std::string("/tmp");
-}
-
-/// The paper's scenario 2 with a shorter horizon and run (a re-plan takes well under a second).
-scenario::Scenario light_scenario() {
-  scenario::Scenario s = scenario::load_scenario(kSource + "/scenarios/paper_scenario2.json");
-  s.planner.lattice.horizon_steps = 10;
-  s.sim.duration_s = 20;
-  return s;
-}
 
 /// Polls the worker like the UI's frames do until `done` (false on timeout).
 bool poll_until(gui::AppState& app, const std::function<bool()>& done, double seconds,
@@ -315,7 +299,8 @@ TEST(GuiLive, CancelButtonAndScriptKeys) {
 
 TEST(GuiLive, BenchGuiPrintsEveryRow) {
   const std::string dir = temp_dir("bench");
-  for (const char* name : {"paper_scenario1", "paper_scenario2"}) {
+  const std::vector<std::string> names = {"paper_scenario1", "paper_scenario2"};
+  for (const std::string& name : names) {
     scenario::Scenario s = scenario::load_scenario(kSource + "/scenarios/" + name + ".json");
     s.planner.lattice.dt_s = 1.0;  // a cheap grid and a short run: the table, not the figures
     s.planner.lattice.dj_mps3 = 1.0;
@@ -333,12 +318,12 @@ TEST(GuiLive, BenchGuiPrintsEveryRow) {
   const std::string text = ss.str();
   EXPECT_NE(text.find("| scenario | edit | first plan ms | full result ms | updates/s |"),
             std::string::npos) << text;
-  for (const char* scn : {"paper_scenario1", "paper_scenario2"})
+  for (const std::string& scn : names)
     for (const char* edit : {"typed vehicle speed", "slider drag", "speed-limit point drag",
                              "add vehicle"}) {
       // A row with measured numbers; drags also have updates/s.
       const bool drag = std::string(edit).find("drag") != std::string::npos;
-      const std::regex row("\\| " + std::string(scn) + " \\| " + edit + " \\| [0-9]+ \\| [0-9]+ \\| " +
+      const std::regex row("\\| " + scn + " \\| " + edit + " \\| [0-9]+ \\| [0-9]+ \\| " +
                            (drag ? "[0-9.]+" : "-") + " \\|");
       EXPECT_TRUE(std::regex_search(text, row)) << scn << " / " << edit << "\n" << text;
     }

@@ -18,6 +18,8 @@
 namespace merge_test {
 
 inline const std::string kSource = MERGE_SOURCE_DIR;
+/// The merge-studio program of the build tree.
+inline const std::string kBinary = std::string(MERGE_BINARY_DIR) + "/merge-studio";
 
 inline std::string temp_dir(const std::string& name) {
   std::string t = "/tmp/merge_gui_" + name + "_XXXXXX";

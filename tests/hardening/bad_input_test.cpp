@@ -10,6 +10,7 @@
 
 #include "hardening_util.hpp"
 #include "merge/scenario/scenario_io.hpp"
+#include "../sanitizers.hpp"
 
 namespace fs = std::filesystem;
 using namespace hardening;
@@ -117,11 +118,13 @@ TEST(BadInput, CliExitsTwoAndWritesNothing) {
   if (!fs::exists(kBin)) GTEST_SKIP() << "merge-studio not built";
   TempDir dir("cli");
   // plan and simulate for every file; idm, batch and render as well for every fifth (each
-  // invocation costs ~0.1 s, more under the sanitizers).
-  std::size_t i = 0;
-  for (const auto& c : catalogue())
-    expect_cli_refuses(kSource + "/tests/data/bad/" + c.file, c.pointer, c.reason, dir.path,
-                       i++ % 5 == 0);
+  // invocation costs ~0.1 s). Under the sanitizers (~0.25 s an invocation) every third file:
+  // the loader's refusal of every file is tested in-process above.
+  const auto files = catalogue();
+  const std::size_t every = merge::test::kSanitized ? 3 : 1;
+  for (std::size_t i = 0; i < files.size(); i += every)
+    expect_cli_refuses(kSource + "/tests/data/bad/" + files[i].file, files[i].pointer,
+                       files[i].reason, dir.path, i % 5 == 0);
 }
 
 TEST(BadInput, MissingFileAndDirectory) {

@@ -74,7 +74,7 @@ void expect_safe(const study::CampaignResult& r, int i) {
 }  // namespace
 
 TEST(Safety, CoarseGridConstantSpeedTraffic) {
-  const auto r = campaign("coarse", runs_for(1000, 20), 1,
+  const auto r = campaign("coarse", runs_for(1000, 40), 1,
                           {planner(sim::PlannerKind::kDmdp), planner(sim::PlannerKind::kIdm),
                            planner(sim::PlannerKind::kDmdp, scenario::PlannerModel::kPaper)});
   expect_safe(r, 0);
@@ -118,7 +118,7 @@ TEST(Safety, ExactGridR0ConstantSpeedTraffic) {
 
 // Traffic that changes speed within the bounds the robust prediction assumes (2 m/s^2).
 TEST(Safety, BoundedPredictionAgainstTrafficWithinItsBounds) {
-  const auto r = campaign("coarse", runs_for(300, 10), 30001,
+  const auto r = campaign("coarse", runs_for(300, 20), 30001,
                           {planner(sim::PlannerKind::kDmdp, scenario::PlannerModel::kSafe, true),
                            planner(sim::PlannerKind::kDmdp)},
                           study::TrafficKind::kWithinBounds);
@@ -130,7 +130,7 @@ TEST(Safety, BoundedPredictionAgainstTrafficWithinItsBounds) {
 // constant-speed prediction it can be: a leader braking at 5 m/s^2, harder than the ego's
 // a_max of 2 m/s^2, is counted, not asserted.)
 TEST(Safety, TrafficBeyondTheBoundsNeverHasTheEgoRunIntoAnother) {
-  const auto r = campaign("coarse", runs_for(300, 10), 40001,
+  const auto r = campaign("coarse", runs_for(300, 20), 40001,
                           {planner(sim::PlannerKind::kDmdp, scenario::PlannerModel::kSafe, true),
                            planner(sim::PlannerKind::kDmdp)},
                           study::TrafficKind::kBeyondBounds);

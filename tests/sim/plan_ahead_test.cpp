@@ -18,15 +18,13 @@
 #include "merge/sim/simulator.hpp"
 #include "merge/study/scenario_generator.hpp"
 #include "same_run.hpp"
+#include "shipped_scenario.hpp"
 
 using namespace merge;
+using merge::testing::load_shipped;
 using merge::testing::expect_same_run;
 
 namespace {
-
-scenario::Scenario load(const std::string& name) {
-  return scenario::load_scenario(std::string(MERGE_SOURCE_DIR) + "/scenarios/" + name);
-}
 
 long planned_steps(const sim::Run& r) {
   long n = 0;
@@ -76,7 +74,7 @@ TEST(PlanAhead, ShippedScenariosRunAsWithoutIt) {
   sim::PlanAhead ahead;
   EXPECT_FALSE(ahead.warmed_up());  // the first run warms its planner up, outside the counts
   for (const char* name : {"paper_scenario2.json", "paper_scenario1.json", "empty_road.json"}) {
-    scenario::Scenario s = load(name);
+    scenario::Scenario s = load_shipped(name);
     if (std::string(name) != "paper_scenario2.json") s.planner.lattice.dj_mps3 = 1.0;
     const sim::Run plain = sim::simulate(s);
     const sim::PlanAhead::Counts before = ahead.counts();
@@ -120,7 +118,7 @@ TEST(PlanAhead, RandomScenariosRunAsWithoutIt) {
 // A replayed traffic whose second vehicle leaves the road for a while: the same run (no plan
 // is made ahead across the steps where the planners' view changes).
 TEST(PlanAhead, ReplayedTrafficWithGapsRunsAsWithoutIt) {
-  scenario::Scenario s = load("paper_scenario2.json");
+  scenario::Scenario s = load_shipped("paper_scenario2.json");
   s.planner.lattice.dj_mps3 = 1.0;
   sim::Run recorded = sim::simulate(s);
   for (std::size_t k = 40; k < 60 && k < recorded.steps.size(); ++k)
@@ -139,7 +137,7 @@ TEST(PlanAhead, ReplayedTrafficWithGapsRunsAsWithoutIt) {
 // A world that cannot tell its traffic's future plans as without (every plan in turn, on the
 // lattice's threads): the same run.
 TEST(PlanAhead, AWorldWithoutForesightPlansNothingAhead) {
-  scenario::Scenario s = load("paper_scenario1.json");
+  scenario::Scenario s = load_shipped("paper_scenario1.json");
   s.planner.lattice.dj_mps3 = 1.0;
   sim::PlanAhead ahead;
   WorldWithoutForesight w(s);

@@ -13,21 +13,17 @@
 #include "merge/sim/replay_world.hpp"
 #include "merge/sim/simulator.hpp"
 #include "same_run.hpp"
+#include "shipped_scenario.hpp"
 
 using namespace merge;
+using merge::testing::load_shipped_coarse;
 using merge::testing::expect_same_run;
 using merge::testing::expect_same_sample;
 
 namespace {
 
-scenario::Scenario load(const std::string& name) {
-  auto s = scenario::load_scenario(std::string(MERGE_SOURCE_DIR) + "/scenarios/" + name);
-  s.planner.lattice.dj_mps3 = 1.0;  // the coarse jerk step keeps the closed loops short
-  return s;
-}
-
 void expect_replay_reproduces(const std::string& file, sim::PlannerKind planner) {
-  const scenario::Scenario s = load(file);
+  const scenario::Scenario s = load_shipped_coarse(file);
   sim::SimOptions o;
   o.planner = planner;
   const sim::Run recorded = sim::simulate(s, o);
@@ -83,7 +79,7 @@ TEST(ReplayWorld, AnInternalRunReplayedWithTheSamePlannerIsThatRunAgain) {
 }
 
 TEST(ReplayWorld, TheSamplesAreTheRecordedOnesAndTheEgoMovesAsCommanded) {
-  const scenario::Scenario s = load("paper_scenario1.json");
+  const scenario::Scenario s = load_shipped_coarse("paper_scenario1.json");
   const sim::Run recorded = hand_recording(s);
   const auto world = sim::replay_world(s, recorded);
   ASSERT_EQ(world->vehicles().size(), 2u);
@@ -118,7 +114,7 @@ TEST(ReplayWorld, TheSamplesAreTheRecordedOnesAndTheEgoMovesAsCommanded) {
 TEST(ReplayWorld, TheClosedLoopRecordsTheReplayedTrafficWithItsGaps) {
   // The internal run of scenario 1 with its rear vehicle absent for the first 2 s and its front
   // vehicle gone after 10 s: the replayed run has exactly these samples at every step.
-  const scenario::Scenario s = load("paper_scenario1.json");
+  const scenario::Scenario s = load_shipped_coarse("paper_scenario1.json");
   sim::Run recorded = sim::simulate(s);
   ASSERT_EQ(recorded.vehicles.size(), 2u);
   ASSERT_GT(recorded.steps.size(), 100u);
@@ -143,7 +139,7 @@ TEST(ReplayWorld, TheClosedLoopRecordsTheReplayedTrafficWithItsGaps) {
 
 TEST(ReplayWorld, TheRunEndsAtTheRecordingsEnd) {
   // Scenario 1's run ends 10 s after the merge; its first 5 s replayed end at 5 s, saying why.
-  const scenario::Scenario s = load("paper_scenario1.json");
+  const scenario::Scenario s = load_shipped_coarse("paper_scenario1.json");
   sim::Run recorded = sim::simulate(s);
   ASSERT_EQ(recorded.end, sim::EndReason::kAfterMerge);
   ASSERT_GT(recorded.steps.size(), 51u);
@@ -159,7 +155,7 @@ TEST(ReplayWorld, TheRunEndsAtTheRecordingsEnd) {
 }
 
 TEST(ReplayWorld, ARecordingThatDoesNotFitTheScenarioIsRefused) {
-  const scenario::Scenario s = load("paper_scenario1.json");
+  const scenario::Scenario s = load_shipped_coarse("paper_scenario1.json");
   const sim::Run recorded = hand_recording(s);
 
   scenario::Scenario other = s;

@@ -9,16 +9,10 @@
 #include "merge/sim/problem_builder.hpp"
 #include "merge/sim/simulator.hpp"
 #include "same_run.hpp"
+#include "shipped_scenario.hpp"
 
 using namespace merge;
-
-namespace {
-scenario::Scenario load(const std::string& name, double dj = 1.0) {
-  auto s = scenario::load_scenario(std::string(MERGE_SOURCE_DIR) + "/scenarios/" + name);
-  s.planner.lattice.dj_mps3 = dj;
-  return s;
-}
-}  // namespace
+using merge::testing::load_shipped_coarse;
 
 TEST(Simulator, IntegrateJerkIsExact) {
   const sim::EgoKinematics s{0.5, 20.0, 100.0};
@@ -120,7 +114,7 @@ TEST(Metrics, TimingPercentile) {
 }
 
 TEST(Simulator, ClosedLoopEgoFollowsItsPlannedJerkExactly) {
-  auto s = load("empty_road.json");
+  auto s = load_shipped_coarse("empty_road.json");
   s.sim.duration_s = 2.0;
   const auto run = sim::simulate(s);
   ASSERT_GE(run.steps.size(), 2u);
@@ -211,7 +205,7 @@ TEST(Simulator, UnmergedProblemKeepsTheLowerLimitInTheSectionAndTheWall) {
 }
 
 TEST(Simulator, BlockedRampStopsBeforeTheMergeSection) {
-  const auto s = load("blocked_ramp.json");
+  const auto s = load_shipped_coarse("blocked_ramp.json");
   const auto run = sim::simulate(s);
   const auto m = sim::compute_metrics(run, s);
   EXPECT_FALSE(m.merged);
@@ -221,7 +215,7 @@ TEST(Simulator, BlockedRampStopsBeforeTheMergeSection) {
 }
 
 TEST(PaperResults, Scenario1BalancedGapsAndIdmCloserToRear) {
-  const auto s = load("paper_scenario1.json");
+  const auto s = load_shipped_coarse("paper_scenario1.json");
   sim::SimOptions o;
   const auto d = sim::compute_metrics(sim::simulate(s, o), s);
   ASSERT_TRUE(d.merged);
@@ -241,7 +235,7 @@ TEST(PaperResults, Scenario1BalancedGapsAndIdmCloserToRear) {
 }
 
 TEST(PaperResults, Scenario2DecelerateThenMergeAtAProperDistance) {
-  const auto s = load("paper_scenario2.json");
+  const auto s = load_shipped_coarse("paper_scenario2.json");
   const auto run = sim::simulate(s);
   const auto d = sim::compute_metrics(run, s);
   ASSERT_TRUE(d.merged);
@@ -276,7 +270,7 @@ TEST(PaperResults, Scenario2DecelerateThenMergeAtAProperDistance) {
 TEST(Simulator, ReusedPlannerEqualsFreshPlannersOverAClosedLoop) {
   for (const char* name : {"paper_scenario2.json", "paper_scenario1.json"}) {
     SCOPED_TRACE(name);
-    scenario::Scenario s = load(name);
+    scenario::Scenario s = load_shipped_coarse(name);
     dmdp::LatticeParams& p = s.planner.lattice;
     p.dt_s = 0.5;
     p.dj_mps3 = 1.0;
@@ -307,7 +301,7 @@ TEST(Simulator, ASharedPlannerGivesTheSameRunsAsAFreshOne) {
   dmdp::Planner shared;
   for (const char* model : {"safe", "paper"}) {
     for (const char* name : {"paper_scenario2.json", "paper_scenario1.json"}) {
-      scenario::Scenario s = load(name);
+      scenario::Scenario s = load_shipped_coarse(name);
       s.planner.model = std::string(model) == "safe" ? scenario::PlannerModel::kSafe
                                                      : scenario::PlannerModel::kPaper;
       sim::SimOptions with_shared;
@@ -323,7 +317,7 @@ TEST(Simulator, ASharedPlannerGivesTheSameRunsAsAFreshOne) {
 // One of another problem is not taken. A tampered one (the result of a
 // problem with no way out) is what the first step records: the known plan is really used.
 TEST(Simulator, AKnownPlanOfTheFirstProblemIsTakenAndTheRunIsTheSame) {
-  const scenario::Scenario s = load("paper_scenario2.json");
+  const scenario::Scenario s = load_shipped_coarse("paper_scenario2.json");
   const sim::Run plain = sim::simulate(s);
   dmdp::Planner planner;
   sim::SimOptions::KnownPlan known{sim::initial_problem(s), s.planner.lattice, {}};
