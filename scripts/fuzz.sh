@@ -18,21 +18,16 @@ mkdir -p "$build/corpus" "$build/crashes" tests/data/fuzz
 export ASAN_OPTIONS=${ASAN_OPTIONS:-halt_on_error=1:detect_leaks=1:abort_on_error=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-halt_on_error=1:print_stacktrace=1}
 status=0
-# -rss_limit_mb: a plan is refused over its budget (32 MiB here), so 1.5 GB means a real leak.
 workers=${MERGE_FUZZ_WORKERS:-$(nproc)}
 rm -f "$build"/fuzz-*.log
 # -jobs/-workers: libFuzzer runs that many processes, each for the whole time, each writing its
-# log to fuzz-JOB.log in the current folder (hence the subshell in build/fuzz).
+# log to fuzz-JOB.log in the current folder (hence the subshell in build/fuzz), which it prints
+# when the process ends. -rss_limit_mb: a plan is refused over its budget (32 MiB here), so
+# 1.5 GB means a real leak.
 (cd "$build" && ./fuzz_scenario corpus "$root/scenarios" "$root/tests/data/bad" \
   "$root/tests/data/fuzz" -jobs="$workers" -workers="$workers" \
   -max_total_time="$seconds" -max_len=16384 -timeout=20 -rss_limit_mb=1536 \
   -artifact_prefix="$root/$build/crashes/" -print_final_stats=1 "$@") || status=$?
-for log in "$build"/fuzz-*.log; do
-  [ -e "$log" ] || continue
-  echo "fuzz: $log"
-  grep -E "^(Done|stat::number_of_executed_units|stat::new_units_added)|ERROR|SUMMARY" "$log" ||
-    true
-done
 found=0
 for f in "$build"/crashes/*; do
   [ -e "$f" ] || continue
