@@ -27,6 +27,9 @@ std::string hex(std::uint32_t c) {
   return b;
 }
 
+}  // namespace
+
+// Outside the anonymous namespace: TEST_F derives from it (see figures_test.cpp).
 class SvgTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
@@ -45,8 +48,6 @@ class SvgTest : public ::testing::Test {
   static mr::OffscreenContext* ctx_;
 };
 mr::OffscreenContext* SvgTest::ctx_ = nullptr;
-
-}  // namespace
 
 TEST_F(SvgTest, ADrawListGivesItsTrianglesAndTexts) {
   std::string svg;

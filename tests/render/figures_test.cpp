@@ -18,6 +18,10 @@ const std::filesystem::path kGoldenDir = std::filesystem::path(MERGE_SOURCE_DIR)
 const std::filesystem::path kOutDir = std::filesystem::path(MERGE_BINARY_DIR) / "test_render_out";
 constexpr int kGoldenW = 960, kGoldenH = 540;
 
+}  // namespace
+
+// Outside the anonymous namespace: TEST_F derives from it (GCC's -Wsubobject-linkage, in a unity
+// build where this file is included by another).
 class RenderTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
@@ -35,6 +39,8 @@ class RenderTest : public ::testing::Test {
   static mr::OffscreenContext* ctx_;
 };
 mr::OffscreenContext* RenderTest::ctx_ = nullptr;
+
+namespace {
 
 mr::Rgba to_rgba(std::uint32_t c) {
   return {static_cast<std::uint8_t>(c & 0xFF), static_cast<std::uint8_t>((c >> 8) & 0xFF),

@@ -8,7 +8,8 @@
 #include <vector>
 
 namespace merge::sim {
-namespace {
+// A named namespace, not an anonymous one: PlanAhead::Impl, of external linkage, holds Jobs.
+namespace plan_ahead_detail {
 
 struct Job {
   enum class State { kQueued, kRunning, kDone };
@@ -43,7 +44,11 @@ void run_job(Job& job, dmdp::Planner& planner, std::unique_lock<std::mutex>& loc
   job.state = Job::State::kDone;
 }
 
-}  // namespace
+}  // namespace plan_ahead_detail
+
+using plan_ahead_detail::Job;
+using plan_ahead_detail::one_thread;
+using plan_ahead_detail::run_job;
 
 struct PlanAhead::Impl {
   std::mutex mutex;
