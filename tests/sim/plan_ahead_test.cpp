@@ -22,6 +22,7 @@
 
 using namespace merge;
 using merge::testing::load_shipped;
+using merge::testing::load_shipped_coarse;
 using merge::testing::expect_same_run;
 
 namespace {
@@ -118,8 +119,7 @@ TEST(PlanAhead, RandomScenariosRunAsWithoutIt) {
 // A replayed traffic whose second vehicle leaves the road for a while: the same run (no plan
 // is made ahead across the steps where the planners' view changes).
 TEST(PlanAhead, ReplayedTrafficWithGapsRunsAsWithoutIt) {
-  scenario::Scenario s = load_shipped("paper_scenario2.json");
-  s.planner.lattice.dj_mps3 = 1.0;
+  scenario::Scenario s = load_shipped_coarse("paper_scenario2.json");
   sim::Run recorded = sim::simulate(s);
   for (std::size_t k = 40; k < 60 && k < recorded.steps.size(); ++k)
     recorded.steps[k].vehicles[1] = sim::absent_sample();
@@ -137,8 +137,7 @@ TEST(PlanAhead, ReplayedTrafficWithGapsRunsAsWithoutIt) {
 // A world that cannot tell its traffic's future plans as without (every plan in turn, on the
 // lattice's threads): the same run.
 TEST(PlanAhead, AWorldWithoutForesightPlansNothingAhead) {
-  scenario::Scenario s = load_shipped("paper_scenario1.json");
-  s.planner.lattice.dj_mps3 = 1.0;
+  scenario::Scenario s = load_shipped_coarse("paper_scenario1.json");
   sim::PlanAhead ahead;
   WorldWithoutForesight w(s);
   sim::SimOptions o;
