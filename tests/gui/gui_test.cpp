@@ -2,6 +2,7 @@
 // scripts offscreen (OSMesa), as a separate process (autosave after SIGKILL), and in a real GLFW
 // window under Xvfb. DISPLAY is not needed (the Xvfb test sets its own).
 #include <gtest/gtest.h>
+#include <poll.h>
 #include <signal.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
@@ -450,8 +451,9 @@ TEST(GuiOffscreen, ExportsPresentationFrames) {
   fs::remove_all(dir);
 }
 
-// An Xvfb display of its own for the window tests (the first free number from 99), stopped at
-// the end of the test.
+// An Xvfb display of its own for the window tests, stopped at the end of the test. Xvfb picks
+// a free display number itself (-displayfd) and writes it once it accepts connections: two
+// tests run at once (ctest -j2) never race for the same number.
 struct XvfbDisplay {
   static constexpr const char* kXvfb = "/usr/bin/Xvfb";
   pid_t pid = -1;
@@ -459,14 +461,23 @@ struct XvfbDisplay {
   bool up = false;
 
   XvfbDisplay() {
-    int display = 99;
-    auto socket_of = [](int d) { return std::string("/tmp/.X11-unix/X").append(std::to_string(d)); };
-    auto lock_of = [](int d) { return std::string("/tmp/.X").append(std::to_string(d)).append("-lock"); };
-    while (display < 140 && (fs::exists(lock_of(display)) || fs::exists(socket_of(display))))
-      ++display;
-    name = std::string(":").append(std::to_string(display));
-    pid = spawn({kXvfb, name, "-screen", "0", "1600x900x24", "-nolisten", "tcp"});
-    up = pid > 0 && wait_until([&] { return fs::exists(socket_of(display)); }, 20);
+    int fds[2];
+    if (pipe(fds) != 0) return;
+    pid = spawn({kXvfb, "-displayfd", std::to_string(fds[1]), "-screen", "0", "1600x900x24",
+                 "-nolisten", "tcp"});
+    close(fds[1]);
+    std::string number;  // "99\n"
+    const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+    while (pid > 0 && std::chrono::steady_clock::now() < end) {
+      pollfd p{fds[0], POLLIN, 0};
+      if (poll(&p, 1, 100) <= 0) continue;
+      char c = 0;
+      if (read(fds[0], &c, 1) != 1 || c == '\n') break;  // Xvfb exited, or the whole number
+      number += c;
+    }
+    close(fds[0]);
+    up = !number.empty();
+    name = ":" + number;
   }
   ~XvfbDisplay() {
     if (pid <= 0) return;
