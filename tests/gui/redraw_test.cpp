@@ -126,6 +126,13 @@ TEST(GuiRedraw, AnIdleUiIsNotRedrawnAndItsBufferIsWhatDrawingGives) {
   ASSERT_TRUE(render::read_png(shot, &drawn, &err)) << err;
   ASSERT_EQ(kept.width, drawn.width);
   ASSERT_EQ(kept.height, drawn.height);
-  EXPECT_EQ(render::compare_images(kept, drawn, 0).differing_pixels, 0);
-  fs::remove_all(dir);
+  const std::int64_t differing = render::compare_images(kept, drawn, 0).differing_pixels;
+  EXPECT_EQ(differing, 0);
+  if (differing == 0) {
+    fs::remove_all(dir);
+  } else {  // both images kept for a look: what changed without being drawn
+    ASSERT_TRUE(render::write_png(kept, dir + "/kept.png", &err)) << err;
+    ADD_FAILURE() << "the kept buffer " << dir << "/kept.png differs from the frame drawn after it, "
+                  << shot;
+  }
 }
