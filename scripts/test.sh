@@ -7,7 +7,7 @@
 # Environment: MERGE_BUILD_DIR (Release build dir, default build/release), MERGE_FUZZ_SECONDS
 # (default 30, on every core), MERGE_SKIP_ASAN=1 / MERGE_SKIP_FUZZ=1 to leave a stage out locally.
 # Budget: the whole script stays under 30 minutes from a clean checkout on the 2-core CI machine
-# (measured stage times in docs/hardening.md).
+# (measured stage times in docs/performance.md).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"

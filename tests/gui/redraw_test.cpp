@@ -127,12 +127,9 @@ TEST(GuiRedraw, AnIdleUiIsNotRedrawnAndItsBufferIsWhatDrawingGives) {
   ASSERT_EQ(kept.width, drawn.width);
   ASSERT_EQ(kept.height, drawn.height);
   const std::int64_t differing = render::compare_images(kept, drawn, 0).differing_pixels;
-  EXPECT_EQ(differing, 0);
-  if (differing == 0) {
-    fs::remove_all(dir);
-  } else {  // both images kept for a look: what changed without being drawn
-    ASSERT_TRUE(render::write_png(kept, dir + "/kept.png", &err)) << err;
-    ADD_FAILURE() << "the kept buffer " << dir << "/kept.png differs from the frame drawn after it, "
-                  << shot;
-  }
+  // On a difference both images stay in the test's folder for a look.
+  if (differing != 0) render::write_png(kept, dir + "/kept.png", &err);
+  EXPECT_EQ(differing, 0) << "the kept buffer " << dir << "/kept.png differs from the frame "
+                          << "drawn after it, " << shot;
+  if (differing == 0) fs::remove_all(dir);
 }
