@@ -101,6 +101,7 @@ TEST(GuiRedraw, AnIdleUiIsNotRedrawnAndItsBufferIsWhatDrawingGives) {
   const std::string shot = dir + "/drawn.png";
   int idle_drawn[2] = {0, 0}, idle_built[2] = {0, 0};
   render::Image kept;  // the buffer at the last idle frame of the gated run
+  bool held_back = false;  // that frame differs from the last drawn one (the gate waits)
   for (int gated = 0; gated < 2; ++gated) {
     const std::string script = dir + "/t" + std::to_string(gated) + ".script";
     write_text(script, "open " + light + "\nwait_idle 300\nwait 5\nmark idle\nwait 40\nmark\n"
@@ -113,7 +114,10 @@ TEST(GuiRedraw, AnIdleUiIsNotRedrawnAndItsBufferIsWhatDrawingGives) {
       if (drawn_at_mark < 0) drawn_at_mark = app.redraw.frames_drawn;
       ++idle_built[gated];
       idle_drawn[gated] = app.redraw.frames_drawn - drawn_at_mark;
-      if (gated == 1) kept = app.capture();
+      if (gated == 1) {
+        kept = app.capture();
+        held_back = gui::draw_data_hash(*ImGui::GetDrawData()) != app.redraw.drawn_hash;
+      }
     });
     ASSERT_EQ(rc, 0);
   }
@@ -130,6 +134,8 @@ TEST(GuiRedraw, AnIdleUiIsNotRedrawnAndItsBufferIsWhatDrawingGives) {
   // On a difference both images stay in the test's folder for a look.
   if (differing != 0) render::write_png(kept, dir + "/kept.png", &err);
   EXPECT_EQ(differing, 0) << "the kept buffer " << dir << "/kept.png differs from the frame "
-                          << "drawn after it, " << shot;
+                          << "drawn after it, " << shot << (held_back
+                              ? "; the UI had changed and the gate was holding the change back"
+                              : "; the last idle frame was the one drawn");
   if (differing == 0) fs::remove_all(dir);
 }
