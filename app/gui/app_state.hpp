@@ -207,7 +207,8 @@ struct VehicleDrag {
 struct BirdseyeState {
   struct Car {
     std::string id;
-    ImVec2 min, max;  // [px] its box
+    ImVec2 min, max;   // [px] its box
+    double l0_m = 0;   // its initial position in the scenario the view shows (NaN: not listed)
   };
   std::vector<Car> cars;
   double px_per_m = 1;

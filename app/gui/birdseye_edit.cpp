@@ -48,14 +48,21 @@ void drag(AppState& app, ImVec2 m) {
   app.edit_note = "Moved " + g.id;
 }
 
-// While dragging, the box follows the mouse (the figures follow with the next plan).
-void draw_dragged(const AppState& app) {
+// While dragging, an outline shows the vehicle where the edited scenario puts it (the figures
+// follow with the next plan). The box drawn is of the scenario the view shows, which is the
+// edited one once a plan of the dragged value has arrived: the outline is offset by the
+// difference of the two positions, not by the mouse's motion.
+void draw_dragged(AppState& app) {
   const BirdseyeState& b = app.birdseye;
+  const int k = vehicle_index(app.draft, b.drag.id);
+  if (k < 0 || !b.drag.moving) return;
   for (const auto& c : b.cars) {
-    if (c.id != b.drag.id || !b.drag.moving) continue;
-    const float dx = ImGui::GetIO().MousePos.x - b.drag.press.x;
-    ImGui::GetWindowDrawList()->AddRect(ImVec2(c.min.x + dx, c.min.y), ImVec2(c.max.x + dx, c.max.y),
-                                        app.theme().palette.black, 2, 0, 2.5f * app.ui_scale);
+    if (c.id != b.drag.id || !std::isfinite(c.l0_m)) continue;
+    const double l = app.draft.vehicles[static_cast<std::size_t>(k)].l_m;
+    const auto dx = static_cast<float>((l - c.l0_m) * b.px_per_m);
+    const ImVec2 p(c.min.x + dx, c.min.y), q(c.max.x + dx, c.max.y);
+    ImGui::GetWindowDrawList()->AddRect(p, q, app.theme().palette.black, 2, 0, 2.5f * app.ui_scale);
+    record_rect(app, "drag:" + c.id, p, q);
   }
 }
 

@@ -66,6 +66,9 @@ enum class TrackQuantity { kPosition, kSpeed };
 /// the press belongs to a vehicle (no panning then).
 bool edit_vehicle_figure(AppState& app, const render::FigureData& d, const render::AxisMap& map,
                          render::FigureView& view, bool pressed, bool active, TrackQuantity q);
+/// Records a drawn rectangle [px] under `name` in app.items, with the current window's clip
+/// rectangle (scripts and tests find it there).
+void record_rect(AppState& app, const std::string& name, ImVec2 min, ImVec2 max);
 /// The index in the draft of the listed vehicle `id` ("" or not listed: -1, e.g. SUMO's traffic).
 int vehicle_index(const scenario::Scenario& s, const std::string& id);
 /// The number on a speed-limit sign: whole km/h, or one decimal where the limit is not whole.

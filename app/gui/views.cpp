@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 
 #include "analysis/figure_data_builder.hpp"
 #include "merge/sim/simulator.hpp"
@@ -24,6 +25,11 @@ double interp(const std::vector<double>& ts, const std::vector<double>& ys, doub
   const std::size_t i = static_cast<std::size_t>(it - ts.begin());
   const double w = (t - ts[i - 1]) / (ts[i] - ts[i - 1]);
   return ys[i - 1] + w * (ys[i] - ys[i - 1]);
+}
+
+void record_rect(AppState& app, const std::string& name, ImVec2 min, ImVec2 max) {
+  app.items[name] = {min, max, app.frame, ImGui::GetWindowDrawList()->GetClipRectMin(),
+                     ImGui::GetWindowDrawList()->GetClipRectMax()};
 }
 
 int vehicle_index(const scenario::Scenario& s, const std::string& id) {
@@ -628,12 +634,6 @@ void draw_road(const RoadFrame& f, const scenario::Road& road) {
                   kMarking, 1.5f * f.sc);
 }
 
-// Records a drawn rectangle under `name` in app.items (scripts and tests find it there).
-void record_rect(AppState& app, const std::string& name, ImVec2 min, ImVec2 max) {
-  app.items[name] = {min, max, app.frame, ImGui::GetWindowDrawList()->GetClipRectMin(),
-                     ImGui::GetWindowDrawList()->GetClipRectMax()};
-}
-
 // A label's width in the view's font [px].
 float label_w(const RoadFrame& f, const char* text) {
   return f.font->CalcTextSizeA(f.fpx, FLT_MAX, 0.0f, text).x;
@@ -671,7 +671,8 @@ void draw_markers_and_ruler(AppState& app, const RoadFrame& f, const scenario::R
 
 // The other vehicles at time t with their zones (bounds of the ego's front position, drawn at
 // the bottom of the target lane).
-void draw_vehicles(AppState& app, const RoadFrame& f, const render::FigureData& d, double t) {
+void draw_vehicles(AppState& app, const RoadFrame& f, const render::FigureData& d,
+                   const scenario::Scenario& shown, double t) {
   for (std::size_t i = 0; i < d.vehicles.size(); ++i) {
     const auto& v = d.vehicles[i];
     if (v.t_s.empty()) continue;
@@ -699,7 +700,10 @@ void draw_vehicles(AppState& app, const RoadFrame& f, const render::FigureData& 
     const bool selected = v.id == d.highlight_vehicle_id;
     f.dl->AddRectFilled(p, q, IM_COL32(235, 235, 235, 255), 2);
     f.dl->AddRect(p, q, IM_COL32(20, 20, 20, 255), 2, 0, (selected ? 4.0f : 1.5f) * f.sc);
-    app.birdseye.cars.push_back({v.id, p, q});  // for selecting and dragging (birdseye_edit.cpp)
+    const int k = vehicle_index(shown, v.id);
+    const double l0 = k >= 0 ? shown.vehicles[static_cast<std::size_t>(k)].l_m
+                             : std::numeric_limits<double>::quiet_NaN();
+    app.birdseye.cars.push_back({v.id, p, q, l0});  // for selecting and dragging (birdseye_edit.cpp)
     record_rect(app, "car:" + v.id, p, q);
     const ImVec2 at(p.x, f.y_top - f.lane * 0.5f - f.fpx * 0.5f);
     f.dl->AddText(f.font, f.fpx, at, IM_COL32(255, 255, 255, 255), v.id.c_str());
@@ -952,7 +956,7 @@ void draw_birdseye(AppState& app, ImDrawList* dl, ImVec2 a, ImVec2 b, bool large
   dl->Flags &= ~ImDrawListFlags_AntiAliasedFill;  // no seams between the road's quads
   draw_road(f, road);
   draw_markers_and_ruler(app, f, road);
-  draw_vehicles(app, f, *d, t);
+  draw_vehicles(app, f, *d, o->scenario, t);
   const std::vector<Box> ego_labels = draw_egos(app, f, o->scenario, *d, t);
   draw_speed_limit_signs(app, f, d->speed_limit, ego_labels);
   dl->Flags = saved_flags;

@@ -56,3 +56,43 @@ TEST(GuiBirdseyeEdit, CtrlWheelChangesTheSpeedInTheUisUnit) {
   EXPECT_EQ(run_script_text(dir, body), 0);
   fs::remove_all(dir);
 }
+
+// While a drag holds a vehicle, the outline that follows the mouse stays where the edited
+// scenario puts the vehicle: the original box moved by the mouse's motion. It stays there once
+// the view shows a plan of the dragged value, whose box is already at the new place (the
+// outline had been offset by the motion a second time then).
+TEST(GuiBirdseyeEdit, TheDragOutlineStaysUnderTheMouseOnceTheDraggedPlanIsShown) {
+  const std::string dir = temp_dir("birddrag");
+  const std::string light = write_light(dir);
+  gui::AppState::Rect box;  // v2's box before the drag
+  double px_per_m = 0;
+  ASSERT_EQ(run_script_text(dir, "open " + light + "\nwait_idle 300\nwait 2\n", [&](gui::AppState& app) {
+              box = app.items.at("car:v2");
+              px_per_m = app.birdseye.px_per_m;
+            }),
+            0);
+  const int x = static_cast<int>((box.min.x + box.max.x) / 2), y = static_cast<int>((box.min.y + box.max.y) / 2);
+  const int dx = 60;
+  std::string body = "open " + light + "\nwait_idle 300\nwait 2\nmove " + std::to_string(x) + " " +
+                     std::to_string(y) + "\ndown\nwait 2\n";
+  for (int s = 1; s <= 6; ++s) body += "move " + std::to_string(x + s * dx / 6) + " " + std::to_string(y) + "\nwait 1\n";
+  body += "mark held\nsleep 1.5\nmark\nup\nwait_idle 300\n";
+  const std::string script = dir + "/drag.script";
+  write_text(script, body);
+  int outlined = 0, moved_box = 0;
+  float worst_px = 0;
+  const int rc = gui::run_offscreen(script_options(script, dir + "/state"), {}, [&](gui::AppState& app) {
+    if (app.script_mark != "held") return;
+    const auto o = app.items.find("drag:v2");
+    if (o == app.items.end() || o->second.frame != app.frame) return;
+    ++outlined;
+    worst_px = std::max(worst_px, std::abs(o->second.max.x - (box.max.x + dx)));
+    const auto c = app.items.find("car:v2");
+    if (c != app.items.end() && std::abs(c->second.max.x - (box.max.x + dx)) < 0.5 * px_per_m + 1) ++moved_box;
+  });
+  ASSERT_EQ(rc, 0);
+  EXPECT_GT(outlined, 10);
+  EXPECT_GT(moved_box, 0) << "the view never showed a plan of the dragged value while held";
+  EXPECT_LE(worst_px, 0.5 * px_per_m + 1) << "0.5 m steps";
+  fs::remove_all(dir);
+}
