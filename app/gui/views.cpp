@@ -639,17 +639,72 @@ float label_w(const RoadFrame& f, const char* text) {
   return f.font->CalcTextSizeA(f.fpx, FLT_MAX, 0.0f, text).x;
 }
 
-// Merge start, merge-by and lane end below the ramp; a distance ruler at the bottom. Their
-// bands are recorded as "birdseye:markers" and "birdseye:ruler".
-void draw_markers_and_ruler(AppState& app, const RoadFrame& f, const scenario::Road& road) {
+// The labels of the road's markers: each right of its line, or left of it, so that none is cut
+// by the view's edges or covers another (merge start and merge-by can be close); a label that
+// fits nowhere is left out, its line drawn alone. Recorded as "birdseye:marker_label:<name>".
+struct MarkerLabel {
+  float x, w;  // [px] its line; its text's width
+  const char* name;
+  std::uint32_t colour;
+  float left = 0;  // [px] where the text starts, once placed
+  bool shown = false;
+};
+
+// The box of a marker's label whose text starts at `left` [px].
+Box marker_label_box(const RoadFrame& f, const MarkerLabel& m, float left) {
+  const float y = f.y_ramp + f.lane + 4 * f.sc;
+  return {ImVec2(left, y), ImVec2(left + m.w, y + f.fpx)};
+}
+
+// True if the labels of `shown` (bit i: labels[i], sorted by x), each on its side (bit i of
+// `left`: left of its line), lie inside the view, apart and off the `taken` boxes; sets their
+// `left`.
+bool labels_fit(const RoadFrame& f, std::vector<MarkerLabel>& labels, unsigned shown, unsigned left,
+                const std::vector<Box>& taken) {
+  const float gap = 3 * f.sc;
+  float end = f.a.x;  // the right end of the labels placed so far
+  for (std::size_t i = 0; i < labels.size(); ++i) {
+    if (((shown >> i) & 1u) == 0) continue;
+    MarkerLabel& m = labels[i];
+    m.left = (left >> i) & 1u ? m.x - gap - m.w : m.x + gap;
+    if (m.left < end || m.left + m.w > f.b.x) return false;
+    const Box b = marker_label_box(f, m, m.left);
+    for (const Box& t : taken)
+      if (b.overlaps(t)) return false;
+    end = m.left + m.w + gap;
+  }
+  return true;
+}
+
+// The most labels that fit, each preferably right of its line (fewest left of it).
+void place_marker_labels(const RoadFrame& f, std::vector<MarkerLabel>& labels, const std::vector<Box>& taken) {
+  std::sort(labels.begin(), labels.end(), [](const MarkerLabel& a, const MarkerLabel& b) { return a.x < b.x; });
+  const unsigned all = (1u << labels.size()) - 1;
+  std::vector<std::pair<unsigned, unsigned>> choices;  // (shown, left of its line)
+  for (unsigned shown = 0; shown <= all; ++shown)
+    for (unsigned left = 0; left <= all; ++left)
+      if ((left & ~shown) == 0) choices.emplace_back(shown, left);
+  std::stable_sort(choices.begin(), choices.end(), [](const auto& a, const auto& b) {
+    const int sa = __builtin_popcount(a.first), sb = __builtin_popcount(b.first);
+    return sa != sb ? sa > sb : __builtin_popcount(a.second) < __builtin_popcount(b.second);
+  });
+  for (const auto& [shown, left] : choices) {
+    if (!labels_fit(f, labels, shown, left, taken)) continue;
+    for (std::size_t i = 0; i < labels.size(); ++i) labels[i].shown = ((shown >> i) & 1u) != 0;
+    return;
+  }
+}
+
+// Merge start, merge-by and lane end below the ramp (their lines; the labels follow the egos',
+// draw_marker_labels); a distance ruler at the bottom. Their bands are recorded as
+// "birdseye:markers" and "birdseye:ruler".
+std::vector<MarkerLabel> draw_markers_and_ruler(AppState& app, const RoadFrame& f, const scenario::Road& road) {
+  const float y = f.y_ramp + f.lane;
+  std::vector<MarkerLabel> labels;
   auto marker = [&](double l, const char* name, std::uint32_t c) {
-    const float x = f.X(l), y = f.y_ramp + f.lane;
+    const float x = f.X(l);
     f.dl->AddLine(ImVec2(x, y + 2), ImVec2(x, y + 14 * f.sc), c, 2.0f * f.sc);
-    // right of its line, or left of it where the view's right edge would cut it
-    const float gap = 3 * f.sc, w = label_w(f, name);
-    if (x < f.a.x || x > f.b.x) return;
-    const float tx = x + gap + w <= f.b.x ? x + gap : x - gap - w;
-    f.dl->AddText(f.font, f.fpx, ImVec2(tx, y + 4 * f.sc), c, name);
+    if (x >= f.a.x && x <= f.b.x) labels.push_back({x, label_w(f, name), name, c});
   };
   marker(road.merge_start_m, "merge start", IM_COL32(0, 90, 60, 255));
   marker(road.merge_by_m, "merge-by", IM_COL32(0, 90, 60, 255));
@@ -666,6 +721,19 @@ void draw_markers_and_ruler(AppState& app, const RoadFrame& f, const scenario::R
     std::snprintf(buf, sizeof buf, "%.0f m", l == 0.0 ? 0.0 : l);  // not "-0 m"
     if (f.X(l) + 2 + label_w(f, buf) > f.b.x) continue;  // the tick alone where its label is cut
     f.dl->AddText(f.font, f.fpx, ImVec2(f.X(l) + 2, ry + 4 * f.sc), IM_COL32(40, 40, 40, 255), buf);
+  }
+  return labels;
+}
+
+// The markers' labels that fit (place_marker_labels), off the egos' labels `taken`.
+void draw_marker_labels(AppState& app, const RoadFrame& f, std::vector<MarkerLabel> labels,
+                        const std::vector<Box>& taken) {
+  place_marker_labels(f, labels, taken);
+  for (const MarkerLabel& m : labels) {
+    if (!m.shown) continue;
+    const Box b = marker_label_box(f, m, m.left);
+    f.dl->AddText(f.font, f.fpx, b.min, m.colour, m.name);
+    record_rect(app, std::string("birdseye:marker_label:") + m.name, b.min, b.max);
   }
 }
 
@@ -955,9 +1023,10 @@ void draw_birdseye(AppState& app, ImDrawList* dl, ImVec2 a, ImVec2 b, bool large
   const ImDrawListFlags saved_flags = dl->Flags;
   dl->Flags &= ~ImDrawListFlags_AntiAliasedFill;  // no seams between the road's quads
   draw_road(f, road);
-  draw_markers_and_ruler(app, f, road);
+  std::vector<MarkerLabel> markers = draw_markers_and_ruler(app, f, road);
   draw_vehicles(app, f, *d, o->scenario, t);
   const std::vector<Box> ego_labels = draw_egos(app, f, o->scenario, *d, t);
+  draw_marker_labels(app, f, std::move(markers), ego_labels);
   draw_speed_limit_signs(app, f, d->speed_limit, ego_labels);
   dl->Flags = saved_flags;
   dl->PopClipRect();
