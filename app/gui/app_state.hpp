@@ -67,6 +67,7 @@ struct PlanOutcome {
   bool has_estimate = false;
   dmdp::StateEstimate estimate;    // states and memory of the first plan
   render::FigureData figures;      // both planners' runs, metrics, value map
+  std::optional<sim::Metrics> dmdp_metrics;  // of the complete DMDP run (the sweep plot's point)
   bool value_map_pending = false;  // complete without the value map (its tab was not shown):
                                    // PlanWorker::request_value_map adds it
   double compute_ms = 0;           // [ms] wall time of the job until this outcome

@@ -5,6 +5,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
+
+#include <nlohmann/json.hpp>
 
 #include "merge/scenario/scenario_io.hpp"
 #include "render/plot_canvas.hpp"
@@ -118,7 +121,20 @@ void range_and_run(AppState& app) {
               app.sweep->cancelled() ? " (cancelled)" : running ? "..." : " done");
 }
 
-// The points as a line (DMDP; unsafe ones marked), and the click that opens a variant.
+// The document's own point, when it is the scenario swept or one of its variants and its result
+// is complete: the swept field's value and the metrics of its DMDP run.
+std::optional<SweepPoint> current_point(const AppState& app) {
+  if (app.sweep_stale || !app.result || app.result->generation != app.generation ||
+      !app.result->ok || !app.result->dmdp_metrics)
+    return std::nullopt;
+  const nlohmann::json j = scenario::scenario_to_json(app.doc.scenario);
+  const nlohmann::json::json_pointer p(app.sweep->spec().pointer);
+  if (!j.contains(p) || !j[p].is_number()) return std::nullopt;
+  return sweep_point_of(j[p].get<double>(), *app.result->dmdp_metrics);
+}
+
+// The points as a line (DMDP; unsafe ones marked), the document's own point as a diamond on a
+// dashed line, and the click that opens a variant.
 void sweep_plot(AppState& app, const std::vector<SweepPoint>& pts, const SweepMetric& m) {
   const float w = ImGui::GetContentRegionAvail().x;
   const ImVec2 p0 = ImGui::GetCursorScreenPos(), size(w, std::max(200.0f, w * 0.7f));
@@ -139,7 +155,11 @@ void sweep_plot(AppState& app, const std::vector<SweepPoint>& pts, const SweepMe
       ys.push_back(m.of(p));
       b.add(p.value * u.factor, m.of(p));
     }
+  const std::optional<SweepPoint> cur = current_point(app);
+  const bool show_cur = cur && std::isfinite(m.of(*cur));
+  if (show_cur) b.add(cur->value * u.factor, m.of(*cur));
   c.begin(b.fit(std::nullopt, std::nullopt, 0.05, 0.1));
+  if (show_cur) c.vline(cur->value * u.factor, st.limit);
   render::SeriesStyle line = st.ego_dmdp;
   line.marker = render::Marker::kNone;  // the markers go on the data points themselves
   c.line(xs, ys, line);
@@ -148,6 +168,7 @@ void sweep_plot(AppState& app, const std::vector<SweepPoint>& pts, const SweepMe
   for (const auto& p : pts)
     if (p.unsafe && std::isfinite(m.of(p)))
       c.marker(p.value * u.factor, m.of(p), st.unsafe.marker, st.unsafe.colour, st.unsafe.marker_px);
+  if (show_cur) c.marker(cur->value * u.factor, m.of(*cur), render::Marker::kDiamond, app.theme().palette.black, 9.0f);
   const render::AxisMap map = c.map();
   c.end();
   app.plots["sweep"] = map;
@@ -156,6 +177,13 @@ void sweep_plot(AppState& app, const std::vector<SweepPoint>& pts, const SweepMe
     const ImVec2 q = map.to_pixel(pts[i].value * u.factor, m.of(pts[i]));
     app.items["sweep point:" + std::to_string(i)] = {ImVec2(q.x - 2, q.y - 2), ImVec2(q.x + 2, q.y + 2),
                                                     app.frame};
+  }
+  if (show_cur) {
+    const ImVec2 q = map.to_pixel(cur->value * u.factor, m.of(*cur));
+    app.items["sweep current"] = {ImVec2(q.x - 2, q.y - 2), ImVec2(q.x + 2, q.y + 2), app.frame};
+    ImGui::Text("Diamond: this scenario, %s = %s", app.sweep->spec().label.c_str(),
+                u.quantity(cur->value).c_str());
+    track(app, "sweep current note");
   }
   if (!clicked) return;
   for (const auto& p : pts) {  // the variant nearest the click, within 12 px

@@ -88,6 +88,18 @@ bool is_variant_of(const scenario::Scenario& s, const scenario::Scenario& base,
   return js == jb;
 }
 
+SweepPoint sweep_point_of(double value, const sim::Metrics& m) {
+  SweepPoint pt;
+  pt.value = value;
+  pt.merged = m.merged;
+  pt.unsafe = m.safety.unsafe;
+  pt.merge_time_s = m.merge_time_s;
+  pt.min_gap_m = m.min_gap_m;
+  pt.rms_jerk_mps3 = m.rms_jerk_mps3;
+  pt.min_ttc_s = m.safety.min_ttc_s;
+  return pt;
+}
+
 namespace {
 
 // One variant's DMDP closed loop, planned with `planner` and `ahead` (kept from point to point: no
@@ -102,14 +114,8 @@ SweepPoint run_variant(const scenario::Scenario& base, const SweepSpec& spec, do
     o.dmdp_planner = &planner;
     o.plan_ahead = &ahead;
     const sim::Run run = study::run_planner(s, study::planner_of(s), o);
+    pt = sweep_point_of(value, sim::compute_metrics(run, s));
     if (!run.error.empty()) pt.error = run.error;
-    const sim::Metrics m = sim::compute_metrics(run, s);
-    pt.merged = m.merged;
-    pt.unsafe = m.safety.unsafe;
-    pt.merge_time_s = m.merge_time_s;
-    pt.min_gap_m = m.min_gap_m;
-    pt.rms_jerk_mps3 = m.rms_jerk_mps3;
-    pt.min_ttc_s = m.safety.min_ttc_s;
   } catch (const scenario::ScenarioError& e) {  // named as the editor names it
     pt.error = on_screen_error(field_of_error(base, e), spec.speeds_in_kmh);
   } catch (const std::exception& e) {

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "merge/scenario/scenario.hpp"
+#include "merge/sim/metrics.hpp"
 
 namespace merge::gui {
 
@@ -33,6 +34,9 @@ struct SweepPoint {
   double rms_jerk_mps3 = 0;
   double min_ttc_s = 0;        // [s] after the merge (NaN: no closing gap)
 };
+
+/// The point of a DMDP run's metrics at `value` (merged, unsafe and the plotted metrics).
+SweepPoint sweep_point_of(double value, const sim::Metrics& m);
 
 /// The values of a spec: `count` values from `from` to `to`.
 std::vector<double> sweep_values(const SweepSpec& spec);

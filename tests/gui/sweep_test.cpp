@@ -215,3 +215,61 @@ TEST(GuiSweep, ChoosingAFieldProposesTheRoundedRange) {
   EXPECT_NEAR(to * 3.6, 100.0, 1e-9);  // not the limit's 100.008 km/h
   fs::remove_all(dir);
 }
+
+// The document's own point is drawn on the sweep plot, at its value of the swept field and its
+// DMDP run's metric (a run computed here, apart from the GUI); a click that opens a variant moves
+// it onto that variant's point; after an edit of another field (the sweep is stale) it is gone.
+TEST(GuiSweep, TheScenariosOwnPointIsOnThePlotWhileItIsAVariant) {
+  const std::string dir = temp_dir("sweepcur");
+  auto typed = [](const std::string& item, const std::string& text) {
+    return type_into(item, text) + "key enter\n";
+  };
+  const std::string run_sweep = "open " + write_light(dir) + "\nwait_idle 300\n"
+                                "click_item tab:Sweep\nwait 2\n"
+                                "click_item \"sweep field:/ego/v_mps\"\nwait 2\n" +
+                                typed("Sweep from", "57.6") + typed("Sweep to", "86.4") +
+                                typed("Values/input", "2") +
+                                "click_item \"Run sweep\"\nwait 2\nwait_idle 600\nwait 2\n"
+                                "assert_item \"sweep current\"\n";
+  struct Seen {
+    double x = NAN, y = NAN;  // the diamond in data coordinates
+    bool drawn = false;
+    std::vector<gui::SweepPoint> pts;
+  };
+  auto look = [](Seen& seen) {
+    return [&seen](gui::AppState& app) {
+      seen.pts = app.sweep->points();
+      const auto it = app.items.find("sweep current");
+      seen.drawn = it != app.items.end() && it->second.frame == app.frame;
+      if (!seen.drawn) return;
+      const auto& map = app.plots.at("sweep");
+      seen.x = map.x_of((it->second.min.x + it->second.max.x) / 2);
+      seen.y = map.y_of((it->second.min.y + it->second.max.y) / 2);
+    };
+  };
+  // The light scenario itself: 20 m/s = 72 km/h, between the two points.
+  Seen own;
+  ASSERT_EQ(run_script_text(dir, run_sweep, look(own)), 0);
+  const scenario::Scenario base = light_scenario();
+  const sim::Metrics m = sim::compute_metrics(study::run_planner(base, study::planner_of(base)), base);
+  ASSERT_TRUE(m.merged);
+  ASSERT_TRUE(own.drawn);
+  EXPECT_NEAR(own.x, 72.0, 0.05);  // km/h, to a pixel
+  EXPECT_NEAR(own.y, m.merge_time_s, 0.05);
+  // The second point opened: the diamond on it.
+  Seen opened;
+  ASSERT_EQ(run_script_text(dir, run_sweep + "click_item \"sweep point:1\"\nwait 2\nwait_idle 300\nwait 2\n",
+                            look(opened)),
+            0);
+  ASSERT_EQ(opened.pts.size(), 2u);
+  ASSERT_TRUE(opened.drawn);
+  EXPECT_NEAR(opened.x, 86.4, 0.05);
+  EXPECT_NEAR(opened.y, opened.pts[1].merge_time_s, 0.05);
+  // Another field edited: no point of its own on this sweep's plot.
+  Seen stale;
+  ASSERT_EQ(run_script_text(dir, run_sweep + "set /vehicles/0/v_mps 21\nwait 2\nwait_idle 300\nwait 2\n",
+                            look(stale)),
+            0);
+  EXPECT_FALSE(stale.drawn);
+  fs::remove_all(dir);
+}
