@@ -35,6 +35,20 @@ std::vector<gui::SweepPoint> two_points(const std::string& pointer, double from,
   return job.points();
 }
 
+/// Script lines that open the light scenario (written in dir) and sweep its ego speed over two
+/// values typed in the UI's unit (km/h: 57.6 and 86.4 are 16 and 24 m/s; the scenario is at 20).
+std::string two_speed_sweep(const std::string& dir) {
+  auto typed = [](const std::string& item, const std::string& text) {
+    return type_into(item, text) + "key enter\n";
+  };
+  return "open " + write_light(dir) + "\nwait_idle 300\n"
+         "click_item tab:Sweep\nwait 2\n"
+         "click_item \"sweep field:/ego/v_mps\"\nwait 2\n" +
+         typed("Sweep from", "57.6") + typed("Sweep to", "86.4") + typed("Values/input", "2") +
+         "click_item \"Run sweep\"\nwait 2\n"
+         "wait_idle 600\n";
+}
+
 }  // namespace
 
 TEST(GuiSweep, ValuesAreEvenlySpacedEndsIncluded) {
@@ -49,18 +63,8 @@ TEST(GuiSweep, ValuesAreEvenlySpacedEndsIncluded) {
 
 TEST(GuiSweep, SweepInTheGuiMatchesRunsOfTheVariantsAndOpensOne) {
   const std::string dir = temp_dir("sweep");
-  auto typed = [](const std::string& item, const std::string& text) {
-    return type_into(item, text) + "key enter\n";
-  };
-  // Two values of the ego speed (the light scenario is at 20 m/s), typed in the UI's unit (km/h:
-  // 57.6 and 86.4 are 16 and 24 m/s), then a click on the second point opens that variant.
-  const std::string body = "open " + write_light(dir) + "\nwait_idle 300\n"
-                           "click_item tab:Sweep\nwait 2\n"
-                           "click_item \"sweep field:/ego/v_mps\"\nwait 2\n" +
-                           typed("Sweep from", "57.6") + typed("Sweep to", "86.4") +
-                           typed("Values/input", "2") +
-                           "click_item \"Run sweep\"\nwait 2\n"
-                           "wait_idle 600\n"
+  // Two values of the ego speed, then a click on the second point opens that variant.
+  const std::string body = two_speed_sweep(dir) +
                            "assert_state sweep_points == 2\n"
                            "assert_state undo == 0\n"  // a sweep edits nothing
                            "wait 2\nclick_item \"sweep point:1\"\nwait 2\n"
@@ -221,16 +225,7 @@ TEST(GuiSweep, ChoosingAFieldProposesTheRoundedRange) {
 // it onto that variant's point; after an edit of another field (the sweep is stale) it is gone.
 TEST(GuiSweep, TheScenariosOwnPointIsOnThePlotWhileItIsAVariant) {
   const std::string dir = temp_dir("sweepcur");
-  auto typed = [](const std::string& item, const std::string& text) {
-    return type_into(item, text) + "key enter\n";
-  };
-  const std::string run_sweep = "open " + write_light(dir) + "\nwait_idle 300\n"
-                                "click_item tab:Sweep\nwait 2\n"
-                                "click_item \"sweep field:/ego/v_mps\"\nwait 2\n" +
-                                typed("Sweep from", "57.6") + typed("Sweep to", "86.4") +
-                                typed("Values/input", "2") +
-                                "click_item \"Run sweep\"\nwait 2\nwait_idle 600\nwait 2\n"
-                                "assert_item \"sweep current\"\n";
+  const std::string run_sweep = two_speed_sweep(dir) + "wait 2\nassert_item \"sweep current\"\n";
   struct Seen {
     double x = NAN, y = NAN;  // the diamond in data coordinates
     bool drawn = false;
