@@ -640,57 +640,83 @@ float label_w(const RoadFrame& f, const char* text) {
 }
 
 // The labels of the road's markers: each right of its line, or left of it, so that none is cut
-// by the view's edges or covers another (merge start and merge-by can be close); a label that
-// fits nowhere is left out, its line drawn alone. Recorded as "birdseye:marker_label:<name>".
+// by the view's edges or covers another (merge start and merge-by can be close) or a planner's
+// label; where that leaves no place in the row under the ramp, in a second row below it (above
+// the ruler), its line drawn down to it; a label that fits nowhere is left out, its line drawn
+// alone. Recorded as "birdseye:marker_label:<name>".
 struct MarkerLabel {
   float x, w;  // [px] its line; its text's width
   const char* name;
   std::uint32_t colour;
-  float left = 0;  // [px] where the text starts, once placed
+  float left = 0;   // [px] where the text starts, once placed
+  int row = 0;      // 0 under the ramp, 1 below that
   bool shown = false;
 };
 
-// The box of a marker's label whose text starts at `left` [px].
-Box marker_label_box(const RoadFrame& f, const MarkerLabel& m, float left) {
-  const float y = f.y_ramp + f.lane + 4 * f.sc;
+// The box of a marker's label whose text starts at `left` [px], in `row`.
+Box marker_label_box(const RoadFrame& f, const MarkerLabel& m, float left, int row) {
+  const float y = f.y_ramp + f.lane + 4 * f.sc + static_cast<float>(row) * (f.fpx + 2 * f.sc);
   return {ImVec2(left, y), ImVec2(left + m.w, y + f.fpx)};
 }
 
-// True if the labels of `shown` (bit i: labels[i], sorted by x), each on its side (bit i of
-// `left`: left of its line), lie inside the view, apart and off the `taken` boxes; sets their
-// `left`.
-bool labels_fit(const RoadFrame& f, std::vector<MarkerLabel>& labels, unsigned shown, unsigned left,
+// One way to place the labels (bit i of each mask for labels[i], sorted by x).
+struct LabelChoice {
+  unsigned shown, left, lower;  // drawn; left of its line; in the second row
+};
+
+// True if the labels of `c` lie inside the view (above the ruler), apart in each row and off
+// the `taken` boxes; sets their `left` and `row`.
+bool labels_fit(const RoadFrame& f, std::vector<MarkerLabel>& labels, const LabelChoice& c,
                 const std::vector<Box>& taken) {
   const float gap = 3 * f.sc;
-  float end = f.a.x;  // the right end of the labels placed so far
+  float end[2] = {f.a.x, f.a.x};  // per row, the right end of the labels placed so far
   for (std::size_t i = 0; i < labels.size(); ++i) {
-    if (((shown >> i) & 1u) == 0) continue;
+    if (((c.shown >> i) & 1u) == 0) continue;
     MarkerLabel& m = labels[i];
-    m.left = (left >> i) & 1u ? m.x - gap - m.w : m.x + gap;
-    if (m.left < end || m.left + m.w > f.b.x) return false;
-    const Box b = marker_label_box(f, m, m.left);
+    m.row = static_cast<int>((c.lower >> i) & 1u);
+    m.left = (c.left >> i) & 1u ? m.x - gap - m.w : m.x + gap;
+    if (m.left < end[m.row] || m.left + m.w > f.b.x) return false;
+    if (m.row == 0)  // every marker's line reaches into the first row
+      for (const MarkerLabel& o : labels)
+        if (&o != &m && o.x >= m.left - gap && o.x <= m.left + m.w + gap) return false;
+    const Box b = marker_label_box(f, m, m.left, m.row);
+    if (b.max.y > f.ruler_y() - 2 * f.sc) return false;
     for (const Box& t : taken)
       if (b.overlaps(t)) return false;
-    end = m.left + m.w + gap;
+    end[m.row] = m.left + m.w + gap;
+  }
+  // A second-row label's line, drawn down past the first row, crosses no first-row label.
+  auto shown = [&](std::size_t i) { return ((c.shown >> i) & 1u) != 0; };
+  for (std::size_t j = 0; j < labels.size(); ++j) {
+    const MarkerLabel& lo = labels[j];
+    if (!shown(j) || lo.row == 0) continue;
+    for (std::size_t i = 0; i < labels.size(); ++i) {
+      const MarkerLabel& hi = labels[i];
+      if (shown(i) && hi.row == 0 && lo.x >= hi.left - gap && lo.x <= hi.left + hi.w + gap) return false;
+    }
   }
   return true;
 }
 
-// The most labels that fit, each preferably right of its line (fewest left of it).
+// The most labels that fit, preferably in the first row, each preferably right of its line.
 void place_marker_labels(const RoadFrame& f, std::vector<MarkerLabel>& labels, const std::vector<Box>& taken) {
   std::sort(labels.begin(), labels.end(), [](const MarkerLabel& a, const MarkerLabel& b) { return a.x < b.x; });
   const unsigned all = (1u << labels.size()) - 1;
-  std::vector<std::pair<unsigned, unsigned>> choices;  // (shown, left of its line)
+  std::vector<LabelChoice> choices;
   for (unsigned shown = 0; shown <= all; ++shown)
-    for (unsigned left = 0; left <= all; ++left)
-      if ((left & ~shown) == 0) choices.emplace_back(shown, left);
-  std::stable_sort(choices.begin(), choices.end(), [](const auto& a, const auto& b) {
-    const int sa = __builtin_popcount(a.first), sb = __builtin_popcount(b.first);
-    return sa != sb ? sa > sb : __builtin_popcount(a.second) < __builtin_popcount(b.second);
+    for (unsigned lower = 0; lower <= all; ++lower)
+      for (unsigned left = 0; left <= all; ++left)
+        if ((left & ~shown) == 0 && (lower & ~shown) == 0) choices.push_back({shown, left, lower});
+  std::stable_sort(choices.begin(), choices.end(), [](const LabelChoice& a, const LabelChoice& b) {
+    const int sa = __builtin_popcount(a.shown), sb = __builtin_popcount(b.shown);
+    if (sa != sb) return sa > sb;
+    const int la = __builtin_popcount(a.lower), lb = __builtin_popcount(b.lower);
+    if (la != lb) return la < lb;
+    return __builtin_popcount(a.left) < __builtin_popcount(b.left);
   });
-  for (const auto& [shown, left] : choices) {
-    if (!labels_fit(f, labels, shown, left, taken)) continue;
-    for (std::size_t i = 0; i < labels.size(); ++i) labels[i].shown = ((shown >> i) & 1u) != 0;
+  for (const LabelChoice& c : choices) {
+    if (!labels_fit(f, labels, c, taken)) continue;
+    for (std::size_t i = 0; i < labels.size(); ++i) labels[i].shown = ((c.shown >> i) & 1u) != 0;
     return;
   }
 }
@@ -725,16 +751,26 @@ std::vector<MarkerLabel> draw_markers_and_ruler(AppState& app, const RoadFrame& 
   return labels;
 }
 
-// The markers' labels that fit (place_marker_labels), off the egos' labels `taken`.
-void draw_marker_labels(AppState& app, const RoadFrame& f, std::vector<MarkerLabel> labels,
-                        const std::vector<Box>& taken) {
+// The markers' labels that fit (place_marker_labels), off the egos' labels `taken`; returns
+// their boxes. A second row widens the recorded "birdseye:markers" band down to it.
+std::vector<Box> draw_marker_labels(AppState& app, const RoadFrame& f, std::vector<MarkerLabel> labels,
+                                    const std::vector<Box>& taken) {
   place_marker_labels(f, labels, taken);
+  std::vector<Box> boxes;
   for (const MarkerLabel& m : labels) {
     if (!m.shown) continue;
-    const Box b = marker_label_box(f, m, m.left);
+    const Box b = marker_label_box(f, m, m.left, m.row);
+    if (m.row > 0) {
+      const float tick_end = f.y_ramp + f.lane + 14 * f.sc;  // its line, drawn on to the label
+      f.dl->AddLine(ImVec2(m.x, tick_end), ImVec2(m.x, b.max.y), m.colour, 2.0f * f.sc);
+      auto band = app.items.find("birdseye:markers");
+      if (band != app.items.end()) band->second.max.y = std::max(band->second.max.y, b.max.y);
+    }
     f.dl->AddText(f.font, f.fpx, b.min, m.colour, m.name);
     record_rect(app, std::string("birdseye:marker_label:") + m.name, b.min, b.max);
+    boxes.push_back(b);
   }
+  return boxes;
 }
 
 // The other vehicles at time t with their zones (bounds of the ego's front position, drawn at
@@ -1025,9 +1061,10 @@ void draw_birdseye(AppState& app, ImDrawList* dl, ImVec2 a, ImVec2 b, bool large
   draw_road(f, road);
   std::vector<MarkerLabel> markers = draw_markers_and_ruler(app, f, road);
   draw_vehicles(app, f, *d, o->scenario, t);
-  const std::vector<Box> ego_labels = draw_egos(app, f, o->scenario, *d, t);
-  draw_marker_labels(app, f, std::move(markers), ego_labels);
-  draw_speed_limit_signs(app, f, d->speed_limit, ego_labels);
+  std::vector<Box> labels = draw_egos(app, f, o->scenario, *d, t);
+  const std::vector<Box> marker_labels = draw_marker_labels(app, f, std::move(markers), labels);
+  labels.insert(labels.end(), marker_labels.begin(), marker_labels.end());
+  draw_speed_limit_signs(app, f, d->speed_limit, labels);
   dl->Flags = saved_flags;
   dl->PopClipRect();
   draw_overlays(app, f, overlays);

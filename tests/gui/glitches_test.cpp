@@ -230,7 +230,8 @@ TEST(GuiGlitches, BirdseyeCarsAreLandscapeAndOverlaysLeaveTheLabelsFree) {
           EXPECT_FALSE(overlap(r[k], r["birdseye:sign:0"])) << what << ": " << k << " over the sign";
         }
         EXPECT_FALSE(overlap(r["birdseye:ego_label:0"], r["birdseye:ego_label:1"])) << what;
-        // the markers' labels apart, whole and off the egos' (merge start and merge-by are 50 m apart)
+        // the markers' labels apart, whole, off the egos' and above the ruler (merge start and
+        // merge-by are 50 m apart)
         std::vector<std::string> markers;
         for (const auto& [k, v] : r)
           if (k.rfind("birdseye:marker_label:", 0) == 0) markers.push_back(k);
@@ -243,6 +244,8 @@ TEST(GuiGlitches, BirdseyeCarsAreLandscapeAndOverlaysLeaveTheLabelsFree) {
         for (std::size_t i = 0; i < markers.size(); ++i) {
           EXPECT_GE(r[markers[i]].min.x, r["birdseye:markers"].min.x) << what << " " << markers[i];
           EXPECT_LE(r[markers[i]].max.x, r["birdseye:markers"].max.x) << what << " " << markers[i];
+          EXPECT_LE(r[markers[i]].max.y, r["birdseye:ruler"].min.y) << what << " " << markers[i];
+          EXPECT_LE(r[markers[i]].max.y, r["birdseye:markers"].max.y + 0.01f) << what << " " << markers[i];
           for (const char* e : {"birdseye:ego_label:0", "birdseye:ego_label:1"})
             EXPECT_FALSE(overlap(r[markers[i]], r[e])) << what << ": " << markers[i] << " over " << e;
           for (std::size_t j = i + 1; j < markers.size(); ++j)
