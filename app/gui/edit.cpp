@@ -128,8 +128,7 @@ namespace {
 // Sends the current generation to the worker (the running job is cancelled at its next step).
 // During a gesture only the first plan is computed (the closed loops would be cancelled by the
 // next change anyway); the whole job follows when the gesture ends or holds still.
-void submit_plan(AppState& app) {
-  const bool first_plan_only = app.gesture_open;
+void submit_plan(AppState& app, bool first_plan_only) {
   app.worker->submit(app.doc.scenario, app.generation, app.figure_tab == kValueMapTab,
                      first_plan_only);
   const bool same = app.planned_generation == app.generation;
@@ -162,7 +161,7 @@ void request_plan(AppState& app) {
   if (app.validation_error.empty()) {
     // A drag re-plans while it moves, throttled; poll_worker sends what is left.
     if (throttled(app)) app.plan_pending = true;
-    else submit_plan(app);
+    else submit_plan(app, app.gesture_open);
   } else {
     PlanOutcome o;  // an invalid scenario is not planned: show why instead
     o.generation = app.generation;
@@ -174,16 +173,16 @@ void request_plan(AppState& app) {
       o.figures = last->figures;
       o.scenario = last->scenario;
     }
-    submit_plan(app);  // cancels the running job
+    submit_plan(app, app.gesture_open);  // cancels the running job
     app.result = std::move(o);
   }
 }
 
 void poll_worker(AppState& app) {
-  if (app.plan_pending && !throttled(app)) submit_plan(app);
+  if (app.plan_pending && !throttled(app)) submit_plan(app, app.gesture_open);
   if (app.planned_first_only && !app.plan_pending && !app.cancelled &&
       (!app.gesture_open || (app.planned_shown && ms_since_submit(app) >= kDragHoldMs)))
-    submit_plan(app);  // the whole job of the drag's value
+    submit_plan(app, false);  // the whole job of the drag's value, held still or released
   app.progress = app.worker->progress();
   if (auto e = app.worker->take_estimate()) {
     if (e->generation == app.planned_generation) app.estimate = std::move(e);

@@ -60,7 +60,9 @@ TEST(GuiBirdseyeEdit, CtrlWheelChangesTheSpeedInTheUisUnit) {
 // While a drag holds a vehicle, the outline that follows the mouse stays where the edited
 // scenario puts the vehicle: the original box moved by the mouse's motion. It stays there once
 // the view shows a plan of the dragged value, whose box is already at the new place (the
-// outline had been offset by the motion a second time then).
+// outline had been offset by the motion a second time then). And a drag held still gets the
+// whole job of its value while the mouse is down (it had been given first plans only, again
+// and again, until the release).
 TEST(GuiBirdseyeEdit, TheDragOutlineStaysUnderTheMouseOnceTheDraggedPlanIsShown) {
   const std::string dir = temp_dir("birddrag");
   const std::string light = write_light(dir);
@@ -76,7 +78,8 @@ TEST(GuiBirdseyeEdit, TheDragOutlineStaysUnderTheMouseOnceTheDraggedPlanIsShown)
   std::string body = "open " + light + "\nwait_idle 300\nwait 2\nmove " + std::to_string(x) + " " +
                      std::to_string(y) + "\ndown\nwait 2\n";
   for (int s = 1; s <= 6; ++s) body += "move " + std::to_string(x + s * dx / 6) + " " + std::to_string(y) + "\nwait 1\n";
-  body += "mark held\nsleep 1.5\nmark\nup\nwait_idle 300\n";
+  // Held still, the drag's value gets its whole job: complete before the mouse is released.
+  body += "mark held\nwait_idle 300\nwait 3\nassert_state results == 2\nmark\nup\nwait_idle 300\n";
   const std::string script = dir + "/drag.script";
   write_text(script, body);
   int outlined = 0, moved_box = 0;
