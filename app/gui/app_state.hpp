@@ -359,6 +359,7 @@ struct AppState {
   std::unique_ptr<SweepJob> sweep;    // the running or last sweep
   std::uint64_t sweep_checked_generation = ~std::uint64_t{0};  // of sweep_stale
   bool sweep_stale = false;           // the document is no longer the sweep's base or a variant
+  std::optional<double> sweep_doc_value;  // the document's value of the swept field (checked with it)
   int sweep_metric = 0;               // the metric plotted
   std::function<render::Image()> capture;  // reads the current framebuffer (top row first)
   std::atomic<int> mp4_state{0};  // 0 none, 1 encoding, 2 done, 3 failed

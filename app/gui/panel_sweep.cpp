@@ -124,13 +124,10 @@ void range_and_run(AppState& app) {
 // The document's own point, when it is the scenario swept or one of its variants and its result
 // is complete: the swept field's value and the metrics of its DMDP run.
 std::optional<SweepPoint> current_point(const AppState& app) {
-  if (app.sweep_stale || !app.result || app.result->generation != app.generation ||
+  if (app.sweep_stale || !app.sweep_doc_value || !app.result || app.result->generation != app.generation ||
       !app.result->ok || !app.result->dmdp_metrics)
     return std::nullopt;
-  const nlohmann::json j = scenario::scenario_to_json(app.doc.scenario);
-  const nlohmann::json::json_pointer p(app.sweep->spec().pointer);
-  if (!j.contains(p) || !j[p].is_number()) return std::nullopt;
-  return sweep_point_of(j[p].get<double>(), *app.result->dmdp_metrics);
+  return sweep_point_of(*app.sweep_doc_value, *app.result->dmdp_metrics);
 }
 
 // The points as a line (DMDP; unsafe ones marked), the document's own point as a diamond on a
@@ -201,10 +198,15 @@ void sweep_plot(AppState& app, const std::vector<SweepPoint>& pts, const SweepMe
 
 // Says so when the document has changed since the sweep in more than the swept field (an edit,
 // another file): the plot, and the variant a click opens, are of the scenario as it was swept.
+// Checked once a document generation, with the document's value of the field (its own point).
 void stale_sweep_note(AppState& app) {
   if (app.sweep_checked_generation != app.generation) {
     app.sweep_checked_generation = app.generation;
     app.sweep_stale = !is_variant_of(app.doc.scenario, app.sweep->base(), app.sweep->spec().pointer);
+    const nlohmann::json j = scenario::scenario_to_json(app.doc.scenario);
+    const nlohmann::json::json_pointer p(app.sweep->spec().pointer);
+    app.sweep_doc_value.reset();
+    if (j.contains(p) && j[p].is_number()) app.sweep_doc_value = j[p].get<double>();
   }
   if (!app.sweep_stale) return;
   ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(0.70f, 0.25f, 0.0f, 1.0f));
