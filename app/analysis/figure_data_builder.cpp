@@ -29,12 +29,9 @@ std::string planner_label(sim::PlannerKind k) {
   return k == sim::PlannerKind::kDmdp ? "DMDP" : "IDM";
 }
 
-void fill_metrics(const scenario::Scenario& s, const std::vector<sim::Run>& runs, MetricTable* t) {
-  std::vector<sim::Metrics> ms;
-  for (const auto& r : runs) {
-    t->columns.push_back(planner_label(r.planner));
-    ms.push_back(sim::compute_metrics(r, s));
-  }
+// The metrics table of runs whose metrics are `ms` (one per run, in order).
+void fill_metrics(const std::vector<sim::Run>& runs, const std::vector<sim::Metrics>& ms, MetricTable* t) {
+  for (const auto& r : runs) t->columns.push_back(planner_label(r.planner));
   auto row = [&](const std::string& name, auto value) {
     MetricTable::Row r{name, {}};
     for (const auto& m : ms) r.values.push_back(value(m));
@@ -123,7 +120,7 @@ void fill_road(const scenario::Scenario& s, FigureData* d) {
   d->j_max_mps3 = s.planner.lattice.j_max_mps3;
 }
 
-EgoTrack ego_track(const scenario::Scenario& s, const sim::Run& run) {
+EgoTrack ego_track(const scenario::Scenario& s, const sim::Run& run, const sim::Metrics& m) {
   EgoTrack e;
   e.planner = planner_label(run.planner);
   e.plan_threads = run.plan_threads;
@@ -154,7 +151,6 @@ EgoTrack ego_track(const scenario::Scenario& s, const sim::Run& run) {
     e.unsafe_t_s.push_back(run.merge.t_s);
     e.unsafe_l_m.push_back(run.merge.l_m);
   }
-  const sim::Metrics m = sim::compute_metrics(run, s);
   e.safety_note = safety_note(m);
   e.caution_note = caution_text(m);
   const std::string why = prediction_note(s, run, m);
@@ -347,13 +343,16 @@ std::string outcome_text(const sim::Metrics& m, const sim::Run& run) {
 }
 
 FigureData build_figure_data(const scenario::Scenario& s, const std::vector<sim::Run>& runs,
-                             const FigureOptions& options) {
+                             const FigureOptions& options, std::vector<sim::Metrics>* metrics_out) {
+  std::vector<sim::Metrics> ms;  // each run's, computed once for its track and the table
+  for (const auto& run : runs) ms.push_back(sim::compute_metrics(run, s));
   FigureData d;
   fill_road(s, &d);
-  for (const auto& run : runs) d.egos.push_back(ego_track(s, run));
+  for (std::size_t i = 0; i < runs.size(); ++i) d.egos.push_back(ego_track(s, runs[i], ms[i]));
   d.vehicles = vehicle_tracks(s, runs);
-  fill_metrics(s, runs, &d.metrics);
+  fill_metrics(runs, ms, &d.metrics);
   if (options.value_map) add_value_map(s, runs, options, &d);
+  if (metrics_out != nullptr) *metrics_out = std::move(ms);
   return d;
 }
 

@@ -21,9 +21,11 @@ struct FigureOptions {
 };
 
 /// The figure data of runs of one scenario (any planners, in order); the value map is computed
-/// by re-running the DMDP plan of the chosen step with PlanOptions::keep_values.
+/// by re-running the DMDP plan of the chosen step with PlanOptions::keep_values. `metrics_out`
+/// (optional) receives each run's metrics, in order, as the table shows them.
 render::FigureData build_figure_data(const scenario::Scenario& s, const std::vector<sim::Run>& runs,
-                                     const FigureOptions& options = {});
+                                     const FigureOptions& options = {},
+                                     std::vector<sim::Metrics>* metrics_out = nullptr);
 
 /// Adds the value map of options.value_map_t_s to figure data built without one (the DMDP run
 /// of `runs`); false when there is no DMDP run or its plan keeps no values.

@@ -206,8 +206,9 @@ void JobRunner::complete(const std::vector<sim::Run>& runs, bool value_map) {
   check();
   w.set_progress("figures", s.sim.duration_s, 0);
   const auto t = Clock::now();
-  out.figures = analysis::build_figure_data(s, runs, no_value_map());
-  out.dmdp_metrics = sim::compute_metrics(runs[0], s);
+  std::vector<sim::Metrics> metrics;
+  out.figures = analysis::build_figure_data(s, runs, no_value_map(), &metrics);
+  out.dmdp_metrics = metrics.front();  // runs[0] is the DMDP run
   out.stages.figures_ms = ms_since(t);
   out.ok = true;
   if (!runs[0].error.empty()) out.error = "DMDP: " + runs[0].error;
