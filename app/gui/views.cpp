@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <iterator>
 #include <limits>
 
 #include "analysis/figure_data_builder.hpp"
@@ -669,9 +670,10 @@ struct LabelChoice {
 bool labels_fit(const RoadFrame& f, std::vector<MarkerLabel>& labels, const LabelChoice& c,
                 const std::vector<Box>& taken) {
   const float gap = 3 * f.sc;
+  auto shown = [&](std::size_t i) { return ((c.shown >> i) & 1u) != 0; };
   float end[2] = {f.a.x, f.a.x};  // per row, the right end of the labels placed so far
   for (std::size_t i = 0; i < labels.size(); ++i) {
-    if (((c.shown >> i) & 1u) == 0) continue;
+    if (!shown(i)) continue;
     MarkerLabel& m = labels[i];
     m.row = static_cast<int>((c.lower >> i) & 1u);
     m.left = (c.left >> i) & 1u ? m.x - gap - m.w : m.x + gap;
@@ -686,7 +688,6 @@ bool labels_fit(const RoadFrame& f, std::vector<MarkerLabel>& labels, const Labe
     end[m.row] = m.left + m.w + gap;
   }
   // A second-row label's line, drawn down past the first row, crosses no first-row label.
-  auto shown = [&](std::size_t i) { return ((c.shown >> i) & 1u) != 0; };
   for (std::size_t j = 0; j < labels.size(); ++j) {
     const MarkerLabel& lo = labels[j];
     if (!shown(j) || lo.row == 0) continue;
@@ -698,10 +699,10 @@ bool labels_fit(const RoadFrame& f, std::vector<MarkerLabel>& labels, const Labe
   return true;
 }
 
-// The most labels that fit, preferably in the first row, each preferably right of its line.
-void place_marker_labels(const RoadFrame& f, std::vector<MarkerLabel>& labels, const std::vector<Box>& taken) {
-  std::sort(labels.begin(), labels.end(), [](const MarkerLabel& a, const MarkerLabel& b) { return a.x < b.x; });
-  const unsigned all = (1u << labels.size()) - 1;
+// Every way to place n labels, in the order of preference: the most shown, then the fewest in
+// the second row, then the fewest left of their lines.
+std::vector<LabelChoice> label_choices(std::size_t n) {
+  const unsigned all = (1u << n) - 1;
   std::vector<LabelChoice> choices;
   for (unsigned shown = 0; shown <= all; ++shown)
     for (unsigned lower = 0; lower <= all; ++lower)
@@ -714,7 +715,16 @@ void place_marker_labels(const RoadFrame& f, std::vector<MarkerLabel>& labels, c
     if (la != lb) return la < lb;
     return __builtin_popcount(a.left) < __builtin_popcount(b.left);
   });
-  for (const LabelChoice& c : choices) {
+  return choices;
+}
+
+// The most labels that fit (label_choices' order, made once for up to the three markers).
+void place_marker_labels(const RoadFrame& f, std::vector<MarkerLabel>& labels, const std::vector<Box>& taken) {
+  std::sort(labels.begin(), labels.end(), [](const MarkerLabel& a, const MarkerLabel& b) { return a.x < b.x; });
+  static const std::vector<LabelChoice> kChoices[4] = {label_choices(0), label_choices(1),
+                                                        label_choices(2), label_choices(3)};
+  IM_ASSERT(labels.size() < std::size(kChoices));
+  for (const LabelChoice& c : kChoices[labels.size()]) {
     if (!labels_fit(f, labels, c, taken)) continue;
     for (std::size_t i = 0; i < labels.size(); ++i) labels[i].shown = ((c.shown >> i) & 1u) != 0;
     return;
